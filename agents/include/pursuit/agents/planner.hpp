@@ -1,0 +1,88 @@
+// Path planners (DESIGN §6): qlearning (eq. 8), shortest (the MDP of [15]: value iteration on the known grid,
+// i.e. a geodesic shortest path) and greedy (reduce the Euclidean distance). One planner per pursuer, called
+// from that pursuer's loop only.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "pursuit/agents/path_guide.hpp"
+#include "pursuit/world/rng.hpp"
+#include "pursuit/world/scenario.hpp"
+
+namespace pursuit::agents {
+
+// The situation a planner decides in: where the target is and what blocks the way.
+struct PlannerInput {
+  Guidance guidance;
+  Cell self;
+  Cell target;
+};
+
+class Planner {
+ public:
+  virtual ~Planner() = default;
+  virtual std::string_view name() const = 0;
+  virtual void startEpisode(std::uint32_t /*episode, from 1*/) {}
+  virtual Action decide(const PlannerInput& input, world::Rng& rng) = 0;
+  // The reward of the action last decided; called at most once after each decide().
+  virtual void reward(double /*r*/) {}
+  // The role ended (capture, new coalition, end of episode): the last reward has no successor state.
+  virtual void finish() {}
+};
+
+// Q(s,a) ← (1−α)Q(s,a) + α[r + γ·max_a' Q(s',a')], with the discount γ the printed formula dropped.
+double qLearningUpdate(double q, double reward, double best_next, double alpha, double gamma);  // eq. (8)
+
+class QLearningPlanner final : public Planner {
+ public:
+  // State: the first step of a geodesic shortest path (north, east, south, west, or on the slot) × which of
+  // the four neighbours are blocked.
+  static constexpr int kStates = 5 * 16;
+  static constexpr int kActions = 5;
+  using Table = Eigen::Matrix<double, kStates, kActions>;
+
+  explicit QLearningPlanner(const world::PlannerSettings& settings);
+  std::string_view name() const override { return "qlearning"; }
+  void startEpisode(std::uint32_t episode) override;
+  Action decide(const PlannerInput& input, world::Rng& rng) override;
+  void reward(double r) override;
+  void finish() override;
+
+  static int stateOf(const Guidance& g);
+  const Table& table() const { return q_; }
+  double epsilon() const { return epsilon_; }
+
+ private:
+  void update(int state, int action, double r, double best_next);
+
+  world::PlannerSettings settings_;
+  Table q_ = Table::Zero();
+  double epsilon_;
+  int last_state_ = -1;
+  int last_action_ = 0;
+  bool awaiting_reward_ = false;
+  bool pending_ = false;
+  double pending_reward_ = 0;
+};
+
+// Follows the first step of a geodesic shortest path; waits when it is blocked.
+class ShortestPathPlanner final : public Planner {
+ public:
+  std::string_view name() const override { return "shortest"; }
+  Action decide(const PlannerInput& input, world::Rng& rng) override;
+};
+
+// Takes the free neighbour that most reduces the Euclidean distance to the target, or stays.
+class GreedyPlanner final : public Planner {
+ public:
+  std::string_view name() const override { return "greedy"; }
+  Action decide(const PlannerInput& input, world::Rng& rng) override;
+};
+
+// settings.kind: qlearning | shortest | greedy (validated by the scenario loader).
+std::unique_ptr<Planner> makePlanner(const world::PlannerSettings& settings);
+
+}  // namespace pursuit::agents

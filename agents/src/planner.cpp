@@ -1,0 +1,93 @@
+#include "pursuit/agents/planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pursuit::agents {
+
+double qLearningUpdate(double q, double reward, double best_next, double alpha, double gamma) {  // eq. (8)
+  return (1.0 - alpha) * q + alpha * (reward + gamma * best_next);
+}
+
+QLearningPlanner::QLearningPlanner(const world::PlannerSettings& settings)
+    : settings_(settings), epsilon_(settings.epsilon_start) {}
+
+void QLearningPlanner::startEpisode(std::uint32_t episode) {
+  const double decayed = settings_.epsilon_start * std::pow(settings_.epsilon_decay, episode > 0 ? episode - 1 : 0);
+  epsilon_ = std::max(settings_.epsilon_end, decayed);
+}
+
+int QLearningPlanner::stateOf(const Guidance& g) {
+  const int step = g.on_target || g.first_step == Action::kStay ? 4 : static_cast<int>(g.first_step) - 1;
+  return step * 16 + static_cast<int>(g.blocked_mask & 0xF);
+}
+
+Action QLearningPlanner::decide(const PlannerInput& input, world::Rng& rng) {
+  const int state = stateOf(input.guidance);
+  if (pending_) {
+    update(last_state_, last_action_, pending_reward_, q_.row(state).maxCoeff());
+    pending_ = false;
+  }
+  int action = 0;
+  if (rng.uniform() < epsilon_) {
+    action = static_cast<int>(rng.below(kActions));
+  } else {  // greedy, ties broken by the agent's Rng
+    const double best = q_.row(state).maxCoeff();
+    int ties[kActions];
+    int count = 0;
+    for (int a = 0; a < kActions; ++a)
+      if (q_(state, a) == best) ties[count++] = a;
+    action = ties[count == 1 ? 0 : rng.below(static_cast<std::uint32_t>(count))];
+  }
+  last_state_ = state;
+  last_action_ = action;
+  awaiting_reward_ = true;
+  return static_cast<Action>(action);
+}
+
+void QLearningPlanner::reward(double r) {
+  if (!awaiting_reward_) return;
+  awaiting_reward_ = false;
+  pending_ = true;
+  pending_reward_ = r;
+}
+
+void QLearningPlanner::finish() {
+  if (pending_) update(last_state_, last_action_, pending_reward_, 0.0);
+  pending_ = false;
+  awaiting_reward_ = false;
+}
+
+void QLearningPlanner::update(int state, int action, double r, double best_next) {
+  q_(state, action) = qLearningUpdate(q_(state, action), r, best_next, settings_.alpha, settings_.gamma);
+}
+
+Action ShortestPathPlanner::decide(const PlannerInput& input, world::Rng& /*rng*/) {
+  const Guidance& g = input.guidance;
+  if (g.on_target || g.first_step == Action::kStay) return Action::kStay;
+  const unsigned bit = 1u << (static_cast<int>(g.first_step) - 1);
+  return (g.blocked_mask & bit) ? Action::kStay : g.first_step;
+}
+
+Action GreedyPlanner::decide(const PlannerInput& input, world::Rng& /*rng*/) {
+  double best = world::euclideanDistance(input.self, input.target);
+  Action choice = Action::kStay;
+  const auto around = world::neighbours(input.self);
+  for (std::size_t k = 0; k < around.size(); ++k) {
+    if (input.guidance.blocked_mask & (1u << k)) continue;
+    const double d = world::euclideanDistance(around[k], input.target);
+    if (d < best) {
+      best = d;
+      choice = world::kMoves[k];
+    }
+  }
+  return choice;
+}
+
+std::unique_ptr<Planner> makePlanner(const world::PlannerSettings& settings) {
+  if (settings.kind == "shortest") return std::make_unique<ShortestPathPlanner>();
+  if (settings.kind == "greedy") return std::make_unique<GreedyPlanner>();
+  return std::make_unique<QLearningPlanner>(settings);
+}
+
+}  // namespace pursuit::agents

@@ -1,0 +1,11 @@
+add_library(pursuit_app
+  src/simulation.cpp
+  src/solve_command.cpp
+)
+add_library(pursuit::app ALIAS pursuit_app)
+target_include_directories(pursuit_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pursuit_app PUBLIC pursuit::agents pursuit::coordinator pursuit::world nlohmann_json::nlohmann_json)
+
+add_executable(pursuit src/main.cpp)
+target_compile_definitions(pursuit PRIVATE PURSUIT_VERSION="${PROJECT_VERSION}")
+target_link_libraries(pursuit PRIVATE pursuit::app CLI11::CLI11 spdlog::spdlog)

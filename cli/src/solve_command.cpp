@@ -1,0 +1,164 @@
+#include "pursuit/cli/solve_command.hpp"
+
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+namespace pursuit::cli {
+namespace {
+
+using nlohmann::json;
+
+struct Bad {
+  std::string message;
+};
+
+const json& field(const json& object, const char* key, const std::string& at) {
+  if (!object.is_object()) throw Bad{at + ": expected an object"};
+  auto it = object.find(key);
+  if (it == object.end()) throw Bad{(at.empty() ? "" : at + ".") + key + ": missing"};
+  return *it;
+}
+
+std::string path(const std::string& at, const char* key) { return (at.empty() ? "" : at + ".") + key; }
+
+long long integer(const json& object, const char* key, const std::string& at, long long lo, long long hi) {
+  const json& v = field(object, key, at);
+  if (!v.is_number_integer()) throw Bad{path(at, key) + ": expected an integer, got " + v.dump()};
+  const long long x = v.get<long long>();
+  if (v.is_number_unsigned() && v.get<unsigned long long>() > static_cast<unsigned long long>(hi))
+    throw Bad{path(at, key) + ": " + v.dump() + " is out of range"};
+  if (x < lo) throw Bad{path(at, key) + ": " + v.dump() + (lo == 0 ? " is negative" : " is out of range")};
+  if (x > hi) throw Bad{path(at, key) + ": " + v.dump() + " is out of range"};
+  return x;
+}
+
+double number(const json& object, const char* key, const std::string& at) {
+  const json& v = field(object, key, at);
+  if (!v.is_number()) throw Bad{path(at, key) + ": expected a number, got " + v.dump()};
+  return v.get<double>();
+}
+
+const json& list(const json& object, const char* key) {
+  const json& v = field(object, key, "");
+  if (!v.is_array()) throw Bad{std::string(key) + ": expected a list"};
+  return v;
+}
+
+}  // namespace
+
+Result<coordinator::CoalitionProblem> parseCoalitionProblem(const std::string& text) {
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    return Error{std::string("input is not JSON: ") + e.what()};
+  }
+  try {
+    if (!doc.is_object()) throw Bad{"input: expected a JSON object"};
+    coordinator::CoalitionProblem p;
+    const json& grid = field(doc, "grid", "");
+    p.width = static_cast<int>(integer(grid, "width", "grid", 1, 65535));
+    p.height = static_cast<int>(integer(grid, "height", "grid", 1, 65535));
+    if (doc.contains("weights")) {
+      const json& w = doc["weights"];
+      if (!w.is_object()) throw Bad{"weights: expected an object"};
+      if (w.contains("omega")) p.weights.omega = number(w, "omega", "weights");
+      if (w.contains("dist")) p.weights.dist = number(w, "dist", "weights");
+      if (w.contains("tying")) p.weights.tying = number(w, "tying", "weights");
+    }
+    const json& pursuers = list(doc, "pursuers");
+    for (std::size_t i = 0; i < pursuers.size(); ++i) {
+      const std::string at = "pursuers[" + std::to_string(i) + "]";
+      coordinator::PursuerInput q;
+      q.id = static_cast<std::uint32_t>(integer(pursuers[i], "id", at, 0, 0xFFFFFFFFLL));
+      q.pos = {static_cast<int>(integer(pursuers[i], "x", at, INT32_MIN, INT32_MAX)),
+               static_cast<int>(integer(pursuers[i], "y", at, INT32_MIN, INT32_MAX))};
+      q.tasks_achieved = static_cast<std::uint32_t>(integer(pursuers[i], "tasks_achieved", at, 0, 0xFFFFFFFFLL));
+      q.tasks_affected = static_cast<std::uint32_t>(integer(pursuers[i], "tasks_affected", at, 0, 0xFFFFFFFFLL));
+      p.pursuers.push_back(q);
+    }
+    const json& evaders = list(doc, "evaders");
+    for (std::size_t j = 0; j < evaders.size(); ++j) {
+      const std::string at = "evaders[" + std::to_string(j) + "]";
+      coordinator::EvaderInput e;
+      e.id = static_cast<std::uint32_t>(integer(evaders[j], "id", at, 0, 0xFFFFFFFFLL));
+      e.pos = {static_cast<int>(integer(evaders[j], "x", at, INT32_MIN, INT32_MAX)),
+               static_cast<int>(integer(evaders[j], "y", at, INT32_MIN, INT32_MAX))};
+      e.required = static_cast<std::uint32_t>(integer(evaders[j], "required", at, 1, 0xFFFFFFFFLL));
+      p.evaders.push_back(e);
+    }
+    if (doc.contains("tying")) {
+      const json& tying = list(doc, "tying");
+      for (std::size_t k = 0; k < tying.size(); ++k) {
+        const std::string at = "tying[" + std::to_string(k) + "]";
+        coordinator::TyingEntry t;
+        t.evader = static_cast<std::uint32_t>(integer(tying[k], "evader", at, 0, 0xFFFFFFFFLL));
+        const json& members = field(tying[k], "pursuers", at);
+        if (!members.is_array()) throw Bad{at + ".pursuers: expected a list of pursuer ids"};
+        for (const json& m : members) {
+          if (!m.is_number_unsigned()) throw Bad{at + ".pursuers: " + m.dump() + " is not a pursuer id"};
+          t.pursuers.push_back(m.get<std::uint32_t>());
+        }
+        t.value = number(tying[k], "value", at);
+        p.tying.push_back(std::move(t));
+      }
+    }
+    if (auto problem = coordinator::validateProblem(p)) throw Bad{*problem};
+    return p;
+  } catch (const Bad& bad) {
+    return Error{bad.message};
+  }
+}
+
+int runSolveCommand(const SolveOptions& options) {
+  std::string text;
+  if (options.input == "-") {
+    std::ostringstream in;
+    in << std::cin.rdbuf();
+    text = in.str();
+  } else {
+    std::ifstream in(options.input, std::ios::binary);
+    if (!in) {
+      std::cerr << "pursuit solve: cannot open input file '" << options.input << "'\n";
+      return 2;
+    }
+    std::ostringstream content;
+    content << in.rdbuf();
+    text = content.str();
+  }
+  auto problem = parseCoalitionProblem(text);
+  if (!problem) {
+    std::cerr << "pursuit solve: invalid instance: " << problem.error().message << "\n";
+    return 2;
+  }
+  auto solver = coordinator::makeCoalitionSolver(options.solver);
+  const auto selected = coordinator::selectEvaders(problem.value());
+  std::vector<std::uint32_t> required;
+  for (const auto& e : selected) required.push_back(e.required);
+  const auto count = coordinator::coalitionCount(problem.value().pursuers.size(), required);
+  if (options.solver == "enumerate" && count.log10 > std::log10(std::max(1.0, options.max_coalitions)) + 1e-12) {
+    std::cerr << "pursuit solve: enumerate would visit " << count.value << " coalitions, more than --max-coalitions "
+              << options.max_coalitions << "; use --solver exact\n";
+    return 2;
+  }
+  coordinator::Solution solution;
+  const auto start = std::chrono::steady_clock::now();
+  for (unsigned k = 0; k < options.repeat; ++k) solution = solver->solve(problem.value());
+  const double elapsed_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  json groups = json::array();
+  for (const auto& g : solution.coalition.groups) groups.push_back({{"evader", g.evader}, {"pursuers", g.pursuers}});
+  json out = {{"solver", options.solver}, {"tsd", solution.coalition.tsd}, {"groups", groups},
+              {"coalitions", solution.coalitions.fits_uint64 ? json(solution.coalitions.exact)
+                                 : std::isfinite(solution.coalitions.value) ? json(solution.coalitions.value)
+                                                                            : json(nullptr)},
+              {"coalitions_log10", solution.coalitions.log10},
+              {"visited", solution.visited}, {"mean_solve_us", elapsed_us / options.repeat}};
+  std::cout << out.dump() << "\n";
+  return 0;
+}
+
+}  // namespace pursuit::cli

@@ -1,0 +1,11 @@
+add_library(pursuit_world
+  src/grid.cpp
+  src/geodesic.cpp
+  src/rng.cpp
+  src/game.cpp
+  src/evader_policy.cpp
+  src/scenario.cpp
+)
+add_library(pursuit::world ALIAS pursuit_world)
+target_include_directories(pursuit_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pursuit_world PRIVATE yaml-cpp)

@@ -1,0 +1,37 @@
+// Geodesic (4-connected, obstacle-avoiding) distances on a static Grid, by breadth-first search.
+// Distance fields are computed on demand, one per target cell, and cached; agents are not obstacles here.
+// Not thread-safe: one instance per thread (each agent loop owns its own).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "pursuit/world/grid.hpp"
+
+namespace pursuit::world {
+
+class GeodesicDistances {
+ public:
+  static constexpr int kUnreachable = 1 << 20;
+
+  // max_fields bounds the cache (each field is 2 bytes per cell); 0 means one field per cell.
+  explicit GeodesicDistances(const Grid& grid, std::size_t max_fields = 0);
+
+  // Geodesic distance from `from` to `to`; kUnreachable if either is an obstacle or no path exists.
+  int distance(Cell from, Cell to);
+  // The whole field of distances to `target`, indexed by Grid::index; valid until the next call.
+  const std::vector<std::uint16_t>& fieldTo(Cell target);
+  const Grid& grid() const { return grid_; }
+
+ private:
+  static constexpr std::uint16_t kNone = 0xFFFF;
+  void compute(Cell target, std::vector<std::uint16_t>& field) const;
+
+  const Grid& grid_;
+  std::size_t max_fields_;
+  std::size_t cached_ = 0;
+  std::vector<std::unique_ptr<std::vector<std::uint16_t>>> fields_;  // by target index
+};
+
+}  // namespace pursuit::world

@@ -1,0 +1,74 @@
+// Scenarios (DESIGN §8): the grid, the agents and every setting of a run, loaded from YAML and validated
+// in one place. Errors name the file, the key and the bad value. Pure functions; any thread.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "pursuit/world/evader_policy.hpp"
+#include "pursuit/world/grid.hpp"
+#include "pursuit/world/result.hpp"
+
+namespace pursuit::world {
+
+inline constexpr int kMaxGridCells = 1048576;  // GridMap.cells bound on the wire
+inline constexpr int kMaxAgents = 4096;        // WorldState.agents bound on the wire
+
+struct PursuerSpec {
+  std::uint32_t id = 0;
+  Cell start;
+};
+
+struct EvaderSpec {
+  std::uint32_t id = 0;
+  Cell start;
+  std::uint32_t required = 4;  // Ψ: pursuers its capture task needs
+  EvaderPolicy policy;
+};
+
+struct CoalitionSettings {
+  std::string method = "yamam";  // yamam | agr
+  std::string solver = "exact";  // exact | enumerate (the yamam optimum either way)
+  double weight_omega = 1.0;     // η1
+  double weight_dist = 1.0;      // η2
+  double weight_tying = 1.0;     // η3
+  double tying_step = 0.1;       // Y1 of eq. (3)
+  double tying_first = 0.3;      // Y2 of eq. (3)
+};
+
+struct PlannerSettings {
+  std::string kind = "qlearning";  // qlearning | shortest | greedy
+  double alpha = 0.1;              // learning rate of eq. (8)
+  double gamma = 0.9;              // discount of eq. (8)
+  double epsilon_start = 0.2;      // exploration in the first episode
+  double epsilon_end = 0.01;       // floor of the exploration
+  double epsilon_decay = 0.9;      // factor per episode
+  double reward_tick = -0.01;
+  double reward_refused = -0.5;
+  double reward_capture = 5.0;
+};
+
+struct EpisodeSettings {
+  std::uint32_t max_ticks = 1000;
+  std::uint32_t life = 300;  // ticks before a task's coalition is formed anew
+};
+
+struct Scenario {
+  std::string name;
+  std::string source;  // the file it came from, for messages
+  std::uint64_t seed = 1;
+  Grid grid{1, 1};
+  std::vector<PursuerSpec> pursuers;  // ascending id
+  std::vector<EvaderSpec> evaders;    // ascending id
+  CoalitionSettings coalition;
+  PlannerSettings planner;
+  EpisodeSettings episodes;
+};
+
+Result<Scenario> loadScenarioFile(const std::string& path);
+// `source` names the text in error messages.
+Result<Scenario> parseScenario(std::string_view yaml, const std::string& source);
+
+}  // namespace pursuit::world

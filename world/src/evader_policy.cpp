@@ -1,0 +1,80 @@
+#include "pursuit/world/evader_policy.hpp"
+
+#include <charconv>
+#include <cstdio>
+#include <limits>
+#include <vector>
+
+namespace pursuit::world {
+namespace {
+
+// Stay and every move whose target is free now.
+std::vector<Action> legalActions(const Game& game, Cell from) {
+  std::vector<Action> legal{Action::kStay};
+  for (Action a : kMoves)
+    if (!game.blocked(step(from, a))) legal.push_back(a);
+  return legal;
+}
+
+Action randomAction(const std::vector<Action>& legal, Rng& rng) {
+  return legal[rng.below(static_cast<std::uint32_t>(legal.size()))];
+}
+
+// The legal action maximizing the geodesic distance to the nearest pursuer; ties by the Rng.
+Action fleeAction(const Game& game, const std::vector<Action>& legal, Cell from, Rng& rng,
+                  GeodesicDistances& distances) {
+  std::vector<Action> best;
+  int best_distance = -1;
+  for (Action a : legal) {
+    const Cell target = step(from, a);
+    const auto& field = distances.fieldTo(target);
+    int nearest = std::numeric_limits<int>::max();
+    for (const Agent& p : game.agents()) {
+      if (p.role != Role::kPursuer || !p.active) continue;
+      const int d = field[game.grid().index(p.pos)];
+      nearest = std::min(nearest, d == 0xFFFF ? GeodesicDistances::kUnreachable : d);
+    }
+    if (nearest > best_distance) {
+      best_distance = nearest;
+      best.clear();
+    }
+    if (nearest == best_distance) best.push_back(a);
+  }
+  return best.size() == 1 ? best.front() : randomAction(best, rng);
+}
+
+}  // namespace
+
+Result<EvaderPolicy> parseEvaderPolicy(std::string_view text) {
+  if (text == "random") return EvaderPolicy{EvaderPolicy::Kind::kRandom, 0.0};
+  if (text == "flee") return EvaderPolicy{EvaderPolicy::Kind::kFlee, 1.0};
+  constexpr std::string_view kPrefix = "flee:";
+  if (text.substr(0, kPrefix.size()) == kPrefix) {
+    const std::string number(text.substr(kPrefix.size()));
+    char* end = nullptr;
+    const double p = std::strtod(number.c_str(), &end);
+    if (!number.empty() && end == number.c_str() + number.size() && p >= 0.0 && p <= 1.0)
+      return EvaderPolicy{EvaderPolicy::Kind::kFlee, p};
+  }
+  return Error{"evader policy '" + std::string(text) +
+               "' is not one of random, flee, flee:p (p a number in [0, 1])"};
+}
+
+std::string formatEvaderPolicy(const EvaderPolicy& policy) {
+  if (policy.kind == EvaderPolicy::Kind::kRandom) return "random";
+  if (policy.flee_probability >= 1.0) return "flee";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "flee:%g", policy.flee_probability);
+  return buffer;
+}
+
+Action chooseEvaderAction(const Game& game, int self, const EvaderPolicy& policy, Rng& rng,
+                          GeodesicDistances& distances) {
+  const Cell from = game.agents()[static_cast<std::size_t>(self)].pos;
+  const std::vector<Action> legal = legalActions(game, from);
+  bool flee = policy.kind == EvaderPolicy::Kind::kFlee;
+  if (flee && policy.flee_probability < 1.0) flee = rng.uniform() < policy.flee_probability;
+  return flee ? fleeAction(game, legal, from, rng, distances) : randomAction(legal, rng);
+}
+
+}  // namespace pursuit::world
