@@ -46,7 +46,7 @@ planner:
   kind: qlearning
   alpha: 0.1
   gamma: 0.9
-  epsilon: {start: 0.2, end: 0.01, decay: 0.9}
+  epsilon: {start: 0.2, end: 0.01, decay: 0.8}
 episodes:
   max_ticks: 1000
   life: 300

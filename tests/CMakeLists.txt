@@ -1,1 +1,35 @@
+include(GoogleTest)
 
+# One executable per module; every test carries the label `unit`.
+function(pursuit_unit_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE pursuit::app GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE PURSUIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endfunction()
+
+pursuit_unit_test(world_tests
+  world/grid_test.cpp
+  world/game_test.cpp
+  world/evader_policy_test.cpp
+  world/scenario_test.cpp
+)
+pursuit_unit_test(coordinator_tests
+  coordinator/skills_test.cpp
+  coordinator/solvers_test.cpp
+  coordinator/exact_vs_enumerate_test.cpp
+)
+pursuit_unit_test(agents_tests
+  agents/capture_slots_test.cpp
+  agents/planner_test.cpp
+)
+pursuit_unit_test(cli_tests
+  cli/solve_command_test.cpp
+  cli/simulation_test.cpp
+)
+
+# The executable itself: bad arguments and bad input exit 2 with a message (DESIGN §8).
+add_test(NAME cli.exit_codes COMMAND ${CMAKE_COMMAND}
+         -DPURSUIT=$<TARGET_FILE:pursuit> -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/exit_codes
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/exit_codes.cmake)
+set_tests_properties(cli.exit_codes PROPERTIES LABELS unit TIMEOUT 120)

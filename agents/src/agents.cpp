@@ -50,7 +50,7 @@ double PursuerAgent::observe(const world::Game& after, const world::TickReport& 
                              world::GeodesicDistances& distances) {
   if (!target_) return 0.0;
   const world::Cell now = after.agents()[after.indexOf(id_)].pos;
-  const int distance_after = distances.distance(now, *target_);
+  const int distance_after = guideTowards(after, now, *target_, distances).distance;
   ++skills_.tasks_affected;
   if (distance_after < distance_before_ || now == *target_) ++skills_.tasks_achieved;
   double r = static_cast<double>(distance_before_ - distance_after) + settings_.reward_tick;

@@ -9,7 +9,12 @@ namespace {
 
 // Distances to `target` inside the square of radius kLocalRadius + 2 around it, with agents as obstacles
 // (except the cell of `self`, and the target itself, which may be occupied now and free next tick).
-std::optional<Action> localFirstStep(const world::Game& game, Cell self, Cell target) {
+struct LocalStep {
+  Action first_step;
+  int distance;
+};
+
+std::optional<LocalStep> localFirstStep(const world::Game& game, Cell self, Cell target) {
   constexpr int kBox = kLocalRadius + 2;
   constexpr int kSide = 2 * kBox + 1;
   std::array<int, kSide * kSide> dist;
@@ -34,7 +39,7 @@ std::optional<Action> localFirstStep(const world::Game& game, Cell self, Cell ta
   for (std::size_t k = 0; k < around.size(); ++k) {
     const Cell n = around[k];
     if (inBox(n) && at(n) >= 0 && at(n) == at(self) - 1 && (n == target || !game.occupied(n)))
-      return world::kMoves[k];
+      return LocalStep{world::kMoves[k], at(self)};
   }
   return std::nullopt;
 }
@@ -54,7 +59,8 @@ Guidance guideTowards(const world::Game& game, Cell self, Cell target, world::Ge
   if (g.distance >= world::GeodesicDistances::kUnreachable) return g;
   if (g.distance <= kLocalRadius) {
     if (auto step = localFirstStep(game, self, target)) {
-      g.first_step = *step;
+      g.first_step = step->first_step;
+      g.distance = step->distance;
       return g;
     }
   }

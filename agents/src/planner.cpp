@@ -10,16 +10,32 @@ double qLearningUpdate(double q, double reward, double best_next, double alpha, 
 }
 
 QLearningPlanner::QLearningPlanner(const world::PlannerSettings& settings)
-    : settings_(settings), epsilon_(settings.epsilon_start) {}
+    : settings_(settings), q_(Table::Constant(settings.initial_q)), epsilon_(settings.epsilon_start) {}
 
 void QLearningPlanner::startEpisode(std::uint32_t episode) {
   const double decayed = settings_.epsilon_start * std::pow(settings_.epsilon_decay, episode > 0 ? episode - 1 : 0);
   epsilon_ = std::max(settings_.epsilon_end, decayed);
 }
 
+namespace {
+// The heading of the first step, 0..3 (north, east, south, west); -1 on the slot or without a path.
+int headingOf(const Guidance& g) {
+  return g.on_target || g.first_step == Action::kStay ? -1 : static_cast<int>(g.first_step) - 1;
+}
+}  // namespace
+
 int QLearningPlanner::stateOf(const Guidance& g) {
-  const int step = g.on_target || g.first_step == Action::kStay ? 4 : static_cast<int>(g.first_step) - 1;
-  return step * 16 + static_cast<int>(g.blocked_mask & 0xF);
+  const int heading = headingOf(g);
+  const unsigned mask = g.blocked_mask & 0xF;
+  if (heading < 0) return 16 + static_cast<int>(mask);
+  const unsigned rotated = ((mask >> heading) | (mask << (4 - heading))) & 0xF;
+  return static_cast<int>(rotated);
+}
+
+Action QLearningPlanner::moveOf(const Guidance& g, int action) {
+  if (action == 0) return Action::kStay;
+  const int heading = std::max(0, headingOf(g));
+  return world::kMoves[static_cast<std::size_t>((heading + action - 1) % 4)];
 }
 
 Action QLearningPlanner::decide(const PlannerInput& input, world::Rng& rng) {
@@ -42,7 +58,7 @@ Action QLearningPlanner::decide(const PlannerInput& input, world::Rng& rng) {
   last_state_ = state;
   last_action_ = action;
   awaiting_reward_ = true;
-  return static_cast<Action>(action);
+  return moveOf(input.guidance, action);
 }
 
 void QLearningPlanner::reward(double r) {

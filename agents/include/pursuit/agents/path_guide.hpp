@@ -19,7 +19,8 @@ inline constexpr int kLocalRadius = 6;
 struct Guidance {
   Action first_step = Action::kStay;  // kStay when on the target or when no path exists
   bool on_target = false;
-  int distance = 0;                   // static geodesic distance to the target
+  // Geodesic distance to the target along the path taken: around agents near the target, static beyond.
+  int distance = 0;
   unsigned blocked_mask = 0;          // bit k: neighbour k (north, east, south, west) is blocked now
 };
 

@@ -38,9 +38,11 @@ double qLearningUpdate(double q, double reward, double best_next, double alpha, 
 
 class QLearningPlanner final : public Planner {
  public:
-  // State: the first step of a geodesic shortest path (north, east, south, west, or on the slot) × which of
-  // the four neighbours are blocked.
-  static constexpr int kStates = 5 * 16;
+  // State: the first step of a geodesic shortest path (or "on the slot") and which of the four neighbours
+  // are blocked. Both are seen from the first step, so that the four headings share what they learn: the
+  // mask is rotated so that bit 0 is the first step, and actions are stay, forward, right, back, left.
+  // States 0–15: on the way (rotated mask); 16–31: on the slot or no path (mask as is).
+  static constexpr int kStates = 2 * 16;
   static constexpr int kActions = 5;
   using Table = Eigen::Matrix<double, kStates, kActions>;
 
@@ -52,6 +54,8 @@ class QLearningPlanner final : public Planner {
   void finish() override;
 
   static int stateOf(const Guidance& g);
+  // The move that relative action `action` (0 stay, 1 forward, 2 right, 3 back, 4 left) is under `g`.
+  static Action moveOf(const Guidance& g, int action);
   const Table& table() const { return q_; }
   double epsilon() const { return epsilon_; }
 
@@ -59,7 +63,7 @@ class QLearningPlanner final : public Planner {
   void update(int state, int action, double r, double best_next);
 
   world::PlannerSettings settings_;
-  Table q_ = Table::Zero();
+  Table q_;
   double epsilon_;
   int last_state_ = -1;
   int last_action_ = 0;

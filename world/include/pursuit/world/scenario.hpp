@@ -44,7 +44,8 @@ struct PlannerSettings {
   double gamma = 0.9;              // discount of eq. (8)
   double epsilon_start = 0.2;      // exploration in the first episode
   double epsilon_end = 0.01;       // floor of the exploration
-  double epsilon_decay = 0.9;      // factor per episode
+  double epsilon_decay = 0.8;      // factor per episode
+  double initial_q = 10.0;         // optimistic start, about r_max / (1 − γ): every action gets tried
   double reward_tick = -0.01;
   double reward_refused = -0.5;
   double reward_capture = 5.0;
