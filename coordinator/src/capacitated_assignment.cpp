@@ -136,7 +136,7 @@ class Network {
         const int k = owner_[q];
         if (k < 0) {
           if (potential_[u] == potential_[sink_]) visit(sink_);
-        } else if (!fixed_[q] && !closed_[k]) {
+        } else if (!fixed_[q] && !closed_[k] && reduced(k, q) == 0) {  // cancelling costs nothing
           if (k == j) last = u;
           else visit(k);
         }

@@ -41,7 +41,7 @@ std::optional<std::string> validateProblem(const CoalitionProblem& p) {
   for (std::size_t j = 0; j < p.evaders.size(); ++j) {
     const auto& e = p.evaders[j];
     const std::string at = "evaders[" + std::to_string(j) + "]";
-    if (pursuer_ids.count(e.id) || !required_of.emplace(e.id, e.required).second)
+    if (!required_of.emplace(e.id, e.required).second)  // evader ids are their own namespace here
       return at + ".id: duplicate id " + std::to_string(e.id);
     if (e.pos.x < 0 || e.pos.x >= p.width || e.pos.y < 0 || e.pos.y >= p.height)
       return at + ": position (" + std::to_string(e.pos.x) + ", " + std::to_string(e.pos.y) + ") is off the grid";
