@@ -18,6 +18,7 @@ using world::Agent;
 using world::Cell;
 using world::Role;
 
+constexpr int kPrecomputedCells = 16384;  // up to 128×128: every distance field at start, 512 MiB at most
 constexpr std::uint64_t kSpawnStream = 0x5350415700000000ULL;  // seeds of the random-spawn draws
 
 std::vector<Agent> spawnAgents(const world::Scenario& s, bool random, std::uint64_t seed, std::uint32_t episode) {
@@ -196,18 +197,42 @@ std::vector<double> captureTimes(const RunResult& run) {
 
 }  // namespace
 
-RunResult runSimulation(const world::Scenario& scenario, const SimOptions& options, std::ostream* trace) {
-  RunResult run{scenario.name, options.seed, options.coalition, scenario.planner.kind,
-                options.random_spawn ? "random" : "scenario", scenario.episodes.max_ticks, {}, {}};
+struct Simulator::State {
+  State(const world::Scenario& s, const SimOptions& o, std::ostream* trace)
+      : scenario(s), options(o),
+        run{s.name, o.seed, o.coalition, s.planner.kind, o.random_spawn ? "random" : "scenario", s.episodes.max_ticks, {}, {}},
+        tying(s.coalition.tying_step, s.coalition.tying_first), distances(scenario.grid) {
+    for (const auto& p : s.pursuers) pursuers.emplace_back(p.id, s.planner, o.seed);
+    for (const auto& e : s.evaders) evaders.emplace_back(e.id, e.policy, o.seed);
+    if (scenario.grid.cellCount() <= kPrecomputedCells) distances.precomputeAll();
+    episode = std::make_unique<Episode>(scenario, options, pursuers, evaders, tying, distances, run, trace);
+  }
+  world::Scenario scenario;
+  SimOptions options;
+  RunResult run;
   std::vector<agents::PursuerAgent> pursuers;
-  for (const auto& p : scenario.pursuers) pursuers.emplace_back(p.id, scenario.planner, options.seed);
   std::vector<agents::EvaderAgent> evaders;
-  for (const auto& e : scenario.evaders) evaders.emplace_back(e.id, e.policy, options.seed);
-  coordinator::TyingTable tying(scenario.coalition.tying_step, scenario.coalition.tying_first);
-  world::GeodesicDistances distances(scenario.grid);
-  Episode episode(scenario, options, pursuers, evaders, tying, distances, run, trace);
-  for (std::uint32_t e = 1; e <= options.episodes; ++e) run.episodes.push_back(episode.play(e));
-  return run;
+  coordinator::TyingTable tying;
+  world::GeodesicDistances distances;
+  std::unique_ptr<Episode> episode;
+};
+
+Simulator::Simulator(const world::Scenario& scenario, const SimOptions& options, std::ostream* trace)
+    : state_(std::make_unique<State>(scenario, options, trace)) {}
+Simulator::~Simulator() = default;
+
+const EpisodeRecord& Simulator::playEpisode() {
+  const auto number = static_cast<std::uint32_t>(state_->run.episodes.size() + 1);
+  state_->run.episodes.push_back(state_->episode->play(number));
+  return state_->run.episodes.back();
+}
+
+const RunResult& Simulator::result() const { return state_->run; }
+
+RunResult runSimulation(const world::Scenario& scenario, const SimOptions& options, std::ostream* trace) {
+  Simulator simulator(scenario, options, trace);
+  for (std::uint32_t e = 1; e <= options.episodes; ++e) simulator.playEpisode();
+  return simulator.result();
 }
 
 Summary summarize(const RunResult& run) {

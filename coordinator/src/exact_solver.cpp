@@ -9,7 +9,8 @@ namespace {
 
 class TiedCases {
  public:
-  TiedCases(const ScoredProblem& s, std::int64_t unconstrained)
+  // `unconstrained`: the assignment with nothing fixed, which is also the case of the empty subset.
+  TiedCases(const ScoredProblem& s, const AssignmentResult& unconstrained)
       : s_(s), unconstrained_(unconstrained), evader_fixed_(s.evaders.size(), 0), pursuer_fixed_(s.pursuers.size(), 0) {}
 
   // Visits every compatible subset of s.tied (distinct evaders, disjoint members).
@@ -40,19 +41,24 @@ class TiedCases {
  private:
   void solveCase(std::int64_t bonus) {
     // Fixing groups can only lower the pair sum, so this case cannot beat the best so far.
-    if (found && unconstrained_ + bonus < best_score) return;
+    if (found && unconstrained_.value + bonus < best_score) return;
     std::vector<int> free_evaders, free_pursuers;
     for (std::size_t j = 0; j < s_.evaders.size(); ++j)
       if (!evader_fixed_[j]) free_evaders.push_back(static_cast<int>(j));
     for (std::size_t i = 0; i < s_.pursuers.size(); ++i)
       if (!pursuer_fixed_[i]) free_pursuers.push_back(static_cast<int>(i));
-    std::vector<std::vector<std::int64_t>> weight(free_evaders.size(), std::vector<std::int64_t>(free_pursuers.size()));
-    std::vector<int> capacity;
-    for (std::size_t a = 0; a < free_evaders.size(); ++a) {
-      capacity.push_back(static_cast<int>(s_.evaders[free_evaders[a]].required));
-      for (std::size_t b = 0; b < free_pursuers.size(); ++b) weight[a][b] = s_.pair[free_evaders[a]][free_pursuers[b]];
+    AssignmentResult r = unconstrained_;
+    if (!chosen_.empty()) {
+      std::vector<std::vector<std::int64_t>> weight(free_evaders.size(),
+                                                    std::vector<std::int64_t>(free_pursuers.size()));
+      std::vector<int> capacity;
+      for (std::size_t a = 0; a < free_evaders.size(); ++a) {
+        capacity.push_back(static_cast<int>(s_.evaders[free_evaders[a]].required));
+        for (std::size_t b = 0; b < free_pursuers.size(); ++b)
+          weight[a][b] = s_.pair[free_evaders[a]][free_pursuers[b]];
+      }
+      r = solveCapacitatedAssignment(weight, capacity);
     }
-    const AssignmentResult r = solveCapacitatedAssignment(weight, capacity);
     std::vector<std::vector<int>> groups(s_.evaders.size());
     for (std::size_t k : chosen_) groups[s_.tied[k].evader] = s_.tied[k].members;
     for (std::size_t b = 0; b < r.owner.size(); ++b)
@@ -71,7 +77,7 @@ class TiedCases {
   }
 
   const ScoredProblem& s_;
-  std::int64_t unconstrained_;
+  const AssignmentResult& unconstrained_;
   std::vector<char> evader_fixed_, pursuer_fixed_;
   std::vector<std::size_t> chosen_;
 };
@@ -83,7 +89,7 @@ class ExactSolver final : public CoalitionSolver {
     const ScoredProblem s = prepare(problem);
     std::vector<int> capacity;
     for (const auto& e : s.evaders) capacity.push_back(static_cast<int>(e.required));
-    const std::int64_t unconstrained = s.tied.empty() ? 0 : solveCapacitatedAssignment(s.pair, capacity).value;
+    const AssignmentResult unconstrained = solveCapacitatedAssignment(s.pair, capacity);
     TiedCases cases(s, unconstrained);
     cases.run(0, 0);
     Solution out;

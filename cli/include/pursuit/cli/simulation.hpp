@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <iosfwd>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -64,6 +65,23 @@ struct Summary {
   double mean_omega = 0;
   double mean_reward = 0;
   double mean_evader_utility = 0;
+};
+
+// The world and its agents, kept across episodes (skills, Q-tables, Tying persist). Not thread-safe.
+class Simulator {
+ public:
+  // One JSON line per tick goes to `trace` when it is not null; it must outlive the Simulator.
+  Simulator(const world::Scenario& scenario, const SimOptions& options, std::ostream* trace);
+  ~Simulator();
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
+
+  const EpisodeRecord& playEpisode();
+  const RunResult& result() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
 };
 
 // Runs `options.episodes` episodes; one JSON line per tick goes to `trace` when it is not null.

@@ -23,6 +23,9 @@ class GeodesicDistances {
   // The whole field of distances to `target`, indexed by Grid::index; valid until the next call.
   const std::vector<std::uint16_t>& fieldTo(Cell target);
   const Grid& grid() const { return grid_; }
+  // Computes the field of every free cell now (memory: 2 · cells² bytes), so that later calls only look up.
+  // Meant for small grids in the simulator; does nothing when the cache is bounded below one field per cell.
+  void precomputeAll();
 
  private:
   static constexpr std::uint16_t kNone = 0xFFFF;
@@ -32,6 +35,8 @@ class GeodesicDistances {
   std::size_t max_fields_;
   std::size_t cached_ = 0;
   std::vector<std::unique_ptr<std::vector<std::uint16_t>>> fields_;  // by target index
+  mutable std::vector<std::uint8_t> padded_;  // the grid with a blocked border, built on first use
+  mutable std::vector<int> queue_;            // BFS scratch
 };
 
 }  // namespace pursuit::world
