@@ -1,5 +1,5 @@
 # The experiment of the paper (Souidi et al., section 5): an 80x80 grid with static obstacles (walls and
-# blocks, 5.6 % of the cells), ten pursuers and two evaders that each need four pursuers. Every episode
+# blocks, 340 of the 6400 cells: 5.3 %), ten pursuers and two evaders that each need four pursuers. Every episode
 # starts from the same cells ("the same initial conditions"); `--spawn random` draws them instead.
 name: paper
 seed: 7

@@ -50,10 +50,14 @@ Result<EvaderPolicy> parseEvaderPolicy(std::string_view text) {
   if (text == "flee") return EvaderPolicy{EvaderPolicy::Kind::kFlee, 1.0};
   constexpr std::string_view kPrefix = "flee:";
   if (text.substr(0, kPrefix.size()) == kPrefix) {
-    const std::string number(text.substr(kPrefix.size()));
-    char* end = nullptr;
-    const double p = std::strtod(number.c_str(), &end);
-    if (!number.empty() && end == number.c_str() + number.size() && p >= 0.0 && p <= 1.0)
+    const std::string_view number = text.substr(kPrefix.size());
+    double p = -1;
+    // Plain decimal only: no sign, no spaces, no hex, no locale.
+    const bool plain = !number.empty() && number.find_first_not_of("0123456789.eE-") == std::string_view::npos &&
+                       number.front() != '-';
+    const auto [end, ec] = std::from_chars(number.data(), number.data() + number.size(), p,
+                                           std::chars_format::general);
+    if (plain && ec == std::errc() && end == number.data() + number.size() && p >= 0.0 && p <= 1.0)
       return EvaderPolicy{EvaderPolicy::Kind::kFlee, p};
   }
   return Error{"evader policy '" + std::string(text) +
@@ -63,9 +67,9 @@ Result<EvaderPolicy> parseEvaderPolicy(std::string_view text) {
 std::string formatEvaderPolicy(const EvaderPolicy& policy) {
   if (policy.kind == EvaderPolicy::Kind::kRandom) return "random";
   if (policy.flee_probability >= 1.0) return "flee";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "flee:%g", policy.flee_probability);
-  return buffer;
+  char buffer[32];  // the shortest text that reads back as the same double
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, policy.flee_probability);
+  return "flee:" + std::string(buffer, ec == std::errc() ? end : buffer);
 }
 
 Action chooseEvaderAction(const Game& game, int self, const EvaderPolicy& policy, Rng& rng,

@@ -118,7 +118,7 @@ Grid readGrid(Reader& r, const YAML::Node& node) {
   const int height = static_cast<int>(r.integer(node["height"], "grid.height", 1, 65535));
   if (static_cast<long long>(width) * height > kMaxGridCells)
     r.fail("grid", std::to_string(width) + "x" + std::to_string(height) + " has more than " +
-                       std::to_string(kMaxGridCells) + " cells");
+                       std::to_string(kMaxGridCells) + " cells, the largest grid supported");
   Grid grid(width, height);
   if (const YAML::Node map = node["map"]) {
     std::istringstream rows(r.text(map, "grid.map"));

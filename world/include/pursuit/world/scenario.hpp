@@ -13,7 +13,9 @@
 
 namespace pursuit::world {
 
-inline constexpr int kMaxGridCells = 1048576;  // GridMap.cells bound on the wire
+// The distance fields hold 16-bit distances, so a grid has fewer than 65535 cells (256×255 at most; the
+// wire bound of GridMap.cells is 1048576).
+inline constexpr int kMaxGridCells = 65534;
 inline constexpr int kMaxAgents = 4096;        // WorldState.agents bound on the wire
 
 struct PursuerSpec {
