@@ -18,6 +18,8 @@ pursuit_unit_test(coordinator_tests
   coordinator/skills_test.cpp
   coordinator/solvers_test.cpp
   coordinator/exact_vs_enumerate_test.cpp
+  coordinator/agreement_test.cpp
+  coordinator/agreement_schedules_test.cpp
 )
 pursuit_unit_test(agents_tests
   agents/capture_slots_test.cpp

@@ -1,0 +1,269 @@
+// The agreement protocol (DESIGN §5), rule by rule.
+#include <gtest/gtest.h>
+
+#include <deque>
+#include <variant>
+
+#include "print.hpp"
+#include "pursuit/coordinator/agreement.hpp"
+
+namespace c = pursuit::coordinator;
+
+namespace {
+
+c::EpochInputs inputs(std::uint32_t epoch = 1) {
+  c::EpochInputs in;
+  in.epoch = epoch;
+  in.width = in.height = 20;
+  in.pursuers = {{1, {0, 0}}, {2, {10, 10}}, {3, {19, 0}}};
+  in.evaders = {{100, {5, 5}, 2}};
+  return in;
+}
+
+c::OwnSkills skills(std::uint32_t ts, std::uint32_t ta) { return {ts, ta, {}}; }
+
+using Message = std::variant<c::SkillAdvertMsg, c::RoleProposalMsg, c::RoleCommitMsg>;
+
+// Agents 1, 2, 3 on an instant, lossless network; `cut` drops what a given agent sends.
+struct Net {
+  std::vector<c::Agreement> agents;
+  std::deque<std::pair<int, Message>> queue;  // (sender index, message)
+  std::vector<std::string> rejected;
+  std::set<int> cut;
+
+  Net() {
+    for (std::uint32_t id : {1u, 2u, 3u}) agents.emplace_back(id, c::AgreementOptions{100, "exact"});
+  }
+  void take(int from, const c::AgreementOutput& o) {
+    rejected.insert(rejected.end(), o.rejected.begin(), o.rejected.end());
+    if (cut.count(from)) return;
+    if (o.advert) queue.emplace_back(from, *o.advert);
+    if (o.proposal) queue.emplace_back(from, *o.proposal);
+    if (o.commit) queue.emplace_back(from, *o.commit);
+  }
+  void deliver(int to, const Message& m, std::uint64_t now = 0) {
+    auto& a = agents[to];
+    if (auto* x = std::get_if<c::SkillAdvertMsg>(&m)) take(to, a.onAdvert(*x, now));
+    else if (auto* y = std::get_if<c::RoleProposalMsg>(&m)) take(to, a.onProposal(*y, now));
+    else take(to, a.onCommit(std::get<c::RoleCommitMsg>(m), now));
+  }
+  void pump(std::uint64_t now = 0) {
+    while (!queue.empty()) {
+      auto [from, m] = queue.front();
+      queue.pop_front();
+      for (int to = 0; to < static_cast<int>(agents.size()); ++to)
+        if (to != from) deliver(to, m, now);
+    }
+  }
+  void startAll(std::set<std::uint32_t> live = {1, 2, 3}) {
+    const c::OwnSkills own[3] = {skills(3, 4), skills(0, 0), skills(2, 2)};
+    for (int i = 0; i < 3; ++i) take(i, agents[i].start(inputs(), own[i], live, 0));
+  }
+};
+
+c::SkillAdvertMsg honestAdvert(std::uint32_t id, std::uint32_t ts, std::uint32_t ta, std::uint32_t epoch = 1) {
+  c::Agreement probe(id, {});
+  auto out = probe.start(inputs(epoch), skills(ts, ta), {id}, 0);
+  return *out.advert;
+}
+
+}  // namespace
+
+TEST(Agreement, FailureFreeCommitsInRoundZeroAfterTwoExchanges) {
+  Net net;
+  net.startAll();
+  ASSERT_EQ(net.queue.size(), 3u);  // exchange 1: the adverts
+  net.pump();
+  for (const auto& a : net.agents) {
+    ASSERT_TRUE(a.decision().has_value());
+    EXPECT_EQ(a.decision()->round, 0u);
+    EXPECT_EQ(a.decision()->view, (std::vector<std::uint32_t>{1, 2, 3}));
+  }
+  // The committed coalition is the exact optimum of the inputs.
+  c::CoalitionProblem p = c::Agreement::problemOf(inputs(), {honestAdvert(1, 3, 4), honestAdvert(2, 0, 0),
+                                                             honestAdvert(3, 2, 2)});
+  EXPECT_EQ(net.agents[0].decision()->coalition.groups, c::makeCoalitionSolver("exact")->solve(p).coalition.groups);
+  EXPECT_TRUE(net.rejected.empty());
+  // Roles: ω 0.75 and 1.0 outweigh distance here, so 1 and 3 pursue, 2 (ω 0.1) idles.
+  EXPECT_EQ(net.agents[0].decision()->members, (std::vector<std::uint32_t>{1, 3}));
+  EXPECT_EQ(net.agents[2].decision()->members, (std::vector<std::uint32_t>{1, 3}));
+  EXPECT_EQ(net.agents[1].decision()->evader, -1);
+  EXPECT_EQ(net.agents[0].decision()->evader, 100);
+}
+
+TEST(Agreement, WaitsForEveryLivePeerBeforeProposing) {
+  Net net;
+  net.cut = {2};  // agent 3 is silent
+  net.startAll();
+  net.pump();
+  EXPECT_FALSE(net.agents[0].decision().has_value());
+  EXPECT_FALSE(net.agents[1].decision().has_value());
+  // Its lease runs out at both others: round 1 with the view {1, 2}.
+  net.take(0, net.agents[0].onPeerLost(3, 10));
+  net.take(1, net.agents[1].onPeerLost(3, 10));
+  net.pump(10);
+  ASSERT_TRUE(net.agents[0].decision().has_value());
+  EXPECT_EQ(net.agents[0].decision()->view, (std::vector<std::uint32_t>{1, 2}));
+  EXPECT_EQ(net.agents[1].decision()->coalition_digest, net.agents[0].decision()->coalition_digest);
+}
+
+TEST(Agreement, MissingProposalAtTheDeadlineStartsTheNextRoundWithALongerDeadline) {
+  c::Agreement a(1, {100, "exact"});
+  auto out = a.start(inputs(), skills(0, 0), {1, 2}, 1000);
+  EXPECT_EQ(a.deadline(), 1100u);
+  EXPECT_FALSE(a.onTimer(1099).advert.has_value());
+  out = a.onTimer(1100);
+  ASSERT_TRUE(out.advert.has_value());
+  EXPECT_EQ(out.advert->round, 1u);
+  EXPECT_EQ(a.deadline(), 1300u);  // 2 × 100 ms
+}
+
+TEST(Agreement, LostViewMemberAfterProposalMeansANewRound) {
+  Net net;
+  net.startAll();
+  // Deliver only the adverts, so that everyone proposes but no proposal arrives yet.
+  std::vector<std::pair<int, Message>> adverts(net.queue.begin(), net.queue.end());
+  net.queue.clear();
+  for (auto& [from, m] : adverts)
+    for (int to = 0; to < 3; ++to)
+      if (to != from) net.deliver(to, m);
+  net.queue.clear();
+  EXPECT_EQ(net.agents[0].round(), 0u);
+  auto out = net.agents[0].onPeerLost(2, 5);
+  ASSERT_TRUE(out.advert.has_value());
+  EXPECT_EQ(out.advert->round, 1u);
+}
+
+TEST(Agreement, RefusesBadAdvertsAndNamesTheSender) {
+  c::Agreement a(1, {});
+  (void)a.start(inputs(), skills(0, 0), {1, 2, 3}, 0);
+  auto refused = [&](c::SkillAdvertMsg m, const std::string& rule) {
+    const auto out = a.onAdvert(m, 0);
+    ASSERT_EQ(out.rejected.size(), 1u) << rule;
+    EXPECT_NE(out.rejected[0].find("agent " + std::to_string(m.agent_id)), std::string::npos) << out.rejected[0];
+    EXPECT_NE(out.rejected[0].find(rule), std::string::npos) << out.rejected[0];
+    EXPECT_FALSE(out.proposal.has_value());
+  };
+  c::SkillAdvertMsg m = honestAdvert(2, 1, 2);
+  m.tasks_achieved = 3;
+  refused(m, "tasks_achieved exceeds tasks_affected");
+  m = honestAdvert(2, 1, 2);
+  m.omega = 0.9;
+  refused(m, "omega does not match");
+  m = honestAdvert(2, 1, 2);
+  m.distances[0].distance = 1.0;  // claims to be next to the evader
+  refused(m, "Dist to evader 100 does not match");
+  m = honestAdvert(2, 1, 2);
+  m.distances.clear();
+  refused(m, "Dist does not list");
+  m = honestAdvert(2, 1, 2);
+  m.agent_id = 9;
+  refused(m, "unknown pursuer");
+  m = honestAdvert(2, 1, 2);
+  m.tying = {{100, {1, 2}, 1.5}};
+  refused(m, "tying value outside [0, 1]");
+  m = honestAdvert(2, 1, 2);
+  m.tying = {{100, {1, 3}, 0.5}};
+  refused(m, "not in");
+  m = honestAdvert(2, 1, 2);
+  m.tying = {{100, {2, 7}, 0.5}};
+  refused(m, "unknown pursuer 7");
+  refused(honestAdvert(2, 1, 2, 0), "stale epoch 0");
+  // A second, different advert in the same round is refused; the first one stands.
+  EXPECT_TRUE(a.onAdvert(honestAdvert(2, 1, 2), 0).rejected.empty());
+  refused(honestAdvert(2, 2, 2), "changed its skills");
+}
+
+TEST(Agreement, BadAdvertNeverChangesTheCoalition) {
+  Net honest, attacked;
+  honest.startAll();
+  honest.pump();
+  attacked.startAll();
+  // A forged advert for agent 3 arrives first, claiming ω 1 and a distance of 0.
+  c::SkillAdvertMsg forged = honestAdvert(3, 2, 2);
+  forged.distances[0].distance = 0.0;
+  for (int to = 0; to < 2; ++to) attacked.deliver(to, forged);
+  attacked.pump();
+  EXPECT_FALSE(attacked.rejected.empty());
+  for (int i = 0; i < 3; ++i)
+    EXPECT_EQ(attacked.agents[i].decision()->coalition_digest, honest.agents[i].decision()->coalition_digest);
+}
+
+TEST(Agreement, MessagesOfALaterEpochWaitForStart) {
+  Net net;
+  const c::OwnSkills own[3] = {skills(3, 4), skills(0, 0), skills(2, 2)};
+  for (int i = 1; i < 3; ++i) net.take(i, net.agents[i].start(inputs(), own[i], {1, 2, 3}, 0));
+  auto early = net.queue;  // agent 1 has not started the epoch yet
+  net.queue.clear();
+  for (auto& [from, m] : early) net.deliver(0, m);
+  EXPECT_FALSE(net.agents[0].decision().has_value());
+  net.take(0, net.agents[0].start(inputs(), own[0], {1, 2, 3}, 0));
+  for (auto& [from, m] : early)
+    for (int to = 1; to < 3; ++to)
+      if (to != from) net.deliver(to, m);
+  net.pump();
+  for (const auto& a : net.agents) EXPECT_TRUE(a.decision().has_value());
+}
+
+TEST(Agreement, LateAgentAdoptsAVerifiedCommitAndRefusesAForgedOne) {
+  Net net;
+  net.startAll();
+  net.pump();
+  // A newcomer that holds the round-0 adverts verifies a commit against them.
+  c::Agreement late(1, {});
+  (void)late.start(inputs(), skills(3, 4), {1, 2, 3}, 0);
+  (void)late.onAdvert(honestAdvert(2, 0, 0), 0);
+  c::RoleCommitMsg forged = c::RoleCommitMsg{1, 0, 3, 0, 12345, {1, 2, 3}};
+  auto out = late.onAdvert(honestAdvert(3, 2, 2), 0);  // now it has them all and proposes itself
+  ASSERT_TRUE(out.proposal.has_value());
+  forged.view_digest = out.proposal->view_digest;
+  out = late.onCommit(forged, 0);
+  ASSERT_EQ(out.rejected.size(), 1u);
+  EXPECT_NE(out.rejected[0].find("agent 3"), std::string::npos);
+  EXPECT_FALSE(late.decision().has_value());
+  c::RoleCommitMsg real{1, 0, 2, 0, 0, {1, 2, 3}};
+  real.view_digest = forged.view_digest;
+  real.coalition_digest = net.agents[1].decision()->coalition_digest;
+  out = late.onCommit(real, 0);
+  ASSERT_TRUE(late.decision().has_value());
+  EXPECT_TRUE(out.decided);
+  EXPECT_EQ(late.decision()->coalition_digest, net.agents[1].decision()->coalition_digest);
+}
+
+TEST(Agreement, CommittedAgentAnswersALaterRoundWithItsCommit) {
+  Net net;
+  net.startAll();
+  net.pump();
+  c::SkillAdvertMsg later = honestAdvert(2, 0, 0);
+  later.round = 1;
+  const auto out = net.agents[0].onAdvert(later, 0);
+  ASSERT_TRUE(out.commit.has_value());
+  EXPECT_EQ(out.commit->round, 0u);
+  EXPECT_EQ(out.commit->coalition_digest, net.agents[0].decision()->coalition_digest);
+}
+
+TEST(Agreement, HealedPartitionTakesTheLargerView) {
+  Net net;
+  net.cut = {2};  // agent 3 cannot be heard: 1 and 2 agree without it
+  net.startAll();
+  net.take(0, net.agents[0].onPeerLost(3, 10));
+  net.take(1, net.agents[1].onPeerLost(3, 10));
+  net.pump(10);
+  ASSERT_TRUE(net.agents[0].decision().has_value());
+  const auto small = net.agents[0].decision()->coalition_digest;
+  // A full-view commit of round 0 that agent 1 can verify wins over its own smaller one.
+  Net full;
+  full.startAll();
+  full.pump();
+  const auto& d = full.agents[2].decision();
+  ASSERT_TRUE(d.has_value());
+  std::vector<c::SkillAdvertMsg> adverts{honestAdvert(1, 3, 4), honestAdvert(2, 0, 0), honestAdvert(3, 2, 2)};
+  c::RoleCommitMsg commit{1, 0, 3, c::Agreement::viewDigest(1, adverts), d->coalition_digest, {1, 2, 3}};
+  (void)net.agents[0].onAdvert(honestAdvert(3, 2, 2), 20);  // the partition heals: 3's advert arrives
+  const auto out = net.agents[0].onCommit(commit, 20);
+  EXPECT_TRUE(out.decided);
+  EXPECT_EQ(net.agents[0].decision()->view.size(), 3u);
+  ASSERT_NE(small, d->coalition_digest);  // {1, 2} alone must pursue; with 3 the optimum is {1, 3}
+  EXPECT_EQ(net.agents[0].decision()->coalition_digest, d->coalition_digest);
+  EXPECT_EQ(net.agents[0].decision()->members, (std::vector<std::uint32_t>{1, 3}));
+}
