@@ -22,6 +22,8 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 add_subdirectory(world)
 add_subdirectory(coordinator)
 add_subdirectory(agents)
+add_subdirectory(dds)
+add_subdirectory(runtime)
 add_subdirectory(cli)
 
 if(PURSUIT_BUILD_TESTS)

@@ -246,6 +246,7 @@ RoleCommitMsg Agreement::commitMessage() const {
   c.view_digest = view_digest_;
   c.coalition_digest = decision_->coalition_digest;
   c.view = decision_->view;
+  c.tsd = decision_->coalition.tsd;
   return c;
 }
 

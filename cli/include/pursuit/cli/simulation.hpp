@@ -1,70 +1,29 @@
-// The in-process runtime (`pursuit sim`): the world and every agent in one thread, episode after episode,
-// with the metrics of DESIGN §3 and the coalition formed once per task epoch.
+// The in-process runtime (`pursuit sim`): the world and every agent in one thread, over the in-memory bus,
+// running the same WorldServer and AgentNode code as the DDS processes (the agreement protocol included).
 #pragma once
 
 #include <cstdint>
 #include <iosfwd>
-#include <map>
 #include <memory>
-#include <optional>
-#include <string>
-#include <vector>
 
-#include <nlohmann/json.hpp>
-
-#include "pursuit/coordinator/coalition.hpp"
+#include "pursuit/runtime/results.hpp"
 #include "pursuit/world/scenario.hpp"
 
 namespace pursuit::cli {
 
+using runtime::EpisodeRecord;
+using runtime::EpochRecord;
+using runtime::RunResult;
+using runtime::Summary;
+using runtime::formatTable1;
+using runtime::summarize;
+using runtime::toJson;
+
 struct SimOptions {
   std::string coalition = "yamam";  // yamam | agr
-  std::uint32_t episodes = 1;
+  std::uint32_t episodes = 1;       // 0: as many as playEpisode() is called for
   std::uint64_t seed = 1;
   bool random_spawn = false;        // seeded random free start cells per episode instead of the scenario's
-};
-
-struct EpochRecord {
-  std::uint32_t episode = 0;
-  std::uint32_t task_epoch = 0;
-  std::uint32_t start_tick = 0;
-  std::uint32_t rounds = 1;
-  double tsd = 0;
-  std::vector<coordinator::Group> groups;
-};
-
-struct EpisodeRecord {
-  std::uint32_t episode = 0;
-  std::uint32_t ticks = 0;
-  std::map<std::uint32_t, std::optional<std::uint32_t>> capture_times;  // evader id → tick, nullopt if not
-  std::uint32_t captured = 0;
-  double mean_omega = 0;
-  double mean_reward = 0;
-  double mean_evader_utility = 0;
-  std::uint32_t refused_moves = 0;
-  std::uint64_t digest = 0;
-};
-
-struct RunResult {
-  std::string scenario;
-  std::uint64_t seed = 0;
-  std::string coalition;
-  std::string planner;
-  std::string spawn;
-  std::uint32_t max_ticks = 0;
-  std::vector<EpisodeRecord> episodes;
-  std::vector<EpochRecord> epochs;
-};
-
-struct Summary {
-  std::uint32_t episodes = 0;
-  double mean_capture_time = 0;  // over every evader of every episode; an uncaptured one counts max_ticks
-  double median_capture_time = 0;
-  double stddev_capture_time = 0;
-  double capture_rate = 0;
-  double mean_omega = 0;
-  double mean_reward = 0;
-  double mean_evader_utility = 0;
 };
 
 // The world and its agents, kept across episodes (skills, Q-tables, Tying persist). Not thread-safe.
@@ -86,10 +45,5 @@ class Simulator {
 
 // Runs `options.episodes` episodes; one JSON line per tick goes to `trace` when it is not null.
 RunResult runSimulation(const world::Scenario& scenario, const SimOptions& options, std::ostream* trace);
-
-Summary summarize(const RunResult& run);
-nlohmann::json toJson(const RunResult& run);
-// Rows shaped like the paper's Table 1, one per run.
-std::string formatTable1(const std::vector<RunResult>& runs);
 
 }  // namespace pursuit::cli

@@ -52,6 +52,7 @@ struct RoleCommitMsg {
   std::uint64_t view_digest = 0;
   std::uint64_t coalition_digest = 0;
   std::vector<std::uint32_t> view;  // sorted pursuer ids
+  double tsd = 0;                   // TSD of the committed coalition (informative; not trusted)
 };
 
 // What every agent reads from the epoch's first world state.

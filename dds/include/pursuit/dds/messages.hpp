@@ -1,0 +1,82 @@
+// The messages of the bus as plain C++ structs, one per IDL type of idl/pursuit.idl. Vendor types are
+// converted to and from these at the edge of each backend; nothing above dds/ sees a vendor type.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "pursuit/coordinator/agreement.hpp"
+
+namespace pursuit::dds {
+
+using coordinator::RoleCommitMsg;
+using coordinator::RoleProposalMsg;
+using coordinator::SkillAdvertMsg;
+
+struct GridMapMsg {
+  std::uint16_t width = 0;
+  std::uint16_t height = 0;
+  std::vector<std::uint8_t> cells;  // row-major, 1 = obstacle
+  std::string scenario;
+  std::uint64_t run_id = 0;
+};
+
+struct AgentPoseMsg {
+  std::uint32_t agent_id = 0;
+  std::uint8_t role = 0;  // 0 pursuer, 1 evader
+  std::int16_t x = 0;
+  std::int16_t y = 0;
+  std::int32_t group = -1;
+};
+
+enum class Phase : std::uint8_t { kRunning = 0, kEpisodeOver = 1, kRunOver = 2 };
+
+struct WorldStateMsg {
+  std::uint32_t episode = 0;
+  std::uint32_t tick = 0;
+  std::uint32_t task_epoch = 0;
+  std::uint64_t digest = 0;
+  std::vector<AgentPoseMsg> agents;  // the agents on the grid
+  std::uint64_t run_id = 0;
+  Phase phase = Phase::kRunning;
+  std::vector<std::uint32_t> captured;  // during the previous tick
+  std::vector<std::uint32_t> refused;   // during the previous tick
+  std::uint32_t epoch_start_tick = 0;
+};
+
+struct MoveIntentMsg {
+  std::uint32_t agent_id = 0;
+  std::uint32_t episode = 0;
+  std::uint32_t tick = 0;
+  std::uint8_t action = 0;  // world::Action
+  std::int32_t group = -1;
+  bool played = false;  // the previous tick: had a role
+  double omega = 0;     // the previous tick: ω after it
+  double reward = 0;    // the previous tick: reward
+};
+
+struct AgentStatusMsg {
+  std::uint32_t agent_id = 0;
+  std::uint8_t role = 0;
+  std::uint32_t episode = 0;
+  std::uint32_t tick = 0;
+  std::uint32_t epoch = 0;
+  bool committed = false;
+  std::string vendor;
+};
+
+using Message = std::variant<GridMapMsg, WorldStateMsg, MoveIntentMsg, SkillAdvertMsg, RoleProposalMsg,
+                             RoleCommitMsg, AgentStatusMsg>;
+
+// The topics, in the order of the Message alternatives.
+enum class Topic : std::uint8_t { kMap, kState, kIntent, kAdvert, kProposal, kCommit, kStatus };
+inline constexpr int kTopicCount = 7;
+std::string_view topicName(Topic t);  // "pursuit/world/map", ...
+inline Topic topicOf(const Message& m) { return static_cast<Topic>(m.index()); }
+// The key (agent_id) of a keyed message; 0 for the unkeyed map and state.
+std::uint32_t keyOf(const Message& m);
+
+}  // namespace pursuit::dds

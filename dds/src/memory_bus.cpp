@@ -1,0 +1,107 @@
+#include "pursuit/dds/memory_bus.hpp"
+
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <vector>
+
+namespace pursuit::dds {
+namespace {
+// Transient-local topics keep their last sample per key for endpoints that join later.
+bool transientLocal(Topic t) { return t != Topic::kIntent && t != Topic::kStatus; }
+}  // namespace
+
+std::string_view topicName(Topic t) {
+  switch (t) {
+    case Topic::kMap: return "pursuit/world/map";
+    case Topic::kState: return "pursuit/world/state";
+    case Topic::kIntent: return "pursuit/agent/intent";
+    case Topic::kAdvert: return "pursuit/coalition/advert";
+    case Topic::kProposal: return "pursuit/coalition/proposal";
+    case Topic::kCommit: return "pursuit/coalition/commit";
+    case Topic::kStatus: return "pursuit/agent/status";
+  }
+  return "?";
+}
+
+std::uint32_t keyOf(const Message& m) {
+  return std::visit(
+      [](const auto& x) -> std::uint32_t {
+        if constexpr (requires { x.agent_id; }) return x.agent_id;
+        else return 0;
+      },
+      m);
+}
+
+struct MemoryBusHub::Shared {
+  struct Endpoint {
+    TopicSet topics;
+    std::deque<Message> queue;
+    std::condition_variable ready;
+  };
+  mutable std::mutex mutex;  // guards everything below
+  std::vector<Endpoint*> endpoints;
+  std::map<std::pair<int, std::uint32_t>, Message> history;  // (topic, key) → last sample
+};
+
+namespace {
+
+class MemoryBus final : public Bus {
+ public:
+  MemoryBus(std::shared_ptr<MemoryBusHub::Shared> shared, TopicSet topics) : shared_(std::move(shared)) {
+    endpoint_.topics = topics;
+    std::lock_guard lock(shared_->mutex);
+    for (const auto& [key, m] : shared_->history)
+      if (topics.has(static_cast<Topic>(key.first))) endpoint_.queue.push_back(m);
+    shared_->endpoints.push_back(&endpoint_);
+  }
+  ~MemoryBus() override {
+    std::lock_guard lock(shared_->mutex);
+    std::erase(shared_->endpoints, &endpoint_);
+  }
+
+  bool publish(const Message& m) override {
+    const Topic t = topicOf(m);
+    std::lock_guard lock(shared_->mutex);
+    if (transientLocal(t)) shared_->history[{static_cast<int>(t), keyOf(m)}] = m;
+    for (auto* e : shared_->endpoints) {
+      if (e == &endpoint_ || !e->topics.has(t)) continue;
+      e->queue.push_back(m);
+      e->ready.notify_one();
+    }
+    return true;
+  }
+
+  std::optional<Message> receive(Clock::time_point deadline) override {
+    std::unique_lock lock(shared_->mutex);
+    if (endpoint_.queue.empty() && deadline > Clock::now())  // a deadline already past never sleeps
+      endpoint_.ready.wait_until(lock, deadline, [&] { return !endpoint_.queue.empty(); });
+    if (endpoint_.queue.empty()) return std::nullopt;
+    Message m = std::move(endpoint_.queue.front());
+    endpoint_.queue.pop_front();
+    return m;
+  }
+
+  std::string vendor() const override { return "memory"; }
+
+ private:
+  std::shared_ptr<MemoryBusHub::Shared> shared_;
+  MemoryBusHub::Shared::Endpoint endpoint_;
+};
+
+}  // namespace
+
+MemoryBusHub::MemoryBusHub() : shared_(std::make_shared<Shared>()) {}
+MemoryBusHub::~MemoryBusHub() = default;
+
+std::unique_ptr<Bus> MemoryBusHub::connect(TopicSet topics) { return std::make_unique<MemoryBus>(shared_, topics); }
+
+std::size_t MemoryBusHub::pending() const {
+  std::lock_guard lock(shared_->mutex);
+  std::size_t n = 0;
+  for (auto* e : shared_->endpoints) n += e->queue.size();
+  return n;
+}
+
+}  // namespace pursuit::dds

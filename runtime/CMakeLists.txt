@@ -1,0 +1,10 @@
+add_library(pursuit_runtime
+  src/results.cpp
+  src/spawn.cpp
+  src/world_server.cpp
+  src/agent_node.cpp
+)
+add_library(pursuit::runtime ALIAS pursuit_runtime)
+target_include_directories(pursuit_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pursuit_runtime PUBLIC pursuit::bus pursuit::agents pursuit::coordinator pursuit::world
+                      nlohmann_json::nlohmann_json PRIVATE spdlog::spdlog)

@@ -1,0 +1,59 @@
+// One agent over a Bus (DESIGN §1, §5, §7): reads the map and the world state, answers every state with
+// its intent; a pursuer first agrees on the epoch's coalition with its peers (coordinator::Agreement) and
+// sends intents only once it has committed. Publishes AgentStatus heartbeats and keeps the peers' leases.
+// The same object runs in an agent process and, many at once, in `pursuit sim`. One thread drives it.
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "pursuit/dds/bus.hpp"
+#include "pursuit/world/game.hpp"
+#include "pursuit/world/geodesic.hpp"
+#include "pursuit/world/scenario.hpp"
+
+namespace pursuit::runtime {
+
+// The game of the last world state, built once however many agents read it (one per process; in process
+// one for all). Not thread-safe.
+class GameCache {
+ public:
+  const world::Game& gameOf(const world::Scenario& scenario, const dds::WorldStateMsg& state);
+
+ private:
+  std::uint32_t episode_ = 0, tick_ = 0;
+  std::uint64_t digest_ = 0;
+  std::unique_ptr<world::Game> game_;
+};
+
+struct AgentNodeOptions {
+  std::string coalition = "yamam";  // yamam (the exact TSD optimum) or agr
+  std::uint64_t seed = 1;
+  bool heartbeats = true;  // false in process: every pursuer is live, nobody sends AgentStatus
+  std::chrono::milliseconds heartbeat{100};
+  std::chrono::milliseconds lease{1000};
+  std::chrono::milliseconds round_timeout{500};
+  std::size_t distance_fields = 512;           // cache bound of the agent's own distance fields
+  world::GeodesicDistances* shared = nullptr;  // in process: one precomputed cache for every agent
+  GameCache* games = nullptr;                  // in process: one for every agent
+};
+
+class AgentNode {
+ public:
+  // `id` must be an agent of `scenario`.
+  AgentNode(const world::Scenario& scenario, std::uint32_t id, AgentNodeOptions options, dds::Bus& bus);
+  ~AgentNode();
+
+  void handle(const dds::Message& message, dds::Clock::time_point now);
+  void tick(dds::Clock::time_point now);  // heartbeats, leases, agreement deadlines
+  bool finished() const;                  // the world announced the end of the run
+  bool failed() const;                    // the map on the wire is not the scenario's
+  std::uint64_t rejectedMessages() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
+};
+
+}  // namespace pursuit::runtime

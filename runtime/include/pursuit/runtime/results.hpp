@@ -1,0 +1,66 @@
+// The results of a run (DESIGN §3 metrics, `results.json`), the same for `sim` and the DDS world.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "pursuit/coordinator/coalition.hpp"
+
+namespace pursuit::runtime {
+
+struct EpochRecord {
+  std::uint32_t episode = 0;
+  std::uint32_t task_epoch = 0;
+  std::uint32_t start_tick = 0;
+  std::uint32_t rounds = 1;          // agreement rounds used (1 when nothing failed)
+  std::uint64_t agreement_us = 0;    // epoch start to the last commit, wall clock (0 in process)
+  double tsd = 0;
+  std::vector<coordinator::Group> groups;
+};
+
+struct EpisodeRecord {
+  std::uint32_t episode = 0;
+  std::uint32_t ticks = 0;
+  std::map<std::uint32_t, std::optional<std::uint32_t>> capture_times;  // evader id → tick, nullopt if not
+  std::uint32_t captured = 0;
+  double mean_omega = 0;
+  double mean_reward = 0;
+  double mean_evader_utility = 0;
+  std::uint32_t refused_moves = 0;
+  std::uint64_t digest = 0;
+};
+
+struct RunResult {
+  std::string scenario;
+  std::uint64_t seed = 0;
+  std::string coalition;
+  std::string planner;
+  std::string spawn;
+  std::uint32_t max_ticks = 0;
+  std::vector<EpisodeRecord> episodes;
+  std::vector<EpochRecord> epochs;
+};
+
+struct Summary {
+  std::uint32_t episodes = 0;
+  double mean_capture_time = 0;  // over every evader of every episode; an uncaptured one counts max_ticks
+  double median_capture_time = 0;
+  double stddev_capture_time = 0;
+  double capture_rate = 0;
+  double mean_omega = 0;
+  double mean_reward = 0;
+  double mean_evader_utility = 0;
+};
+
+// The world and its agents, kept across episodes (skills, Q-tables, Tying persist). Not thread-safe.
+Summary summarize(const RunResult& run);
+nlohmann::json toJson(const RunResult& run);
+// Rows shaped like the paper's Table 1, one per run.
+std::string formatTable1(const std::vector<RunResult>& runs);
+
+}  // namespace pursuit::runtime

@@ -1,0 +1,56 @@
+// The world (DESIGN §1, §7): the environment and referee of the game over a Bus. It publishes the map and
+// the state of every tick, waits for the intent of every live agent (a missing one counts as `stay` after
+// intent_timeout), applies the moves in the order of DESIGN §3, numbers the task epochs, and keeps the
+// metrics of the run. It never decides who pursues whom. Driven by one thread (handle/tick).
+#pragma once
+
+#include <chrono>
+#include <iosfwd>
+#include <map>
+#include <memory>
+
+#include "pursuit/dds/bus.hpp"
+#include "pursuit/runtime/results.hpp"
+#include "pursuit/world/game.hpp"
+#include "pursuit/world/scenario.hpp"
+
+namespace pursuit::runtime {
+
+struct WorldOptions {
+  std::uint32_t episodes = 1;
+  std::uint64_t seed = 1;
+  bool random_spawn = false;
+  std::string coalition = "yamam";  // recorded in the results; the agents choose it
+  std::chrono::milliseconds intent_timeout{2000};
+  std::chrono::milliseconds lease{1000};    // an agent whose heartbeat is older is lost
+  std::chrono::milliseconds startup{30000}; // how long to wait for every agent of the scenario to appear
+  bool use_leases = true;                    // false in process: every agent is live and present
+  std::uint64_t run_id = 1;
+};
+
+class WorldServer {
+ public:
+  WorldServer(const world::Scenario& scenario, WorldOptions options, dds::Bus& bus, std::ostream* trace);
+  ~WorldServer();
+
+  // Publishes the map; the first episode begins once every agent is present (at once without leases).
+  void start(dds::Clock::time_point now);
+  void handle(const dds::Message& message, dds::Clock::time_point now);
+  // Intent deadlines, leases, the wait for agents at start.
+  void tick(dds::Clock::time_point now);
+
+  bool finished() const;
+  const RunResult& result() const;
+  std::uint32_t episode() const;
+  std::uint32_t currentTick() const;
+  std::uint64_t missingIntents() const;
+  std::uint64_t rejectedMessages() const;
+  // When the next deadline falls (for a loop that sleeps until then).
+  dds::Clock::time_point nextDeadline() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
+};
+
+}  // namespace pursuit::runtime

@@ -1,0 +1,96 @@
+#include "pursuit/runtime/results.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <sstream>
+
+namespace pursuit::runtime {
+namespace {
+
+std::string hex16(std::uint64_t v) {
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(v));
+  return buffer;
+}
+
+std::vector<double> captureTimes(const RunResult& run) {
+  std::vector<double> times;
+  for (const auto& e : run.episodes)
+    for (const auto& [id, t] : e.capture_times) times.push_back(t ? *t : run.max_ticks);
+  return times;
+}
+
+}  // namespace
+
+Summary summarize(const RunResult& run) {
+  Summary s;
+  s.episodes = static_cast<std::uint32_t>(run.episodes.size());
+  std::vector<double> times = captureTimes(run);
+  if (times.empty()) return s;
+  double captured = 0;
+  for (const auto& e : run.episodes) {
+    captured += e.captured;
+    s.mean_omega += e.mean_omega / s.episodes;
+    s.mean_reward += e.mean_reward / s.episodes;
+    s.mean_evader_utility += e.mean_evader_utility / s.episodes;
+  }
+  s.capture_rate = captured / static_cast<double>(times.size());
+  s.mean_capture_time = std::accumulate(times.begin(), times.end(), 0.0) / static_cast<double>(times.size());
+  double var = 0;
+  for (double t : times) var += (t - s.mean_capture_time) * (t - s.mean_capture_time);
+  s.stddev_capture_time = times.size() > 1 ? std::sqrt(var / static_cast<double>(times.size() - 1)) : 0.0;
+  std::sort(times.begin(), times.end());
+  const std::size_t n = times.size();
+  s.median_capture_time = n % 2 ? times[n / 2] : (times[n / 2 - 1] + times[n / 2]) / 2.0;
+  return s;
+}
+
+nlohmann::json toJson(const RunResult& run) {
+  using nlohmann::json;
+  json episodes = json::array();
+  for (const auto& e : run.episodes) {
+    json times = json::object();
+    for (const auto& [id, t] : e.capture_times) times[std::to_string(id)] = t ? json(*t) : json(nullptr);
+    episodes.push_back({{"episode", e.episode}, {"ticks", e.ticks}, {"capture_times", times},
+                        {"captured", e.captured}, {"mean_omega", e.mean_omega}, {"mean_reward", e.mean_reward},
+                        {"mean_evader_utility", e.mean_evader_utility}, {"refused_moves", e.refused_moves},
+                        {"digest", hex16(e.digest)}});
+  }
+  json epochs = json::array();
+  for (const auto& ep : run.epochs) {
+    json groups = json::array();
+    for (const auto& g : ep.groups) groups.push_back({{"evader", g.evader}, {"pursuers", g.pursuers}});
+    epochs.push_back({{"episode", ep.episode}, {"task_epoch", ep.task_epoch}, {"start_tick", ep.start_tick},
+                      {"rounds", ep.rounds}, {"agreement_us", ep.agreement_us}, {"tsd", ep.tsd}, {"groups", groups}});
+  }
+  const Summary s = summarize(run);
+  return {{"scenario", run.scenario}, {"seed", run.seed}, {"coalition", run.coalition}, {"planner", run.planner},
+          {"spawn", run.spawn}, {"max_ticks", run.max_ticks}, {"episodes", episodes}, {"epochs", epochs},
+          {"summary",
+           {{"episodes", s.episodes}, {"mean_capture_time", s.mean_capture_time},
+            {"median_capture_time", s.median_capture_time}, {"stddev_capture_time", s.stddev_capture_time},
+            {"capture_rate", s.capture_rate}, {"mean_omega", s.mean_omega}, {"mean_reward", s.mean_reward},
+            {"mean_evader_utility", s.mean_evader_utility}}}};
+}
+
+std::string formatTable1(const std::vector<RunResult>& runs) {
+  std::ostringstream out;
+  char line[256];
+  std::snprintf(line, sizeof line, "%-8s %8s %22s %8s %9s %10s %14s\n", "method", "episodes",
+                "capture time mean±sd", "median", "captured", "mean Ω", "evader utility");
+  out << line;
+  for (const RunResult& r : runs) {
+    const Summary s = summarize(r);
+    char cell[64];
+    std::snprintf(cell, sizeof cell, "%.1f ± %.1f", s.mean_capture_time, s.stddev_capture_time);
+    std::snprintf(line, sizeof line, "%-8s %8u %22s %8.1f %8.1f%% %9.3f %13.2f%%\n", r.coalition.c_str(),
+                  s.episodes, cell, s.median_capture_time, 100.0 * s.capture_rate, s.mean_omega,
+                  100.0 * s.mean_evader_utility);
+    out << line;
+  }
+  return out.str();
+}
+
+}  // namespace pursuit::runtime
