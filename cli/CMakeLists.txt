@@ -1,11 +1,15 @@
 add_library(pursuit_app
   src/simulation.cpp
   src/solve_command.cpp
+  src/files.cpp
+  src/process_commands.cpp
+  src/launch_command.cpp
 )
 add_library(pursuit::app ALIAS pursuit_app)
 target_include_directories(pursuit_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(pursuit_app PUBLIC pursuit::runtime pursuit::bus pursuit::agents pursuit::coordinator pursuit::world
-                      nlohmann_json::nlohmann_json)
+target_link_libraries(pursuit_app PUBLIC pursuit::runtime pursuit::dds pursuit::bus pursuit::agents pursuit::coordinator pursuit::world
+                      nlohmann_json::nlohmann_json
+                      PRIVATE spdlog::spdlog)
 
 add_executable(pursuit src/main.cpp)
 target_compile_definitions(pursuit PRIVATE PURSUIT_VERSION="${PROJECT_VERSION}")

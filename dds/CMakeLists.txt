@@ -4,3 +4,14 @@ add_library(pursuit_bus
 add_library(pursuit::bus ALIAS pursuit_bus)
 target_include_directories(pursuit_bus PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pursuit_bus PUBLIC pursuit::coordinator)
+
+# The wire types and the backend of the vendor chosen by PURSUIT_DDS; nothing else includes a vendor header.
+pursuit_idl_library(pursuit_idl "${PROJECT_SOURCE_DIR}/idl/pursuit.idl")
+if(PURSUIT_DDS STREQUAL "fastdds")
+  add_library(pursuit_dds fastdds/fastdds_bus.cpp fastdds/convert.cpp)
+else()
+  add_library(pursuit_dds cyclonedds/cyclonedds_bus.cpp cyclonedds/convert.cpp)
+endif()
+add_library(pursuit::dds ALIAS pursuit_dds)
+target_include_directories(pursuit_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pursuit_dds PUBLIC pursuit::bus PRIVATE pursuit_idl spdlog::spdlog)

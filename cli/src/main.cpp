@@ -1,12 +1,16 @@
 // The `pursuit` executable: subcommands glue the layers together (DESIGN §8).
 #include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 
+#include "pursuit/cli/files.hpp"
+#include "pursuit/cli/process_commands.hpp"
 #include "pursuit/cli/simulation.hpp"
+#include "pursuit/dds/dds_bus.hpp"
 #include "pursuit/cli/solve_command.hpp"
 #include "pursuit/world/scenario.hpp"
 
@@ -23,18 +27,6 @@ struct SimArgs {
   std::string spawn = "scenario";
   std::string out;
 };
-
-// Writes `text` to `path` through a temporary file and a rename, so that a failed run never leaves half a file.
-bool writeFileAtomically(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path temporary = path.string() + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!(out << text)) return false;
-  }
-  std::error_code ec;
-  std::filesystem::rename(temporary, path, ec);
-  return !ec;
-}
 
 int runSim(const SimArgs& args) {
   auto loaded = pursuit::world::loadScenarioFile(args.scenario);
@@ -53,33 +45,19 @@ int runSim(const SimArgs& args) {
     options.episodes = args.episodes;
     options.seed = args.seed.value_or(scenario.seed);
     options.random_spawn = args.spawn == "random";
-    std::filesystem::path dir;
-    std::ofstream trace;
-    if (!args.out.empty()) {
-      dir = methods.size() == 1 ? std::filesystem::path(args.out) : std::filesystem::path(args.out) / method;
-      std::error_code ec;
-      std::filesystem::create_directories(dir, ec);
-      if (ec) {
-        std::cerr << "pursuit sim: --out '" << dir.string() << "': cannot create the folder: " << ec.message() << "\n";
-        return kUsageError;
-      }
-      trace.open(dir / "trace.jsonl.tmp", std::ios::binary | std::ios::trunc);
-      if (!trace) {
-        std::cerr << "pursuit sim: cannot write '" << (dir / "trace.jsonl").string() << "'\n";
-        return 1;
-      }
+    pursuit::cli::OutputFiles files(args.out.empty() ? std::filesystem::path()
+                      : methods.size() == 1 ? std::filesystem::path(args.out)
+                                            : std::filesystem::path(args.out) / method);
+    if (auto error = files.open()) {
+      std::cerr << "pursuit sim: " << *error << "\n";
+      return kUsageError;
     }
     spdlog::info("sim: {} episodes of '{}' with {} / {}, seed {}, spawn {}", options.episodes, scenario.name, method,
                  scenario.planner.kind, options.seed, args.spawn);
-    runs.push_back(pursuit::cli::runSimulation(scenario, options, trace.is_open() ? &trace : nullptr));
-    if (!args.out.empty()) {
-      trace.close();
-      std::error_code ec;
-      std::filesystem::rename(dir / "trace.jsonl.tmp", dir / "trace.jsonl", ec);
-      if (ec || !writeFileAtomically(dir / "results.json", pursuit::cli::toJson(runs.back()).dump(1) + "\n")) {
-        std::cerr << "pursuit sim: cannot write the results in '" << dir.string() << "'\n";
-        return 1;
-      }
+    runs.push_back(pursuit::cli::runSimulation(scenario, options, files.trace()));
+    if (auto error = files.finish(pursuit::cli::toJson(runs.back()))) {
+      std::cerr << "pursuit sim: " << *error << "\n";
+      return 1;
     }
   }
   std::cout << "Table 1 (" << scenario.name << ", " << scenario.planner.kind << ", spawn " << args.spawn << ", "
@@ -98,7 +76,7 @@ int runSim(const SimArgs& args) {
 int main(int argc, char** argv) {
   CLI::App app{"pursuit: a decentralized multi-agent pursuit-evasion middleware (YAMAM coalitions, Q-learning)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("pursuit ") + PURSUIT_VERSION);
+  app.set_version_flag("--version", std::string("pursuit ") + PURSUIT_VERSION + " (" + pursuit::dds::ddsVendor() + ")");
   std::string log_level = "warn";
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
@@ -127,6 +105,45 @@ int main(int argc, char** argv) {
   solve_cmd->add_option("--max-coalitions", solve.max_coalitions, "enumerate refuses instances with more coalitions")
       ->check(CLI::PositiveNumber);
 
+  pursuit::cli::WorldArgs world;
+  CLI::App* world_cmd = app.add_subcommand("world", "Run the world (the lockstep referee) as a DDS process");
+  world_cmd->add_option("--scenario", world.scenario, "Scenario YAML file")->required();
+  world_cmd->add_option("--episodes", world.episodes, "Number of episodes")->check(CLI::Range(1u, 1000000u));
+  world_cmd->add_option("--seed", world.seed, "Run seed (default: the scenario's)");
+  world_cmd->add_option("--spawn", world.spawn, "scenario or random")->check(CLI::IsMember({"scenario", "random"}));
+  world_cmd->add_option("--coalition", world.coalition, "yamam or agr, as the agents run it (recorded in results.json)")
+      ->check(CLI::IsMember({"yamam", "agr"}));
+  world_cmd->add_option("--domain", world.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  world_cmd->add_option("--out", world.out, "Folder for results.json and trace.jsonl");
+  world_cmd->add_option("--intent-timeout-ms", world.intent_timeout_ms, "A missing intent counts as stay after this")
+      ->check(CLI::Range(1u, 600000u));
+  world_cmd->add_option("--startup-ms", world.startup_ms, "How long to wait for every agent before starting")
+      ->check(CLI::Range(0u, 3600000u));
+
+  pursuit::cli::AgentArgs agent;
+  CLI::App* agent_cmd = app.add_subcommand("agent", "Run one agent (pursuer or evader) as a DDS process");
+  agent_cmd->add_option("--role", agent.role, "pursuer or evader")->required()->check(CLI::IsMember({"pursuer", "evader"}));
+  agent_cmd->add_option("--id", agent.id, "The agent's id in the scenario")->required();
+  agent_cmd->add_option("--scenario", agent.scenario, "Scenario YAML file")->required();
+  agent_cmd->add_option("--domain", agent.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  agent_cmd->add_option("--seed", agent.seed, "Run seed (default: the scenario's); the world's must match");
+  agent_cmd->add_option("--coalition", agent.coalition, "yamam or agr (default: the scenario's)")
+      ->check(CLI::IsMember({"yamam", "agr"}));
+
+  pursuit::cli::LaunchArgs launch;
+  CLI::App* launch_cmd = app.add_subcommand("launch", "Start the world and one process per agent, show progress, print Table 1");
+  launch_cmd->add_option("--scenario", launch.scenario, "Scenario YAML file")->required();
+  launch_cmd->add_option("--episodes", launch.episodes, "Number of episodes")->check(CLI::Range(1u, 1000000u));
+  launch_cmd->add_option("--seed", launch.seed, "Run seed (default: the scenario's)");
+  launch_cmd->add_option("--coalition", launch.coalition, "yamam or agr (default: the scenario's)")
+      ->check(CLI::IsMember({"yamam", "agr"}));
+  launch_cmd->add_option("--spawn", launch.spawn, "scenario or random")->check(CLI::IsMember({"scenario", "random"}));
+  launch_cmd->add_option("--domain", launch.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  launch_cmd->add_option("--out", launch.out, "Folder for results.json and trace.jsonl (default out/launch)");
+  launch_cmd->add_option("--agent-exe", launch.agent_exes,
+                         "[odd=|even=|ID,ID=]PATH: run those agents (all without a selector) from another build");
+  launch_cmd->add_option("--timeout", launch.timeout_s, "Stop everything and fail after this many seconds (0: never)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -134,9 +151,18 @@ int main(int argc, char** argv) {
     std::cerr << "pursuit: " << e.what() << " (see pursuit --help)\n";
     return kUsageError;
   }
+  spdlog::set_default_logger(spdlog::stderr_color_mt("pursuit"));  // unbuffered, apart from the results
   spdlog::set_level(spdlog::level::from_str(log_level));
   spdlog::set_pattern("[%H:%M:%S.%e] [%l] %v");
   if (*sim_cmd) return runSim(sim);
   if (*solve_cmd) return pursuit::cli::runSolveCommand(solve);
+  pursuit::cli::installStopHandlers();
+  if (*world_cmd) return pursuit::cli::runWorld(world);
+  if (*agent_cmd) return pursuit::cli::runAgent(agent);
+  if (*launch_cmd) {
+    std::error_code ec;
+    launch.self = std::filesystem::canonical("/proc/self/exe", ec).string();
+    return pursuit::cli::runLaunch(launch);
+  }
   return kUsageError;
 }

@@ -145,6 +145,7 @@ struct AgentNode::State {
       return;
     }
     if (m.episode < episode || (m.episode == episode && static_cast<std::int64_t>(m.tick) <= last_tick)) return;
+    if (m.episode != episode) spdlog::info("agent {}: episode {} (tick {}, task epoch {})", id, m.episode, m.tick, m.task_epoch);
     const world::Game& game = gameOf(m);
     WorldReport report;
     if (m.episode != episode) {  // a new episode: skills, learning and Tying carry over
@@ -168,6 +169,8 @@ struct AgentNode::State {
     }
     acted = false;
     last_tick = m.tick;
+    const bool on_grid = std::any_of(m.agents.begin(), m.agents.end(), [&](auto& a) { return a.agent_id == id; });
+    if (!on_grid) return;  // captured: nothing to answer until the next episode
     if (m.phase == dds::Phase::kEpisodeOver) {
       if (pursuer) pursuer->endRole();
       sendIntent(m.tick, world::Action::kStay, report);

@@ -188,7 +188,7 @@ struct WorldServer::State {
       if (!a.active) continue;
       auto it = intents.find(a.id);
       if (it == intents.end()) {
-        ++missing;
+        if (live(a.id)) ++missing;  // a lost agent's stay is not a missed deadline
         continue;
       }
       actions[k] = static_cast<world::Action>(it->second.action);

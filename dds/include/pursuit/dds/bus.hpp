@@ -33,6 +33,9 @@ class Bus {
   virtual std::optional<Message> receive(Clock::time_point deadline) = 0;
   // "memory", "fastdds 2.9.1", "cyclonedds 0.10.2", ...
   virtual std::string vendor() const = 0;
+  // Waits (at most `timeout`) until the reliable samples written so far are acknowledged by the readers
+  // that match them, so that a process can exit without losing its last messages.
+  virtual void flush(std::chrono::milliseconds /*timeout*/) {}
 };
 
 }  // namespace pursuit::dds

@@ -1,0 +1,53 @@
+// `pursuit world`, `pursuit agent` and `pursuit launch`: the runtime as DDS processes (DESIGN §7, §8).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pursuit::cli {
+
+struct WorldArgs {
+  std::string scenario;
+  std::uint32_t episodes = 1;
+  std::optional<std::uint64_t> seed;
+  std::string spawn = "scenario";
+  std::string coalition;  // recorded in results.json; the agents choose it
+  int domain = 0;
+  std::string out;
+  std::uint32_t intent_timeout_ms = 2000;
+  std::uint32_t startup_ms = 30000;
+};
+
+struct AgentArgs {
+  std::string role;
+  std::uint32_t id = 0;
+  std::string scenario;
+  int domain = 0;
+  std::optional<std::uint64_t> seed;
+  std::string coalition;  // default: the scenario's
+};
+
+struct LaunchArgs {
+  std::string scenario;
+  std::uint32_t episodes = 1;
+  std::optional<std::uint64_t> seed;
+  std::string coalition;
+  std::string spawn = "scenario";
+  int domain = 0;
+  std::string out;
+  std::vector<std::string> agent_exes;  // [odd=|even=|ID,ID=]PATH
+  std::string self;                     // this executable, for the children
+  std::uint32_t timeout_s = 0;          // 0: no limit
+};
+
+int runWorld(const WorldArgs& args);
+int runAgent(const AgentArgs& args);
+int runLaunch(const LaunchArgs& args);
+
+// Set by SIGINT/SIGTERM: loops finish their step, write what they have, and stop.
+bool stopRequested();
+void installStopHandlers();
+
+}  // namespace pursuit::cli

@@ -1,0 +1,145 @@
+// `pursuit launch`: the world and one process per agent on this machine; progress, Table 1, and every
+// child stopped on exit or Ctrl-C. Exits non-zero when any child failed.
+#include <spdlog/spdlog.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <cstring>
+#include <sstream>
+#include <thread>
+
+#include "pursuit/cli/process_commands.hpp"
+#include "pursuit/runtime/results.hpp"
+#include "pursuit/world/scenario.hpp"
+
+namespace pursuit::cli {
+namespace {
+
+struct Child {
+  pid_t pid = -1;
+  std::string what;
+  int status = -1;  // exit code once it ended
+};
+
+pid_t spawn(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execv(args[0], args.data());
+    std::cerr << "pursuit launch: cannot run " << argv[0] << ": " << std::strerror(errno) << "\n";
+    _exit(127);
+  }
+  return pid;
+}
+
+// `--agent-exe [odd=|even=|ID,ID,...=]PATH`: which executable runs agent `id`.
+std::string exeFor(std::uint32_t id, const LaunchArgs& args) {
+  std::string exe = args.self;
+  for (const std::string& spec : args.agent_exes) {
+    const auto eq = spec.find('=');
+    if (eq == std::string::npos) {
+      exe = spec;
+      continue;
+    }
+    const std::string selector = spec.substr(0, eq), path = spec.substr(eq + 1);
+    bool match = (selector == "odd" && id % 2 == 1) || (selector == "even" && id % 2 == 0);
+    std::stringstream ids(selector);
+    for (std::string item; std::getline(ids, item, ',');)
+      if (!item.empty() && item.find_first_not_of("0123456789") == std::string::npos && std::stoul(item) == id) match = true;
+    if (match) exe = path;
+  }
+  return exe;
+}
+
+}  // namespace
+
+int runLaunch(const LaunchArgs& args) {
+  auto loaded = world::loadScenarioFile(args.scenario);
+  if (!loaded) {
+    std::cerr << "pursuit launch: " << loaded.error().message << "\n";
+    return 2;
+  }
+  const world::Scenario& scenario = loaded.value();
+  for (const std::string& spec : args.agent_exes) {
+    const std::string path = spec.substr(spec.find('=') == std::string::npos ? 0 : spec.find('=') + 1);
+    if (access(path.c_str(), X_OK) != 0) {
+      std::cerr << "pursuit launch: --agent-exe '" << spec << "': " << path << " is not an executable\n";
+      return 2;
+    }
+  }
+  const std::string out = args.out.empty() ? "out/launch" : args.out;
+  const std::string domain = std::to_string(args.domain);
+  std::vector<std::string> common_run;
+  if (args.seed) common_run = {"--seed", std::to_string(*args.seed)};
+  std::vector<Child> children;
+  std::vector<std::string> world_argv = {args.self, "world", "--scenario", args.scenario, "--episodes",
+                                         std::to_string(args.episodes), "--domain", domain, "--out", out,
+                                         "--spawn", args.spawn};
+  world_argv.insert(world_argv.end(), common_run.begin(), common_run.end());
+  if (!args.coalition.empty()) world_argv.insert(world_argv.end(), {"--coalition", args.coalition});
+  children.push_back({spawn(world_argv), "world"});
+  auto agent = [&](std::uint32_t id, const char* role) {
+    std::vector<std::string> argv = {exeFor(id, args), "agent", "--role", role, "--id", std::to_string(id),
+                                     "--scenario", args.scenario, "--domain", domain};
+    argv.insert(argv.end(), common_run.begin(), common_run.end());
+    if (!args.coalition.empty()) argv.insert(argv.end(), {"--coalition", args.coalition});
+    children.push_back({spawn(argv), std::string(role) + " " + std::to_string(id) + " (" + argv[0] + ")"});
+  };
+  for (const auto& p : scenario.pursuers) agent(p.id, "pursuer");
+  for (const auto& e : scenario.evaders) agent(e.id, "evader");
+  std::cerr << "launch: world and " << children.size() - 1 << " agents started on domain " << args.domain << "\n";
+
+  const auto start = std::chrono::steady_clock::now();
+  std::size_t running = children.size();
+  bool failed = false, stopping = false;
+  std::optional<std::chrono::steady_clock::time_point> world_ended;
+  while (running > 0) {
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, WNOHANG);
+    if (pid > 0) {
+      for (Child& c : children)
+        if (c.pid == pid) {
+          c.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+          --running;
+          if (c.status != 0 && !stopping) {
+            std::cerr << "launch: " << c.what << " exited with " << c.status << "\n";
+            failed = true;
+          }
+          if (c.what == "world") world_ended = std::chrono::steady_clock::now();
+        }
+      continue;
+    }
+    const auto now = std::chrono::steady_clock::now();
+    const bool timed_out = args.timeout_s > 0 && now - start > std::chrono::seconds(args.timeout_s);
+    // Agents end by themselves once the world announced the end; those still there 10 s later are stopped.
+    if (world_ended && now - *world_ended > std::chrono::seconds(10) && !stopping) {
+      std::cerr << "launch: agents still running 10 s after the world ended; stopping them\n";
+      failed = true;
+    }
+    if ((stopRequested() || timed_out || failed) && !stopping) {
+      if (timed_out) std::cerr << "launch: --timeout " << args.timeout_s << " s reached\n";
+      failed = failed || timed_out;
+      stopping = true;
+      for (const Child& c : children)
+        if (c.status < 0) kill(c.pid, SIGTERM);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (stopRequested()) return 130;
+  std::ifstream results(out + "/results.json");
+  if (!results) {
+    std::cerr << "launch: the world wrote no " << out << "/results.json\n";
+    return 1;
+  }
+  return failed ? 1 : 0;
+}
+
+}  // namespace pursuit::cli

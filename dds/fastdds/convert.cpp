@@ -1,0 +1,168 @@
+#include "convert.hpp"
+
+#include <algorithm>
+
+namespace pursuit::dds::fastdds {
+namespace {
+// Bounded sequences: a longer vector is cut to the IDL bound rather than rejected by the serializer.
+template <typename T>
+std::vector<T> bounded(const std::vector<T>& v, std::size_t bound) {
+  return v.size() <= bound ? v : std::vector<T>(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(bound));
+}
+}  // namespace
+
+::pursuit::GridMap toWire(const GridMapMsg& m) {
+  ::pursuit::GridMap w;
+  w.width(m.width);
+  w.height(m.height);
+  w.cells(bounded(m.cells, 1048576));
+  w.scenario(m.scenario.substr(0, 64));
+  w.run_id(m.run_id);
+  return w;
+}
+
+GridMapMsg fromWire(const ::pursuit::GridMap& w) {
+  return {w.width(), w.height(), w.cells(), w.scenario().to_string(), w.run_id()};
+}
+
+::pursuit::WorldState toWire(const WorldStateMsg& m) {
+  ::pursuit::WorldState w;
+  w.episode(m.episode);
+  w.tick(m.tick);
+  w.task_epoch(m.task_epoch);
+  w.digest(m.digest);
+  for (const auto& a : bounded(m.agents, 4096)) {
+    ::pursuit::AgentPose p;
+    p.agent_id(a.agent_id);
+    p.role(a.role);
+    p.x(a.x);
+    p.y(a.y);
+    p.group(a.group);
+    w.agents().push_back(p);
+  }
+  w.run_id(m.run_id);
+  w.phase(static_cast<uint8_t>(m.phase));
+  w.captured(bounded(m.captured, 4096));
+  w.refused(bounded(m.refused, 4096));
+  w.epoch_start_tick(m.epoch_start_tick);
+  return w;
+}
+
+WorldStateMsg fromWire(const ::pursuit::WorldState& w) {
+  WorldStateMsg m;
+  m.episode = w.episode();
+  m.tick = w.tick();
+  m.task_epoch = w.task_epoch();
+  m.digest = w.digest();
+  for (const auto& p : w.agents()) m.agents.push_back({p.agent_id(), p.role(), p.x(), p.y(), p.group()});
+  m.run_id = w.run_id();
+  m.phase = static_cast<Phase>(std::min<uint8_t>(w.phase(), 2));
+  m.captured = w.captured();
+  m.refused = w.refused();
+  m.epoch_start_tick = w.epoch_start_tick();
+  return m;
+}
+
+::pursuit::MoveIntent toWire(const MoveIntentMsg& m) {
+  ::pursuit::MoveIntent w;
+  w.agent_id(m.agent_id);
+  w.episode(m.episode);
+  w.tick(m.tick);
+  w.action(m.action);
+  w.group(m.group);
+  w.played(m.played ? 1 : 0);
+  w.omega(m.omega);
+  w.reward(m.reward);
+  return w;
+}
+
+MoveIntentMsg fromWire(const ::pursuit::MoveIntent& w) {
+  return {w.agent_id(), w.episode(), w.tick(), w.action(), w.group(), w.played() != 0, w.omega(), w.reward()};
+}
+
+::pursuit::SkillAdvert toWire(const SkillAdvertMsg& m) {
+  ::pursuit::SkillAdvert w;
+  w.agent_id(m.agent_id);
+  w.epoch(m.epoch);
+  w.round(m.round);
+  w.tasks_achieved(m.tasks_achieved);
+  w.tasks_affected(m.tasks_affected);
+  w.omega(m.omega);
+  for (const auto& d : bounded(m.distances, 1024)) {
+    ::pursuit::EvaderDistance e;
+    e.evader(d.evader);
+    e.distance(d.distance);
+    w.distances().push_back(e);
+  }
+  for (const auto& t : bounded(m.tying, 256)) {
+    ::pursuit::TyingEntry e;
+    e.evader(t.evader);
+    e.pursuers(bounded(t.pursuers, 64));
+    e.value(t.value);
+    w.tying().push_back(e);
+  }
+  return w;
+}
+
+SkillAdvertMsg fromWire(const ::pursuit::SkillAdvert& w) {
+  SkillAdvertMsg m;
+  m.agent_id = w.agent_id();
+  m.epoch = w.epoch();
+  m.round = w.round();
+  m.tasks_achieved = w.tasks_achieved();
+  m.tasks_affected = w.tasks_affected();
+  m.omega = w.omega();
+  for (const auto& d : w.distances()) m.distances.push_back({d.evader(), d.distance()});
+  for (const auto& t : w.tying()) m.tying.push_back({t.evader(), t.pursuers(), t.value()});
+  return m;
+}
+
+::pursuit::RoleProposal toWire(const RoleProposalMsg& m) {
+  ::pursuit::RoleProposal w;
+  w.agent_id(m.agent_id);
+  w.epoch(m.epoch);
+  w.round(m.round);
+  w.view_digest(m.view_digest);
+  w.coalition_digest(m.coalition_digest);
+  w.evader(m.evader);
+  w.members(bounded(m.members, 64));
+  return w;
+}
+
+RoleProposalMsg fromWire(const ::pursuit::RoleProposal& w) {
+  return {w.epoch(), w.round(), w.agent_id(), w.view_digest(), w.coalition_digest(), w.evader(), w.members()};
+}
+
+::pursuit::RoleCommit toWire(const RoleCommitMsg& m) {
+  ::pursuit::RoleCommit w;
+  w.agent_id(m.agent_id);
+  w.epoch(m.epoch);
+  w.round(m.round);
+  w.view_digest(m.view_digest);
+  w.digest(m.coalition_digest);
+  w.view(bounded(m.view, 4096));
+  w.tsd(m.tsd);
+  return w;
+}
+
+RoleCommitMsg fromWire(const ::pursuit::RoleCommit& w) {
+  return {w.epoch(), w.round(), w.agent_id(), w.view_digest(), w.digest(), w.view(), w.tsd()};
+}
+
+::pursuit::AgentStatus toWire(const AgentStatusMsg& m) {
+  ::pursuit::AgentStatus w;
+  w.agent_id(m.agent_id);
+  w.role(m.role);
+  w.episode(m.episode);
+  w.tick(m.tick);
+  w.epoch(m.epoch);
+  w.committed(m.committed ? 1 : 0);
+  w.vendor(m.vendor.substr(0, 32));
+  return w;
+}
+
+AgentStatusMsg fromWire(const ::pursuit::AgentStatus& w) {
+  return {w.agent_id(), w.role(), w.episode(), w.tick(), w.epoch(), w.committed() != 0, w.vendor().to_string()};
+}
+
+}  // namespace pursuit::dds::fastdds

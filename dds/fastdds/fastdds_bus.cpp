@@ -1,0 +1,164 @@
+// The Fast DDS 2.9 backend of the bus: one DomainParticipant, a writer and (when subscribed) a reader per
+// topic of DESIGN §7. Listener callbacks run on Fast DDS threads and only convert and enqueue.
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastrtps/config.h>
+#include <spdlog/spdlog.h>
+
+#include <array>
+
+#include "../src/inbox.hpp"
+#include "convert.hpp"
+#include "pursuit/dds/dds_bus.hpp"
+
+namespace pursuit::dds {
+namespace {
+
+namespace f = eprosima::fastdds::dds;
+
+// DESIGN §7: every topic reliable except the heartbeat; transient-local for map, state and the coalition
+// topics; keep-last 1 (per key). Writers heartbeat every 50 ms so that late readers get the history at once.
+void applyQos(Topic t, f::DataWriterQos& w, f::DataReaderQos& r) {
+  const bool reliable = t != Topic::kStatus;
+  const bool transient = t != Topic::kIntent && t != Topic::kStatus;
+  w.reliability().kind = reliable ? f::RELIABLE_RELIABILITY_QOS : f::BEST_EFFORT_RELIABILITY_QOS;
+  r.reliability().kind = w.reliability().kind;
+  w.durability().kind = transient ? f::TRANSIENT_LOCAL_DURABILITY_QOS : f::VOLATILE_DURABILITY_QOS;
+  r.durability().kind = w.durability().kind;
+  w.history().kind = r.history().kind = f::KEEP_LAST_HISTORY_QOS;
+  w.history().depth = r.history().depth = 1;
+  w.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50'000'000);
+  // One instance per agent (4096 at most on the wire); Fast DDS's default of 10 instances would silently
+  // drop every agent past the tenth.
+  for (auto* limits : {&w.resource_limits(), &r.resource_limits()}) {
+    limits->max_instances = 4096;
+    limits->max_samples_per_instance = 1;
+    limits->max_samples = 4096;
+    limits->allocated_samples = 16;
+  }
+  // Samples are allocated as they come, not preallocated to the (large) IDL bounds.
+  w.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+  r.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+}
+
+class FastDdsBus;
+
+template <typename Wire>
+class Listener final : public f::DataReaderListener {
+ public:
+  Listener(detail::Inbox& inbox, const eprosima::fastrtps::rtps::GuidPrefix_t& self) : inbox_(inbox), self_(self) {}
+  void on_data_available(f::DataReader* reader) override {  // a Fast DDS thread: convert and enqueue only
+    Wire sample;
+    f::SampleInfo info;
+    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data || info.sample_identity.writer_guid().guidPrefix == self_) continue;
+      inbox_.push(Message(fastdds::fromWire(sample)));
+    }
+  }
+
+ private:
+  detail::Inbox& inbox_;
+  eprosima::fastrtps::rtps::GuidPrefix_t self_;
+};
+
+class FastDdsBus final : public Bus {
+ public:
+  ~FastDdsBus() override {
+    if (!participant_) return;
+    participant_->delete_contained_entities();
+    f::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+
+  std::optional<std::string> open(const DdsOptions& options) {
+    // The factory's default QoS: the default profile of FASTRTPS_DEFAULT_PROFILES_FILE when one is given.
+    f::DomainParticipantQos qos = f::DomainParticipantFactory::get_instance()->get_default_participant_qos();
+    qos.name(options.name.empty() ? "pursuit" : options.name);
+    participant_ = f::DomainParticipantFactory::get_instance()->create_participant(options.domain, qos);
+    if (!participant_) return "Fast DDS refused to create a participant on domain " + std::to_string(options.domain);
+    publisher_ = participant_->create_publisher(f::PUBLISHER_QOS_DEFAULT);
+    subscriber_ = participant_->create_subscriber(f::SUBSCRIBER_QOS_DEFAULT);
+    if (!publisher_ || !subscriber_) return std::string("Fast DDS refused to create a publisher or subscriber");
+    const auto self = participant_->guid().guidPrefix;
+    if (auto e = add<::pursuit::GridMap, ::pursuit::GridMapPubSubType>(Topic::kMap, options, self)) return e;
+    if (auto e = add<::pursuit::WorldState, ::pursuit::WorldStatePubSubType>(Topic::kState, options, self)) return e;
+    if (auto e = add<::pursuit::MoveIntent, ::pursuit::MoveIntentPubSubType>(Topic::kIntent, options, self)) return e;
+    if (auto e = add<::pursuit::SkillAdvert, ::pursuit::SkillAdvertPubSubType>(Topic::kAdvert, options, self)) return e;
+    if (auto e = add<::pursuit::RoleProposal, ::pursuit::RoleProposalPubSubType>(Topic::kProposal, options, self)) return e;
+    if (auto e = add<::pursuit::RoleCommit, ::pursuit::RoleCommitPubSubType>(Topic::kCommit, options, self)) return e;
+    if (auto e = add<::pursuit::AgentStatus, ::pursuit::AgentStatusPubSubType>(Topic::kStatus, options, self)) return e;
+    return std::nullopt;
+  }
+
+  bool publish(const Message& message) override {
+    const auto t = static_cast<std::size_t>(topicOf(message));
+    return std::visit(
+        [&](const auto& m) {
+          auto wire = fastdds::toWire(m);
+          const bool ok = writers_[t]->write(&wire);
+          if (!ok) spdlog::warn("fastdds: write on {} failed", topicName(topicOf(message)));
+          return ok;
+        },
+        message);
+  }
+
+  std::optional<Message> receive(Clock::time_point deadline) override { return inbox_.pop(deadline); }
+  std::string vendor() const override { return ddsVendor(); }
+  void flush(std::chrono::milliseconds timeout) override {
+    const auto ms = timeout.count();
+    for (auto* w : writers_)
+      if (w && w->get_qos().reliability().kind == f::RELIABLE_RELIABILITY_QOS)
+        w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<int32_t>(ms / 1000),
+                                                                   static_cast<uint32_t>((ms % 1000) * 1000000)));
+  }
+
+ private:
+  template <typename Wire, typename PubSub>
+  std::optional<std::string> add(Topic t, const DdsOptions& options, const eprosima::fastrtps::rtps::GuidPrefix_t& self) {
+    const auto i = static_cast<std::size_t>(t);
+    f::TypeSupport type(new PubSub());
+    if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK)
+      return "Fast DDS refused to register type " + type.get_type_name();
+    const std::string name(topicName(t));
+    topics_[i] = participant_->create_topic(name, type.get_type_name(), f::TOPIC_QOS_DEFAULT);
+    if (!topics_[i]) return "Fast DDS refused to create topic " + name;
+    f::DataWriterQos wq = f::DATAWRITER_QOS_DEFAULT;
+    f::DataReaderQos rq = f::DATAREADER_QOS_DEFAULT;
+    applyQos(t, wq, rq);
+    writers_[i] = publisher_->create_datawriter(topics_[i], wq);
+    if (!writers_[i]) return "Fast DDS refused to create a writer on " + name;
+    if (options.topics.has(t)) {
+      listeners_[i] = std::make_unique<Listener<Wire>>(inbox_, self);
+      if (!subscriber_->create_datareader(topics_[i], rq, listeners_[i].get()))
+        return "Fast DDS refused to create a reader on " + name;
+    }
+    return std::nullopt;
+  }
+
+  f::DomainParticipant* participant_ = nullptr;
+  f::Publisher* publisher_ = nullptr;
+  f::Subscriber* subscriber_ = nullptr;
+  std::array<f::Topic*, kTopicCount> topics_{};
+  std::array<f::DataWriter*, kTopicCount> writers_{};
+  std::array<std::unique_ptr<f::DataReaderListener>, kTopicCount> listeners_;
+  detail::Inbox inbox_;
+};
+
+}  // namespace
+
+std::string ddsVendor() { return std::string("fastdds ") + FASTRTPS_VERSION_STR; }
+
+Result<std::unique_ptr<Bus>> makeDdsBus(const DdsOptions& options) {
+  auto bus = std::make_unique<FastDdsBus>();
+  if (auto error = bus->open(options)) return Error{*error};
+  return std::unique_ptr<Bus>(std::move(bus));
+}
+
+}  // namespace pursuit::dds

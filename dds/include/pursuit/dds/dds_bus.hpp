@@ -1,0 +1,24 @@
+// The DDS bus of the vendor chosen at build time (PURSUIT_DDS): one participant on `domain`, the topics,
+// types and QoS of DESIGN §7. The same header for every vendor; the implementation is in dds/<vendor>/.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "pursuit/dds/bus.hpp"
+#include "pursuit/world/result.hpp"
+
+namespace pursuit::dds {
+
+struct DdsOptions {
+  int domain = 0;
+  std::string name;    // the participant's name, as external tools show it ("pursuit world", "pursuit agent 3")
+  TopicSet topics;     // what this endpoint reads
+};
+
+// The participant with its readers and writers, or an error that names what the vendor refused.
+Result<std::unique_ptr<Bus>> makeDdsBus(const DdsOptions& options);
+// "fastdds 2.9.1" or "cyclonedds 0.10.2".
+std::string ddsVendor();
+
+}  // namespace pursuit::dds

@@ -1,0 +1,40 @@
+// Internal to dds/: the queue between vendor listener threads (push) and the owner's loop (pop).
+#pragma once
+
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <optional>
+
+#include "pursuit/dds/bus.hpp"
+
+namespace pursuit::dds::detail {
+
+class Inbox {
+ public:
+  // From any thread (vendor listeners): only enqueue and wake.
+  void push(Message m) {
+    {
+      std::lock_guard lock(mutex_);
+      queue_.push_back(std::move(m));
+    }
+    ready_.notify_one();
+  }
+  // From the owner's loop.
+  std::optional<Message> pop(Clock::time_point deadline) {
+    std::unique_lock lock(mutex_);
+    if (queue_.empty() && deadline > Clock::now())
+      ready_.wait_until(lock, deadline, [&] { return !queue_.empty(); });
+    if (queue_.empty()) return std::nullopt;
+    Message m = std::move(queue_.front());
+    queue_.pop_front();
+    return m;
+  }
+
+ private:
+  std::mutex mutex_;  // guards queue_
+  std::condition_variable ready_;
+  std::deque<Message> queue_;
+};
+
+}  // namespace pursuit::dds::detail
