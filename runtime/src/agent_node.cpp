@@ -234,20 +234,36 @@ const world::Game& GameCache::gameOf(const world::Scenario& scenario, const dds:
   return *game_;
 }
 
+namespace {
+std::uint32_t agentOf(const dds::Message& m) { return dds::keyOf(m); }
+}  // namespace
+
 AgentNode::AgentNode(const world::Scenario& scenario, std::uint32_t id, AgentNodeOptions options, dds::Bus& bus)
     : s_(std::make_unique<State>(scenario, id, std::move(options), bus)) {}
 AgentNode::~AgentNode() = default;
 
 void AgentNode::handle(const dds::Message& message, Clock::time_point now) {
   auto& s = *s_;
-  const auto t = State::ms(now);
-  if (auto* st = std::get_if<dds::WorldStateMsg>(&message)) s.onState(*st, now);
-  else if (auto* map = std::get_if<dds::GridMapMsg>(&message)) s.onMap(*map);
-  else if (auto* status = std::get_if<dds::AgentStatusMsg>(&message)) s.onStatus(*status, now);
-  else if (!s.pursuer) return;  // the agreement keeps messages of an epoch it has not started yet
-  else if (auto* a = std::get_if<dds::SkillAdvertMsg>(&message)) s.publish(s.agreement.onAdvert(*a, t));
-  else if (auto* p = std::get_if<dds::RoleProposalMsg>(&message)) s.publish(s.agreement.onProposal(*p, t));
-  else if (auto* c = std::get_if<dds::RoleCommitMsg>(&message)) s.publish(s.agreement.onCommit(*c, t));
+  if (auto* st = std::get_if<dds::WorldStateMsg>(&message)) {
+    s.onState(*st, now);
+  } else if (auto* map = std::get_if<dds::GridMapMsg>(&message)) {
+    s.onMap(*map);
+  } else if (auto* status = std::get_if<dds::AgentStatusMsg>(&message)) {
+    s.onStatus(*status, now);
+  } else if (s.pursuer) {  // the coalition topics; the agreement keeps those of an epoch it has not begun
+    const std::uint32_t sender = agentOf(message);
+    if (!s.roles.count(sender) || s.roles.at(sender) != Role::kPursuer) {
+      ++s.rejected;
+      spdlog::warn("agent {}: coalition message from {} ignored: not a pursuer of the scenario", s.id, sender);
+      return;
+    }
+    if (s.options.heartbeats && !s.live_peers.count(sender))
+      s.onStatus(dds::AgentStatusMsg{sender, 0, 0, 0, 0, false, ""}, now);  // a message proves its sender alive
+    const auto t = State::ms(now);
+    if (auto* a = std::get_if<dds::SkillAdvertMsg>(&message)) s.publish(s.agreement.onAdvert(*a, t));
+    else if (auto* p = std::get_if<dds::RoleProposalMsg>(&message)) s.publish(s.agreement.onProposal(*p, t));
+    else if (auto* c = std::get_if<dds::RoleCommitMsg>(&message)) s.publish(s.agreement.onCommit(*c, t));
+  }
   s.tryAct();
 }
 

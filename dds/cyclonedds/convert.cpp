@@ -1,0 +1,177 @@
+#include "convert.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+namespace pursuit::dds::cyclonedds {
+namespace {
+
+// Points a C sequence at `v`, cut to the IDL bound; the sequence does not own the buffer.
+template <typename Seq, typename T>
+void point(Seq& s, std::vector<T>& v, std::size_t bound) {
+  if (v.size() > bound) v.resize(bound);
+  s._maximum = s._length = static_cast<std::uint32_t>(v.size());
+  s._buffer = v.empty() ? nullptr : v.data();
+  s._release = false;
+}
+
+template <typename Seq>
+auto copyOf(const Seq& s) {
+  using T = std::remove_pointer_t<decltype(s._buffer)>;
+  return std::vector<std::remove_const_t<T>>(s._buffer, s._buffer + s._length);
+}
+
+template <std::size_t N>
+void copyString(char (&out)[N], const std::string& in) {
+  const std::size_t n = std::min(in.size(), N - 1);
+  std::memcpy(out, in.data(), n);
+  out[n] = '\0';
+}
+
+template <std::size_t N>
+std::string stringOf(const char (&in)[N]) {
+  return std::string(in, strnlen(in, N));
+}
+
+}  // namespace
+
+void toWire(const GridMapMsg& m, GridMapWire& w) {
+  w.sample.width = m.width;
+  w.sample.height = m.height;
+  w.cells = m.cells;
+  point(w.sample.cells, w.cells, 1048576);
+  copyString(w.sample.scenario, m.scenario);
+  w.sample.run_id = m.run_id;
+}
+
+Message fromWire(const pursuit_GridMap& w) {
+  return GridMapMsg{w.width, w.height, copyOf(w.cells), stringOf(w.scenario), w.run_id};
+}
+
+void toWire(const WorldStateMsg& m, WorldStateWire& w) {
+  w.sample.episode = m.episode;
+  w.sample.tick = m.tick;
+  w.sample.task_epoch = m.task_epoch;
+  w.sample.digest = m.digest;
+  w.agents.clear();
+  for (const auto& a : m.agents) w.agents.push_back({a.agent_id, a.role, a.x, a.y, a.group});
+  point(w.sample.agents, w.agents, 4096);
+  w.sample.run_id = m.run_id;
+  w.sample.phase = static_cast<std::uint8_t>(m.phase);
+  w.captured = m.captured;
+  w.refused = m.refused;
+  point(w.sample.captured, w.captured, 4096);
+  point(w.sample.refused, w.refused, 4096);
+  w.sample.epoch_start_tick = m.epoch_start_tick;
+}
+
+Message fromWire(const pursuit_WorldState& w) {
+  WorldStateMsg m;
+  m.episode = w.episode;
+  m.tick = w.tick;
+  m.task_epoch = w.task_epoch;
+  m.digest = w.digest;
+  for (std::uint32_t i = 0; i < w.agents._length; ++i) {
+    const auto& p = w.agents._buffer[i];
+    m.agents.push_back({p.agent_id, p.role, p.x, p.y, p.group});
+  }
+  m.run_id = w.run_id;
+  m.phase = static_cast<Phase>(std::min<std::uint8_t>(w.phase, 2));
+  m.captured = copyOf(w.captured);
+  m.refused = copyOf(w.refused);
+  m.epoch_start_tick = w.epoch_start_tick;
+  return m;
+}
+
+void toWire(const MoveIntentMsg& m, MoveIntentWire& w) {
+  w.sample = {m.agent_id, m.episode, m.tick, m.action, m.group, static_cast<std::uint8_t>(m.played ? 1 : 0), m.omega, m.reward};
+}
+
+Message fromWire(const pursuit_MoveIntent& w) {
+  return MoveIntentMsg{w.agent_id, w.episode, w.tick, w.action, w.group, w.played != 0, w.omega, w.reward};
+}
+
+void toWire(const SkillAdvertMsg& m, SkillAdvertWire& w) {
+  w.sample.agent_id = m.agent_id;
+  w.sample.epoch = m.epoch;
+  w.sample.round = m.round;
+  w.sample.tasks_achieved = m.tasks_achieved;
+  w.sample.tasks_affected = m.tasks_affected;
+  w.sample.omega = m.omega;
+  w.distances.clear();
+  for (const auto& d : m.distances) w.distances.push_back({d.evader, d.distance});
+  point(w.sample.distances, w.distances, 1024);
+  const std::size_t entries = std::min<std::size_t>(m.tying.size(), 256);
+  w.members.assign(entries, {});
+  w.tying.assign(entries, {});
+  for (std::size_t k = 0; k < entries; ++k) {
+    w.members[k] = m.tying[k].pursuers;
+    w.tying[k].evader = m.tying[k].evader;
+    point(w.tying[k].pursuers, w.members[k], 64);
+    w.tying[k].value = m.tying[k].value;
+  }
+  point(w.sample.tying, w.tying, 256);
+}
+
+Message fromWire(const pursuit_SkillAdvert& w) {
+  SkillAdvertMsg m;
+  m.agent_id = w.agent_id;
+  m.epoch = w.epoch;
+  m.round = w.round;
+  m.tasks_achieved = w.tasks_achieved;
+  m.tasks_affected = w.tasks_affected;
+  m.omega = w.omega;
+  for (std::uint32_t i = 0; i < w.distances._length; ++i)
+    m.distances.push_back({w.distances._buffer[i].evader, w.distances._buffer[i].distance});
+  for (std::uint32_t i = 0; i < w.tying._length; ++i) {
+    const auto& t = w.tying._buffer[i];
+    m.tying.push_back({t.evader, copyOf(t.pursuers), t.value});
+  }
+  return m;
+}
+
+void toWire(const RoleProposalMsg& m, RoleProposalWire& w) {
+  w.sample.agent_id = m.agent_id;
+  w.sample.epoch = m.epoch;
+  w.sample.round = m.round;
+  w.sample.view_digest = m.view_digest;
+  w.sample.coalition_digest = m.coalition_digest;
+  w.sample.evader = m.evader;
+  w.members = m.members;
+  point(w.sample.members, w.members, 64);
+}
+
+Message fromWire(const pursuit_RoleProposal& w) {
+  return RoleProposalMsg{w.epoch, w.round, w.agent_id, w.view_digest, w.coalition_digest, w.evader, copyOf(w.members)};
+}
+
+void toWire(const RoleCommitMsg& m, RoleCommitWire& w) {
+  w.sample.agent_id = m.agent_id;
+  w.sample.epoch = m.epoch;
+  w.sample.round = m.round;
+  w.sample.view_digest = m.view_digest;
+  w.sample.digest = m.coalition_digest;
+  w.view = m.view;
+  point(w.sample.view, w.view, 4096);
+  w.sample.tsd = m.tsd;
+}
+
+Message fromWire(const pursuit_RoleCommit& w) {
+  return RoleCommitMsg{w.epoch, w.round, w.agent_id, w.view_digest, w.digest, copyOf(w.view), w.tsd};
+}
+
+void toWire(const AgentStatusMsg& m, AgentStatusWire& w) {
+  w.sample.agent_id = m.agent_id;
+  w.sample.role = m.role;
+  w.sample.episode = m.episode;
+  w.sample.tick = m.tick;
+  w.sample.epoch = m.epoch;
+  w.sample.committed = m.committed ? 1 : 0;
+  copyString(w.sample.vendor, m.vendor);
+}
+
+Message fromWire(const pursuit_AgentStatus& w) {
+  return AgentStatusMsg{w.agent_id, w.role, w.episode, w.tick, w.epoch, w.committed != 0, stringOf(w.vendor)};
+}
+
+}  // namespace pursuit::dds::cyclonedds

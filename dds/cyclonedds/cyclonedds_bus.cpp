@@ -1,0 +1,150 @@
+// The Cyclone DDS 0.10 backend of the bus (C API): one participant, a writer and (when subscribed) a reader
+// per topic of DESIGN §7. Listener callbacks run on Cyclone threads and only convert and enqueue.
+#include <dds/dds.h>
+#include <dds/version.h>
+#include <spdlog/spdlog.h>
+
+#include <array>
+
+#include "../src/inbox.hpp"
+#include "convert.hpp"
+#include "pursuit/dds/dds_bus.hpp"
+
+namespace pursuit::dds {
+namespace {
+
+template <typename C>
+struct Descriptor;
+template <> struct Descriptor<pursuit_GridMap> { static const dds_topic_descriptor_t* get() { return &pursuit_GridMap_desc; } };
+template <> struct Descriptor<pursuit_WorldState> { static const dds_topic_descriptor_t* get() { return &pursuit_WorldState_desc; } };
+template <> struct Descriptor<pursuit_MoveIntent> { static const dds_topic_descriptor_t* get() { return &pursuit_MoveIntent_desc; } };
+template <> struct Descriptor<pursuit_SkillAdvert> { static const dds_topic_descriptor_t* get() { return &pursuit_SkillAdvert_desc; } };
+template <> struct Descriptor<pursuit_RoleProposal> { static const dds_topic_descriptor_t* get() { return &pursuit_RoleProposal_desc; } };
+template <> struct Descriptor<pursuit_RoleCommit> { static const dds_topic_descriptor_t* get() { return &pursuit_RoleCommit_desc; } };
+template <> struct Descriptor<pursuit_AgentStatus> { static const dds_topic_descriptor_t* get() { return &pursuit_AgentStatus_desc; } };
+
+// DESIGN §7: reliable except the heartbeat; transient-local for map, state and the coalition topics;
+// keep-last 1 (per key).
+dds_qos_t* qosFor(Topic t, bool reader) {
+  dds_qos_t* q = dds_create_qos();
+  const bool reliable = t != Topic::kStatus;
+  const bool transient = t != Topic::kIntent && t != Topic::kStatus;
+  dds_qset_reliability(q, reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT, DDS_SECS(1));
+  dds_qset_durability(q, transient ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+  if (reader) dds_qset_ignorelocal(q, DDS_IGNORELOCAL_PARTICIPANT);  // own messages are not delivered back
+  return q;
+}
+
+std::string why(dds_return_t rc) { return dds_strretcode(rc); }
+
+class CycloneDdsBus final : public Bus {
+ public:
+  ~CycloneDdsBus() override {
+    if (participant_ > 0) dds_delete(participant_);
+  }
+
+  std::optional<std::string> open(const DdsOptions& options) {
+    dds_qos_t* pq = dds_create_qos();
+    dds_qset_entity_name(pq, options.name.empty() ? "pursuit" : options.name.c_str());
+    participant_ = dds_create_participant(static_cast<dds_domainid_t>(options.domain), pq, nullptr);
+    dds_delete_qos(pq);
+    if (participant_ < 0)
+      return "Cyclone DDS refused to create a participant on domain " + std::to_string(options.domain) + ": " +
+             why(participant_);
+    if (auto e = add<pursuit_GridMap>(Topic::kMap, options)) return e;
+    if (auto e = add<pursuit_WorldState>(Topic::kState, options)) return e;
+    if (auto e = add<pursuit_MoveIntent>(Topic::kIntent, options)) return e;
+    if (auto e = add<pursuit_SkillAdvert>(Topic::kAdvert, options)) return e;
+    if (auto e = add<pursuit_RoleProposal>(Topic::kProposal, options)) return e;
+    if (auto e = add<pursuit_RoleCommit>(Topic::kCommit, options)) return e;
+    if (auto e = add<pursuit_AgentStatus>(Topic::kStatus, options)) return e;
+    return std::nullopt;
+  }
+
+  bool publish(const Message& message) override {
+    const auto t = static_cast<std::size_t>(topicOf(message));
+    dds_return_t rc = DDS_RETCODE_OK;
+    std::visit(
+        [&](const auto& m) {
+          using M = std::decay_t<decltype(m)>;
+          if constexpr (std::is_same_v<M, GridMapMsg>) rc = write<cyclonedds::GridMapWire>(t, m);
+          else if constexpr (std::is_same_v<M, WorldStateMsg>) rc = write<cyclonedds::WorldStateWire>(t, m);
+          else if constexpr (std::is_same_v<M, MoveIntentMsg>) rc = write<cyclonedds::MoveIntentWire>(t, m);
+          else if constexpr (std::is_same_v<M, SkillAdvertMsg>) rc = write<cyclonedds::SkillAdvertWire>(t, m);
+          else if constexpr (std::is_same_v<M, RoleProposalMsg>) rc = write<cyclonedds::RoleProposalWire>(t, m);
+          else if constexpr (std::is_same_v<M, RoleCommitMsg>) rc = write<cyclonedds::RoleCommitWire>(t, m);
+          else rc = write<cyclonedds::AgentStatusWire>(t, m);
+        },
+        message);
+    if (rc != DDS_RETCODE_OK) spdlog::warn("cyclonedds: write on {} failed: {}", topicName(topicOf(message)), why(rc));
+    return rc == DDS_RETCODE_OK;
+  }
+
+  std::optional<Message> receive(Clock::time_point deadline) override { return inbox_.pop(deadline); }
+  std::string vendor() const override { return ddsVendor(); }
+  void flush(std::chrono::milliseconds timeout) override {
+    for (dds_entity_t w : writers_)
+      if (w > 0) dds_wait_for_acks(w, DDS_MSECS(timeout.count()));
+  }
+
+ private:
+  template <typename Wire, typename M>
+  dds_return_t write(std::size_t t, const M& m) {
+    Wire wire;
+    cyclonedds::toWire(m, wire);
+    return dds_write(writers_[t], &wire.sample);
+  }
+
+  template <typename C>
+  static void onData(dds_entity_t reader, void* arg) {  // a Cyclone thread: convert and enqueue only
+    auto* inbox = static_cast<detail::Inbox*>(arg);
+    void* samples[16] = {nullptr};
+    dds_sample_info_t infos[16];
+    for (;;) {
+      const dds_return_t n = dds_take(reader, samples, infos, 16, 16);
+      if (n <= 0) break;
+      for (dds_return_t i = 0; i < n; ++i)
+        if (infos[i].valid_data) inbox->push(cyclonedds::fromWire(*static_cast<const C*>(samples[i])));
+      dds_return_loan(reader, samples, n);
+    }
+  }
+
+  template <typename C>
+  std::optional<std::string> add(Topic t, const DdsOptions& options) {
+    const auto i = static_cast<std::size_t>(t);
+    const std::string name(topicName(t));
+    const dds_entity_t topic = dds_create_topic(participant_, Descriptor<C>::get(), name.c_str(), nullptr, nullptr);
+    if (topic < 0) return "Cyclone DDS refused to create topic " + name + ": " + why(topic);
+    dds_qos_t* wq = qosFor(t, false);
+    writers_[i] = dds_create_writer(participant_, topic, wq, nullptr);
+    dds_delete_qos(wq);
+    if (writers_[i] < 0) return "Cyclone DDS refused to create a writer on " + name + ": " + why(writers_[i]);
+    if (options.topics.has(t)) {
+      dds_listener_t* listener = dds_create_listener(&inbox_);
+      dds_lset_data_available(listener, &CycloneDdsBus::onData<C>);
+      dds_qos_t* rq = qosFor(t, true);
+      const dds_entity_t reader = dds_create_reader(participant_, topic, rq, listener);
+      dds_delete_qos(rq);
+      dds_delete_listener(listener);
+      if (reader < 0) return "Cyclone DDS refused to create a reader on " + name + ": " + why(reader);
+    }
+    return std::nullopt;
+  }
+
+  dds_entity_t participant_ = 0;
+  std::array<dds_entity_t, kTopicCount> writers_{};
+  detail::Inbox inbox_;
+};
+
+}  // namespace
+
+std::string ddsVendor() { return std::string("cyclonedds ") + DDS_VERSION; }
+
+Result<std::unique_ptr<Bus>> makeDdsBus(const DdsOptions& options) {
+  auto bus = std::make_unique<CycloneDdsBus>();
+  if (auto error = bus->open(options)) return Error{*error};
+  return std::unique_ptr<Bus>(std::move(bus));
+}
+
+}  // namespace pursuit::dds
