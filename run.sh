@@ -1,21 +1,24 @@
 #!/usr/bin/env bash
-# pursuit — build and run. `./run.sh demo` runs the paper experiment; `./run.sh test` runs every test.
-# Installs the Debian packages the project needs when one is missing (idempotent, silent when all are there).
+# pursuit — build and run. `./run.sh demo` runs the paper experiment over DDS; `./run.sh test` runs every
+# test in both vendors' build trees. Installs the Debian packages the project needs when one is missing
+# (idempotent, silent when all are there).
 set -euo pipefail
 cd "$(dirname "$0")"
 
-PACKAGES=(cmake g++ make libeigen3-dev libspdlog-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
-          libgtest-dev libbenchmark-dev gnuplot-nox)
-BUILD=build
+PACKAGES=(cmake g++ make python3 iproute2 libeigen3-dev libspdlog-dev libyaml-cpp-dev nlohmann-json3-dev
+          libcli11-dev libgtest-dev libbenchmark-dev gnuplot-nox
+          libfastrtps-dev fastddsgen fastdds-tools cyclonedds-dev cyclonedds-tools)
+VENDORS=(fastdds cyclonedds)
 JOBS=$(nproc 2>/dev/null || echo 2)
 
 usage() {
   cat <<'TXT'
 usage: ./run.sh COMMAND
-  demo    the paper experiment in process: 40 fixed-start episodes (YAMAM vs AGR, Q-learning), Table 1
-  test    build and run the whole test suite (ctest)
-  build   configure and build only, into build/
-  bench   build and run the micro-benchmarks
+  demo    the paper experiment over DDS: the world and 12 agent processes, 40 fixed-start episodes with
+          YAMAM, then 40 with AGR (Q-learning), Table 1 of each
+  test    build both vendors (build/fastdds, build/cyclonedds) and run the whole ctest in each
+  build   configure and build both vendors only
+  bench   build and run the micro-benchmarks (Fast DDS tree)
 TXT
 }
 
@@ -32,31 +35,56 @@ install_missing() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
 }
 
+other() { [ "$1" = fastdds ] && echo cyclonedds || echo fastdds; }
+
 build() {
   install_missing
-  cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build "$BUILD" -j "$JOBS" >/dev/null
+  for v in "${VENDORS[@]}"; do
+    cmake -S . -B "build/$v" -DCMAKE_BUILD_TYPE=Release -DPURSUIT_DDS="$v" \
+      -DPURSUIT_OTHER_EXE="$PWD/build/$(other "$v")/cli/pursuit" >/dev/null
+  done
+  for v in "${VENDORS[@]}"; do cmake --build "build/$v" -j "$JOBS" >/dev/null; done
+}
+
+# Runs "$@" where DDS traffic cannot leave this machine: in a private network namespace when we may create
+# one (root), otherwise as it is.
+on_private_network() {
+  local ns="pursuit-demo-$$"
+  if [ "$(id -u)" -eq 0 ] && ip netns add "$ns" 2>/dev/null; then
+    ip netns exec "$ns" ip link set lo up
+    trap 'ip netns pids '"$ns"' 2>/dev/null | xargs -r kill 2>/dev/null; ip netns del '"$ns"' 2>/dev/null || true' EXIT
+    ip netns exec "$ns" "$@"
+  else
+    "$@"
+  fi
 }
 
 case "${1:-}" in
   demo)
     build
-    out=out/demo
-    "$BUILD/cli/pursuit" sim --scenario scenarios/paper.yaml --episodes 40 --coalition yamam,agr \
-      --planner qlearning --out "$out"
-    echo "results: $out/yamam/results.json, $out/agr/results.json"
+    export FASTRTPS_DEFAULT_PROFILES_FILE="$PWD/config/fastdds/localhost.xml"
+    export CYCLONEDDS_URI="file://$PWD/config/cyclonedds/localhost.xml"
+    for method in yamam agr; do
+      echo "== $method: world + 12 agent processes over $(build/fastdds/cli/pursuit --version)"
+      on_private_network build/fastdds/cli/pursuit launch --scenario scenarios/paper.yaml --episodes 40 \
+        --coalition "$method" --domain 11 --out "out/demo/$method" --timeout 600
+    done
+    echo "results: out/demo/yamam/results.json, out/demo/agr/results.json"
     ;;
   test)
     build
-    ctest --test-dir "$BUILD" --output-on-failure -j "$JOBS"
+    for v in "${VENDORS[@]}"; do
+      echo "== ctest: $v"
+      ctest --test-dir "build/$v" --output-on-failure -j "$JOBS"
+    done
     ;;
   build)
     build
     ;;
   bench)
     build
-    "$BUILD/bench/coalition_bench"
-    "$BUILD/bench/simulation_bench"
+    build/fastdds/bench/coalition_bench
+    build/fastdds/bench/simulation_bench
     ;;
   -h|--help|help)
     usage

@@ -25,6 +25,9 @@ pursuit_unit_test(agents_tests
   agents/capture_slots_test.cpp
   agents/planner_test.cpp
 )
+pursuit_unit_test(runtime_tests
+  runtime/untrusted_messages_test.cpp
+)
 pursuit_unit_test(cli_tests
   cli/solve_command_test.cpp
   cli/simulation_test.cpp
@@ -35,3 +38,22 @@ add_test(NAME cli.exit_codes COMMAND ${CMAKE_COMMAND}
          -DPURSUIT=$<TARGET_FILE:pursuit> -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/exit_codes
          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/exit_codes.cmake)
 set_tests_properties(cli.exit_codes PROPERTIES LABELS unit TIMEOUT 120)
+
+# Real DDS processes (label `integration`): the same names in both vendors' build trees. Each test runs in
+# its own network namespace with a watchdog (run_dds.sh); exit 77 means the machine cannot host one.
+set(PURSUIT_OTHER_EXE "" CACHE FILEPATH "pursuit built against the other DDS vendor, for the mixed-vendor test")
+function(pursuit_dds_test name)
+  add_test(NAME ${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/run_dds.sh
+           --exe $<TARGET_FILE:pursuit> --name ${name} ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endfunction()
+pursuit_dds_test(dds.fixed_start --episodes 2)
+pursuit_dds_test(dds.random_spawn --episodes 2 --spawn random)
+if(PURSUIT_OTHER_EXE)
+  pursuit_dds_test(dds.mixed_vendor --episodes 2 --other ${PURSUIT_OTHER_EXE})
+else()
+  # Not configured for it: the test fails and says why (./run.sh test configures both trees for it).
+  add_test(NAME dds.mixed_vendor COMMAND ${CMAKE_COMMAND} -E false)
+  set_tests_properties(dds.mixed_vendor PROPERTIES LABELS integration
+                       ENVIRONMENT "REASON=PURSUIT_OTHER_EXE is not set: configure with the other vendor's pursuit")
+endif()

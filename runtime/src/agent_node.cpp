@@ -76,6 +76,8 @@ struct AgentNode::State {
   std::uint64_t rejected = 0;
 
   Clock::time_point next_heartbeat{};
+  Clock::time_point started_at = Clock::now();
+  std::set<std::uint32_t> never_heard_lost;  // pursuers given up on before any heartbeat
   std::map<std::uint32_t, Clock::time_point> last_seen;  // peers' heartbeats
   std::set<std::uint32_t> live_peers;                    // pursuers whose lease holds
 
@@ -109,10 +111,15 @@ struct AgentNode::State {
     bus.publish(m);
   }
 
-  std::set<std::uint32_t> livePursuers() const {
+  // Pursuers whose lease holds; one not heard from yet counts as live during its first lease, so that the
+  // first epoch does not begin with a view that discovery has not completed.
+  std::set<std::uint32_t> livePursuers(Clock::time_point now) const {
     std::set<std::uint32_t> live;
-    for (const auto& [aid, role] : roles)
-      if (role == Role::kPursuer && (!options.heartbeats || live_peers.count(aid) || aid == id)) live.insert(aid);
+    for (const auto& [aid, role] : roles) {
+      if (role != Role::kPursuer) continue;
+      const bool unheard = !last_seen.count(aid) && now - started_at < options.lease;
+      if (!options.heartbeats || live_peers.count(aid) || aid == id || unheard) live.insert(aid);
+    }
     return live;
   }
 
@@ -131,7 +138,7 @@ struct AgentNode::State {
     for (const auto& t : tying.entries())
       if (std::binary_search(t.pursuers.begin(), t.pursuers.end(), id)) own.tying.push_back(t);
     agreement_started = true;
-    publish(agreement.start(in, own, livePursuers(), ms(now)));
+    publish(agreement.start(in, own, livePursuers(now), ms(now)));
   }
 
   static std::uint64_t ms(Clock::time_point t) {
@@ -282,6 +289,12 @@ void AgentNode::tick(Clock::time_point now) {
     s.bus.publish(m);
     s.next_heartbeat = now + s.options.heartbeat;
   }
+  if (s.pursuer && now - s.started_at > s.options.lease)
+    for (const auto& [aid, role] : s.roles)
+      if (role == Role::kPursuer && aid != s.id && !s.last_seen.count(aid) && s.never_heard_lost.insert(aid).second) {
+        spdlog::warn("agent {}: pursuer {} never heard from", s.id, aid);
+        s.publish(s.agreement.onPeerLost(aid, State::ms(now)));
+      }
   for (auto it = s.live_peers.begin(); it != s.live_peers.end();) {
     if (now - s.last_seen[*it] > s.options.lease) {
       spdlog::warn("agent {}: peer {} lost (lease)", s.id, *it);

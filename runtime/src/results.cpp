@@ -56,7 +56,7 @@ nlohmann::json toJson(const RunResult& run) {
     episodes.push_back({{"episode", e.episode}, {"ticks", e.ticks}, {"capture_times", times},
                         {"captured", e.captured}, {"mean_omega", e.mean_omega}, {"mean_reward", e.mean_reward},
                         {"mean_evader_utility", e.mean_evader_utility}, {"refused_moves", e.refused_moves},
-                        {"digest", hex16(e.digest)}});
+                        {"digest", hex16(e.digest)}, {"wall_us", e.wall_us}});
   }
   json epochs = json::array();
   for (const auto& ep : run.epochs) {

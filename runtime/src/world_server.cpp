@@ -54,6 +54,7 @@ struct WorldServer::State {
   std::uint32_t omega_ticks = 0, reward_count = 0, utility_count = 0;
   int epoch_index = -1;  // into run.epochs
   Clock::time_point epoch_began{};
+  Clock::time_point episode_began{};
   bool epoch_groups_known = false;
   RunResult run;
 
@@ -115,6 +116,7 @@ struct WorldServer::State {
     ++episode;
     game = std::make_unique<world::Game>(scenario.grid, spawnAgents(scenario, options.random_spawn, options.seed, episode));
     record = EpisodeRecord{};
+    episode_began = now;
     record.episode = episode;
     for (const auto& e : scenario.evaders) record.capture_times[e.id] = std::nullopt;
     omega_sum = reward_sum = utility_sum = 0;
@@ -222,6 +224,8 @@ struct WorldServer::State {
     record.mean_reward = reward_count ? reward_sum / reward_count : 0.0;
     record.mean_evader_utility = utility_count ? utility_sum / utility_count : 0.0;
     record.digest = game->digest();
+    record.wall_us = static_cast<std::uint64_t>(
+        std::chrono::duration_cast<std::chrono::microseconds>(now - episode_began).count());
     run.episodes.push_back(record);
     spdlog::info("world: episode {} over after {} ticks, {} captured", episode, record.ticks, record.captured);
     if (episode < options.episodes) {

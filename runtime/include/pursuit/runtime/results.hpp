@@ -33,6 +33,7 @@ struct EpisodeRecord {
   double mean_evader_utility = 0;
   std::uint32_t refused_moves = 0;
   std::uint64_t digest = 0;
+  std::uint64_t wall_us = 0;  // first state to last report, wall clock (0 in process)
 };
 
 struct RunResult {

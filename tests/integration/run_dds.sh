@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# Integration test: the world and one process per agent over real DDS (`pursuit launch`), in a private
+# network namespace (only its own loopback: nothing leaves it, and both vendors discover each other there),
+# compared digest by digest with `pursuit sim` on the same scenario, seed and episodes.
+#
+# usage: run_dds.sh --exe PURSUIT [--other OTHER_PURSUIT] [--episodes N] [--spawn random] [--name NAME]
+#   --other: run the odd pursuers and the evaders from OTHER (a build against the other DDS vendor).
+# Exit 77 (ctest: skipped) when this machine cannot create a network namespace (not root, no iproute2).
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+exe="" other="" episodes=2 spawn=scenario name=run extra=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --exe) exe="$2"; shift 2 ;;
+    --other) other="$2"; shift 2 ;;
+    --episodes) episodes="$2"; shift 2 ;;
+    --spawn) spawn="$2"; shift 2 ;;
+    --name) name="$2"; shift 2 ;;
+    *) echo "run_dds.sh: unknown argument $1" >&2; exit 2 ;;
+  esac
+done
+[ -x "$exe" ] || { echo "run_dds.sh: --exe '$exe' is not an executable" >&2; exit 2; }
+if [ -n "$other" ] && [ ! -x "$other" ]; then
+  echo "run_dds.sh: --other '$other' is not an executable (build the other vendor first)" >&2; exit 2
+fi
+scenario="$root/scenarios/paper.yaml"
+work="$(mktemp -d "${TMPDIR:-/tmp}/pursuit-it-$name.XXXXXX")"
+ns="pursuit-it-$$-$RANDOM"
+cleanup() {
+  ip netns pids "$ns" 2>/dev/null | xargs -r kill -9 2>/dev/null || true
+  ip netns del "$ns" 2>/dev/null || true
+  rm -rf "$work"
+}
+trap cleanup EXIT
+if ! ip netns add "$ns" 2>/dev/null; then
+  echo "run_dds.sh: cannot create a network namespace (needs root and iproute2): skipped" >&2
+  exit 77
+fi
+ip netns exec "$ns" ip link set lo up
+
+"$exe" sim --scenario "$scenario" --episodes "$episodes" --spawn "$spawn" --out "$work/sim" > "$work/sim.txt"
+
+args=(launch --scenario "$scenario" --episodes "$episodes" --spawn "$spawn" --domain 7 --out "$work/dds" --timeout 240)
+[ -n "$other" ] && args+=(--agent-exe "odd=$other" --agent-exe "100,101=$other")
+# The watchdog: launch stops every child and fails after --timeout; `timeout` stops launch itself.
+status=0
+timeout -k 5 260 ip netns exec "$ns" env \
+  FASTRTPS_DEFAULT_PROFILES_FILE="$root/config/fastdds/localhost.xml" \
+  CYCLONEDDS_URI="file://$root/config/cyclonedds/localhost.xml" \
+  "$exe" --log-level warn "${args[@]}" > "$work/launch.txt" 2> "$work/launch.err" || status=$?
+if [ "$status" -ne 0 ]; then
+  echo "run_dds.sh: pursuit launch exited with $status" >&2
+  tail -n 30 "$work/launch.err" >&2
+  exit 1
+fi
+python3 - "$work/sim/results.json" "$work/dds/results.json" <<'PY'
+import json, sys
+sim, dds = (json.load(open(p)) for p in sys.argv[1:3])
+a = [e["digest"] for e in sim["episodes"]]
+b = [e["digest"] for e in dds["episodes"]]
+print("sim digests:", a)
+print("dds digests:", b)
+if a != b:
+    sys.exit("trajectory digests differ between pursuit sim and the DDS run")
+for key in ("mean_capture_time", "capture_rate"):
+    if abs(sim["summary"][key] - dds["summary"][key]) > 1e-9:
+        sys.exit(f"summary.{key} differs: {sim['summary'][key]} vs {dds['summary'][key]}")
+rounds = [e["rounds"] for e in dds["epochs"]]
+if min(rounds) < 1:
+    sys.exit(f"an epoch without a commit seen by the world: {rounds}")
+print("epochs (rounds, agreement_us):", [(e["rounds"], e["agreement_us"]) for e in dds["epochs"]])
+PY
+echo "run_dds.sh: $name passed"
