@@ -144,6 +144,12 @@ int main(int argc, char** argv) {
                          "[odd=|even=|ID,ID=]PATH: run those agents (all without a selector) from another build");
   launch_cmd->add_option("--timeout", launch.timeout_s, "Stop everything and fail after this many seconds (0: never)");
 
+  pursuit::cli::ViewArgs view;
+  CLI::App* view_cmd = app.add_subcommand("view", "Watch a running domain: the map, then one line per world state");
+  view_cmd->add_option("--domain", view.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  view_cmd->add_flag("--once", view.once, "Exit as soon as the map has arrived");
+  view_cmd->add_option("--timeout", view.timeout_s, "Give up (exit 1) after this many seconds (0: never)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -159,6 +165,7 @@ int main(int argc, char** argv) {
   pursuit::cli::installStopHandlers();
   if (*world_cmd) return pursuit::cli::runWorld(world);
   if (*agent_cmd) return pursuit::cli::runAgent(agent);
+  if (*view_cmd) return pursuit::cli::runView(view);
   if (*launch_cmd) {
     std::error_code ec;
     launch.self = std::filesystem::canonical("/proc/self/exe", ec).string();

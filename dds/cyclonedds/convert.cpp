@@ -168,10 +168,11 @@ void toWire(const AgentStatusMsg& m, AgentStatusWire& w) {
   w.sample.epoch = m.epoch;
   w.sample.committed = m.committed ? 1 : 0;
   copyString(w.sample.vendor, m.vendor);
+  w.sample.peers = m.peers;
 }
 
 Message fromWire(const pursuit_AgentStatus& w) {
-  return AgentStatusMsg{w.agent_id, w.role, w.episode, w.tick, w.epoch, w.committed != 0, stringOf(w.vendor)};
+  return AgentStatusMsg{w.agent_id, w.role, w.episode, w.tick, w.epoch, w.committed != 0, stringOf(w.vendor), w.peers};
 }
 
 }  // namespace pursuit::dds::cyclonedds

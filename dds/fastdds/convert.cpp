@@ -158,11 +158,12 @@ RoleCommitMsg fromWire(const ::pursuit::RoleCommit& w) {
   w.epoch(m.epoch);
   w.committed(m.committed ? 1 : 0);
   w.vendor(m.vendor.substr(0, 32));
+  w.peers(m.peers);
   return w;
 }
 
 AgentStatusMsg fromWire(const ::pursuit::AgentStatus& w) {
-  return {w.agent_id(), w.role(), w.episode(), w.tick(), w.epoch(), w.committed() != 0, w.vendor().to_string()};
+  return {w.agent_id(), w.role(), w.episode(), w.tick(), w.epoch(), w.committed() != 0, w.vendor().to_string(), w.peers()};
 }
 
 }  // namespace pursuit::dds::fastdds

@@ -76,7 +76,7 @@ struct AgentNode::State {
   std::uint64_t rejected = 0;
 
   Clock::time_point next_heartbeat{};
-  Clock::time_point started_at = Clock::now();
+  Clock::time_point started_at = Clock::time_point::max();  // the first world state
   std::set<std::uint32_t> never_heard_lost;  // pursuers given up on before any heartbeat
   std::map<std::uint32_t, Clock::time_point> last_seen;  // peers' heartbeats
   std::set<std::uint32_t> live_peers;                    // pursuers whose lease holds
@@ -117,7 +117,7 @@ struct AgentNode::State {
     std::set<std::uint32_t> live;
     for (const auto& [aid, role] : roles) {
       if (role != Role::kPursuer) continue;
-      const bool unheard = !last_seen.count(aid) && now - started_at < options.lease;
+      const bool unheard = !last_seen.count(aid) && (now < started_at || now - started_at < options.lease);
       if (!options.heartbeats || live_peers.count(aid) || aid == id || unheard) live.insert(aid);
     }
     return live;
@@ -146,6 +146,7 @@ struct AgentNode::State {
   }
 
   void onState(const dds::WorldStateMsg& m, Clock::time_point now) {
+    if (started_at == Clock::time_point::max()) started_at = now;
     if (m.phase == dds::Phase::kRunOver) {
       if (pursuer) pursuer->endRole();
       done = true;
@@ -265,7 +266,7 @@ void AgentNode::handle(const dds::Message& message, Clock::time_point now) {
       return;
     }
     if (s.options.heartbeats && !s.live_peers.count(sender))
-      s.onStatus(dds::AgentStatusMsg{sender, 0, 0, 0, 0, false, ""}, now);  // a message proves its sender alive
+      s.onStatus(dds::AgentStatusMsg{sender, 0, 0, 0, 0, false, "", 0}, now);  // a message proves its sender alive
     const auto t = State::ms(now);
     if (auto* a = std::get_if<dds::SkillAdvertMsg>(&message)) s.publish(s.agreement.onAdvert(*a, t));
     else if (auto* p = std::get_if<dds::RoleProposalMsg>(&message)) s.publish(s.agreement.onProposal(*p, t));
@@ -286,10 +287,11 @@ void AgentNode::tick(Clock::time_point now) {
     m.epoch = s.agreement.epoch();
     m.committed = s.agreement.decision().has_value();
     m.vendor = s.bus.vendor().substr(0, 32);
+    m.peers = s.pursuer ? static_cast<std::uint32_t>(s.live_peers.size()) : 0;
     s.bus.publish(m);
     s.next_heartbeat = now + s.options.heartbeat;
   }
-  if (s.pursuer && now - s.started_at > s.options.lease)
+  if (s.pursuer && s.started_at != Clock::time_point::max() && now - s.started_at > s.options.lease)
     for (const auto& [aid, role] : s.roles)
       if (role == Role::kPursuer && aid != s.id && !s.last_seen.count(aid) && s.never_heard_lost.insert(aid).second) {
         spdlog::warn("agent {}: pursuer {} never heard from", s.id, aid);

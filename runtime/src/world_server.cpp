@@ -45,6 +45,7 @@ struct WorldServer::State {
   Clock::time_point deadline{};
   Clock::time_point startup_deadline{};
   std::map<std::uint32_t, Clock::time_point> last_seen;
+  std::map<std::uint32_t, std::uint32_t> peers_heard;  // from each agent's heartbeat
   std::set<std::uint32_t> lost;
   std::uint64_t missing = 0, rejected = 0;
 
@@ -288,11 +289,22 @@ struct WorldServer::State {
   void onStatus(const dds::AgentStatusMsg& m, Clock::time_point now) {
     if (!roles.count(m.agent_id)) return;
     last_seen[m.agent_id] = now;
+    peers_heard[m.agent_id] = m.peers;
     if (lost.erase(m.agent_id)) spdlog::warn("world: agent {} is back", m.agent_id);
-    if (stage == Stage::kWaitingForAgents && last_seen.size() == roles.size()) {
-      spdlog::info("world: all {} agents present", roles.size());
+    if (stage == Stage::kWaitingForAgents && ready()) {
+      spdlog::info("world: all {} agents present, the pursuers hear each other", roles.size());
       beginEpisode(now);
     }
+  }
+
+  // Every agent is present and every pursuer hears every other pursuer: the first epoch's views are full.
+  bool ready() const {
+    if (last_seen.size() != roles.size()) return false;
+    std::uint32_t pursuers = 0;
+    for (const auto& [id, role] : roles) pursuers += role == Role::kPursuer;
+    for (const auto& [id, role] : roles)
+      if (role == Role::kPursuer && peers_heard.at(id) + 1 < pursuers) return false;
+    return true;
   }
 };
 

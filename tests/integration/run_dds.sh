@@ -54,6 +54,8 @@ if [ "$status" -ne 0 ]; then
   tail -n 30 "$work/launch.err" >&2
   exit 1
 fi
+show_logs() { echo "--- launch stderr (last lines):" >&2; tail -n 40 "$work/launch.err" >&2; }
+trap 'status=$?; [ $status -ne 0 ] && [ -f "$work/launch.err" ] && show_logs; cleanup' EXIT
 python3 - "$work/sim/results.json" "$work/dds/results.json" <<'PY'
 import json, sys
 sim, dds = (json.load(open(p)) for p in sys.argv[1:3])

@@ -42,7 +42,14 @@ struct LaunchArgs {
   std::uint32_t timeout_s = 0;          // 0: no limit
 };
 
+struct ViewArgs {
+  int domain = 0;
+  bool once = false;            // exit as soon as the map arrived
+  std::uint32_t timeout_s = 0;  // 0: until the run is over
+};
+
 int runWorld(const WorldArgs& args);
+int runView(const ViewArgs& args);
 int runAgent(const AgentArgs& args);
 int runLaunch(const LaunchArgs& args);
 

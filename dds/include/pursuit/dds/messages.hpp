@@ -66,6 +66,7 @@ struct AgentStatusMsg {
   std::uint32_t epoch = 0;
   bool committed = false;
   std::string vendor;
+  std::uint32_t peers = 0;  // pursuers whose heartbeat it hears (0 for an evader)
 };
 
 using Message = std::variant<GridMapMsg, WorldStateMsg, MoveIntentMsg, SkillAdvertMsg, RoleProposalMsg,

@@ -1,0 +1,41 @@
+// `pursuit view`: a read-only observer of a running domain — the map, then one line per world state.
+#include <iostream>
+
+#include "pursuit/cli/process_commands.hpp"
+#include "pursuit/dds/dds_bus.hpp"
+
+namespace pursuit::cli {
+
+int runView(const ViewArgs& args) {
+  dds::DdsOptions options{args.domain, "pursuit view", {}};
+  options.topics.add(dds::Topic::kMap).add(dds::Topic::kState);
+  auto bus = dds::makeDdsBus(options);
+  if (!bus) {
+    std::cerr << "pursuit view: " << bus.error().message << "\n";
+    return 1;
+  }
+  const auto deadline = dds::Clock::now() + std::chrono::seconds(args.timeout_s == 0 ? 1u << 30 : args.timeout_s);
+  bool have_map = false;
+  while (!stopRequested() && dds::Clock::now() < deadline) {
+    auto m = bus.value()->receive(std::min(deadline, dds::Clock::now() + std::chrono::milliseconds(100)));
+    if (!m) continue;
+    if (auto* map = std::get_if<dds::GridMapMsg>(&*m)) {
+      int obstacles = 0;
+      for (auto c : map->cells) obstacles += c;
+      std::cout << "map " << map->width << "x" << map->height << " scenario '" << map->scenario << "' obstacles "
+                << obstacles << std::endl;
+      have_map = true;
+      if (args.once) return 0;
+    } else if (auto* st = std::get_if<dds::WorldStateMsg>(&*m)) {
+      std::cout << "episode " << st->episode << " tick " << st->tick << " task_epoch " << st->task_epoch
+                << " agents " << st->agents.size() << " phase " << static_cast<int>(st->phase) << std::endl;
+      if (st->phase == dds::Phase::kRunOver && !args.once) return 0;
+    }
+  }
+  if (stopRequested()) return 130;
+  std::cerr << "pursuit view: " << (have_map ? "timeout" : "no map received on domain " + std::to_string(args.domain))
+            << " after " << args.timeout_s << " s\n";
+  return 1;
+}
+
+}  // namespace pursuit::cli
