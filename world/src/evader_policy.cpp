@@ -20,19 +20,29 @@ Action randomAction(const std::vector<Action>& legal, Rng& rng) {
   return legal[rng.below(static_cast<std::uint32_t>(legal.size()))];
 }
 
-// The legal action maximizing the geodesic distance to the nearest pursuer; ties by the Rng.
+// The legal action maximizing the geodesic distance to the nearest pursuer; ties by the Rng. With every
+// field at hand the distances are looked up; otherwise one multi-source search gives the same values.
 Action fleeAction(const Game& game, const std::vector<Action>& legal, Cell from, Rng& rng,
                   GeodesicDistances& distances) {
+  std::vector<Cell> pursuers;
+  for (const Agent& p : game.agents())
+    if (p.role == Role::kPursuer && p.active) pursuers.push_back(p.pos);
+  std::vector<std::uint16_t> nearest_field;
+  if (!distances.complete()) nearest_field = distances.nearestOf(pursuers);
   std::vector<Action> best;
   int best_distance = -1;
   for (Action a : legal) {
     const Cell target = step(from, a);
-    const auto& field = distances.fieldTo(target);
     int nearest = std::numeric_limits<int>::max();
-    for (const Agent& p : game.agents()) {
-      if (p.role != Role::kPursuer || !p.active) continue;
-      const int d = field[game.grid().index(p.pos)];
-      nearest = std::min(nearest, d == 0xFFFF ? GeodesicDistances::kUnreachable : d);
+    if (!distances.complete()) {
+      const int d = nearest_field[game.grid().index(target)];
+      if (!pursuers.empty()) nearest = d == 0xFFFF ? GeodesicDistances::kUnreachable : d;
+    } else {
+      const auto& field = distances.fieldTo(target);
+      for (Cell p : pursuers) {
+        const int d = field[game.grid().index(p)];
+        nearest = std::min(nearest, d == 0xFFFF ? GeodesicDistances::kUnreachable : d);
+      }
     }
     if (nearest > best_distance) {
       best_distance = nearest;

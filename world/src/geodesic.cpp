@@ -8,7 +8,8 @@ namespace pursuit::world {
 GeodesicDistances::GeodesicDistances(const Grid& grid, std::size_t max_fields)
     : grid_(grid),
       max_fields_(max_fields == 0 ? static_cast<std::size_t>(grid.cellCount()) : max_fields),
-      fields_(static_cast<std::size_t>(grid.cellCount())) {
+      fields_(static_cast<std::size_t>(grid.cellCount())),
+      last_used_(static_cast<std::size_t>(grid.cellCount()), 0) {
   assert(grid.cellCount() < kNone);
 }
 
@@ -20,13 +21,23 @@ int GeodesicDistances::distance(Cell from, Cell to) {
 
 const std::vector<std::uint16_t>& GeodesicDistances::fieldTo(Cell target) {
   assert(grid_.inside(target));
-  auto& slot = fields_[grid_.index(target)];
+  const int index = grid_.index(target);
+  auto& slot = fields_[index];
+  last_used_[index] = ++clock_;
   if (!slot) {
-    if (cached_ >= max_fields_) {  // bounded memory: start the cache afresh
-      for (auto& f : fields_) f.reset();
-      cached_ = 0;
+    std::unique_ptr<std::vector<std::uint16_t>> reuse;
+    if (cached_ >= max_fields_) {  // bounded memory: the least recently used field makes room
+      std::size_t oldest = 0;
+      std::uint64_t age = UINT64_MAX;
+      for (std::size_t i = 0; i < fields_.size(); ++i)
+        if (fields_[i] && static_cast<int>(i) != index && last_used_[i] < age) {
+          age = last_used_[i];
+          oldest = i;
+        }
+      reuse = std::move(fields_[oldest]);
+      --cached_;
     }
-    slot = std::make_unique<std::vector<std::uint16_t>>();
+    slot = reuse ? std::move(reuse) : std::make_unique<std::vector<std::uint16_t>>();
     compute(target, *slot);
     ++cached_;
   }
@@ -37,6 +48,30 @@ void GeodesicDistances::precomputeAll() {
   if (max_fields_ < static_cast<std::size_t>(grid_.cellCount())) return;
   for (int i = 0; i < grid_.cellCount(); ++i)
     if (!grid_.isObstacle(grid_.cellAt(i))) fieldTo(grid_.cellAt(i));
+  complete_ = true;
+}
+
+std::vector<std::uint16_t> GeodesicDistances::nearestOf(const std::vector<Cell>& sources) const {
+  std::vector<std::uint16_t> field(static_cast<std::size_t>(grid_.cellCount()), kNone);
+  std::vector<int> queue;
+  queue.reserve(static_cast<std::size_t>(grid_.cellCount()));
+  for (Cell s : sources) {
+    if (grid_.isObstacle(s) || field[grid_.index(s)] == 0) continue;
+    field[grid_.index(s)] = 0;
+    queue.push_back(grid_.index(s));
+  }
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const Cell c = grid_.cellAt(queue[head]);
+    const auto next = static_cast<std::uint16_t>(field[queue[head]] + 1);
+    for (Cell n : neighbours(c)) {
+      if (grid_.isObstacle(n)) continue;
+      const int i = grid_.index(n);
+      if (field[i] != kNone) continue;
+      field[i] = next;
+      queue.push_back(i);
+    }
+  }
+  return field;
 }
 
 void GeodesicDistances::compute(Cell target, std::vector<std::uint16_t>& field) const {
