@@ -8,10 +8,7 @@
 #include "pursuit/agents/path_guide.hpp"
 #include "pursuit/agents/planner.hpp"
 
-namespace pursuit::world {
-inline void PrintTo(const Cell& c, std::ostream* os) { *os << "(" << c.x << ", " << c.y << ")"; }
-inline void PrintTo(Action a, std::ostream* os) { *os << actionName(a); }
-}  // namespace pursuit::world
+#include "../world/print.hpp"
 
 namespace {
 namespace w = pursuit::world;

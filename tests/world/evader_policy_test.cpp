@@ -10,10 +10,7 @@
 
 #include "pursuit/world/evader_policy.hpp"
 
-namespace pursuit::world {
-inline void PrintTo(const Cell& c, std::ostream* os) { *os << "(" << c.x << ", " << c.y << ")"; }
-inline void PrintTo(Action a, std::ostream* os) { *os << actionName(a); }
-}  // namespace pursuit::world
+#include "print.hpp"
 
 namespace {
 namespace w = pursuit::world;
