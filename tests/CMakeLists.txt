@@ -64,3 +64,8 @@ if(PURSUIT_OTHER_EXE)
            --exe $<TARGET_FILE:pursuit> --observer ${PURSUIT_OTHER_EXE})
   set_tests_properties(dds.late_observer_other_vendor PROPERTIES LABELS integration TIMEOUT 120 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 endif()
+
+# A hostile participant on the run's domain: every kind of bad message, refused, the digests unchanged.
+add_executable(pursuit_inject integration/inject_main.cpp)
+target_link_libraries(pursuit_inject PRIVATE pursuit::dds)
+pursuit_dds_test(dds.hostile_messages --episodes 2 --inject $<TARGET_FILE:pursuit_inject>)

@@ -31,7 +31,9 @@ dds_qos_t* qosFor(Topic t, bool reader) {
   const bool transient = t != Topic::kIntent && t != Topic::kStatus;
   dds_qset_reliability(q, reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT, DDS_SECS(1));
   dds_qset_durability(q, transient ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+  // Writers keep the last sample per key; readers a few, so that a second writer of the same key (a stale
+  // or a hostile one) cannot push an agent's own sample out before the listener takes it.
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, reader ? 16 : 1);
   if (reader) dds_qset_ignorelocal(q, DDS_IGNORELOCAL_PARTICIPANT);  // own messages are not delivered back
   return q;
 }

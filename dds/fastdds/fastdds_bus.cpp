@@ -26,6 +26,8 @@ namespace f = eprosima::fastdds::dds;
 
 // DESIGN §7: every topic reliable except the heartbeat; transient-local for map, state and the coalition
 // topics; keep-last 1 (per key). Writers heartbeat every 50 ms so that late readers get the history at once.
+constexpr int kReaderDepth = 16;
+
 void applyQos(Topic t, f::DataWriterQos& w, f::DataReaderQos& r) {
   const bool reliable = t != Topic::kStatus;
   const bool transient = t != Topic::kIntent && t != Topic::kStatus;
@@ -34,14 +36,17 @@ void applyQos(Topic t, f::DataWriterQos& w, f::DataReaderQos& r) {
   w.durability().kind = transient ? f::TRANSIENT_LOCAL_DURABILITY_QOS : f::VOLATILE_DURABILITY_QOS;
   r.durability().kind = w.durability().kind;
   w.history().kind = r.history().kind = f::KEEP_LAST_HISTORY_QOS;
-  w.history().depth = r.history().depth = 1;
+  w.history().depth = 1;
+  // Readers keep a few samples per key, so that a second writer of the same key (a stale or a hostile
+  // one) cannot push an agent's own sample out before the listener takes it.
+  r.history().depth = kReaderDepth;
   w.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50'000'000);
   // One instance per agent (4096 at most on the wire); Fast DDS's default of 10 instances would silently
   // drop every agent past the tenth.
   for (auto* limits : {&w.resource_limits(), &r.resource_limits()}) {
     limits->max_instances = 4096;
-    limits->max_samples_per_instance = 1;
-    limits->max_samples = 4096;
+    limits->max_samples_per_instance = limits == &r.resource_limits() ? kReaderDepth : 1;
+    limits->max_samples = 4096 * kReaderDepth;
     limits->allocated_samples = 16;
   }
   // Samples are allocated as they come, not preallocated to the (large) IDL bounds.

@@ -9,7 +9,7 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
-exe="" other="" episodes=2 spawn=scenario name=run extra=()
+exe="" other="" inject="" episodes=2 spawn=scenario name=run
 while [ $# -gt 0 ]; do
   case "$1" in
     --exe) exe="$2"; shift 2 ;;
@@ -17,6 +17,7 @@ while [ $# -gt 0 ]; do
     --episodes) episodes="$2"; shift 2 ;;
     --spawn) spawn="$2"; shift 2 ;;
     --name) name="$2"; shift 2 ;;
+    --inject) inject="$2"; shift 2 ;;
     *) echo "run_dds.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -43,6 +44,11 @@ ip netns exec "$ns" ip link set lo up
 
 args=(launch --scenario "$scenario" --episodes "$episodes" --spawn "$spawn" --domain 7 --out "$work/dds" --timeout 240)
 [ -n "$other" ] && args+=(--agent-exe "odd=$other" --agent-exe "100,101=$other")
+env_ns=(ip netns exec "$ns" env FASTRTPS_DEFAULT_PROFILES_FILE="$root/config/fastdds/localhost.xml"
+        CYCLONEDDS_URI="file://$root/config/cyclonedds/localhost.xml")
+if [ -n "$inject" ]; then  # the hostile participant joins the domain before the run and stays to its end
+  timeout -k 5 250 "${env_ns[@]}" "$inject" --domain 7 --seconds 240 > "$work/inject.txt" 2>&1 &
+fi
 # The watchdog: launch stops every child and fails after --timeout; `timeout` stops launch itself.
 status=0
 timeout -k 5 260 ip netns exec "$ns" env \
@@ -73,4 +79,12 @@ if min(rounds) < 1:
     sys.exit(f"an epoch without a commit seen by the world: {rounds}")
 print("epochs (rounds, agreement_us):", [(e["rounds"], e["agreement_us"]) for e in dds["epochs"]])
 PY
+if [ -n "$inject" ]; then
+  wait || true
+  cat "$work/inject.txt"
+  grep -q "hostile messages" "$work/inject.txt" || { echo "the injector did not run" >&2; exit 1; }
+  refused=$(grep -c "refused" "$work/launch.err" || true)
+  echo "refusals logged: $refused"
+  [ "$refused" -gt 0 ] || { echo "no refusal was logged" >&2; exit 1; }
+fi
 echo "run_dds.sh: $name passed"
