@@ -76,6 +76,7 @@ int runSim(const SimArgs& args) {
 int main(int argc, char** argv) {
   CLI::App app{"pursuit: a decentralized multi-agent pursuit-evasion middleware (YAMAM coalitions, Q-learning)"};
   app.require_subcommand(1);
+  app.option_defaults()->always_capture_default();  // --help shows every default
   app.set_version_flag("--version", std::string("pursuit ") + PURSUIT_VERSION + " (" + pursuit::dds::ddsVendor() + ")");
   std::string log_level = "warn";
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off")
