@@ -242,10 +242,6 @@ const world::Game& GameCache::gameOf(const world::Scenario& scenario, const dds:
   return *game_;
 }
 
-namespace {
-std::uint32_t agentOf(const dds::Message& m) { return dds::keyOf(m); }
-}  // namespace
-
 AgentNode::AgentNode(const world::Scenario& scenario, std::uint32_t id, AgentNodeOptions options, dds::Bus& bus)
     : s_(std::make_unique<State>(scenario, id, std::move(options), bus)) {}
 AgentNode::~AgentNode() = default;
@@ -259,7 +255,7 @@ void AgentNode::handle(const dds::Message& message, Clock::time_point now) {
   } else if (auto* status = std::get_if<dds::AgentStatusMsg>(&message)) {
     s.onStatus(*status, now);
   } else if (s.pursuer) {  // the coalition topics; the agreement keeps those of an epoch it has not begun
-    const std::uint32_t sender = agentOf(message);
+    const std::uint32_t sender = dds::keyOf(message);
     if (!s.roles.count(sender) || s.roles.at(sender) != Role::kPursuer) {
       ++s.rejected;
       spdlog::warn("agent {}: coalition message from {} ignored: not a pursuer of the scenario", s.id, sender);
