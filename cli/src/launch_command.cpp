@@ -80,15 +80,16 @@ int runLaunch(const LaunchArgs& args) {
   std::vector<std::string> common_run;
   if (args.seed) common_run = {"--seed", std::to_string(*args.seed)};
   std::vector<Child> children;
-  std::vector<std::string> world_argv = {args.self, "world", "--scenario", args.scenario, "--episodes",
-                                         std::to_string(args.episodes), "--domain", domain, "--out", out,
-                                         "--spawn", args.spawn};
+  std::vector<std::string> world_argv = {args.self,      "--log-level", args.log_level, "world", "--scenario",
+                                         args.scenario,  "--episodes",  std::to_string(args.episodes),
+                                         "--domain",     domain,        "--out",        out,     "--spawn",
+                                         args.spawn};
   world_argv.insert(world_argv.end(), common_run.begin(), common_run.end());
   if (!args.coalition.empty()) world_argv.insert(world_argv.end(), {"--coalition", args.coalition});
   children.push_back({spawn(world_argv), "world"});
   auto agent = [&](std::uint32_t id, const char* role) {
-    std::vector<std::string> argv = {exeFor(id, args), "agent", "--role", role, "--id", std::to_string(id),
-                                     "--scenario", args.scenario, "--domain", domain};
+    std::vector<std::string> argv = {exeFor(id, args), "--log-level", args.log_level, "agent", "--role", role,
+                                     "--id", std::to_string(id), "--scenario", args.scenario, "--domain", domain};
     argv.insert(argv.end(), common_run.begin(), common_run.end());
     if (!args.coalition.empty()) argv.insert(argv.end(), {"--coalition", args.coalition});
     children.push_back({spawn(argv), std::string(role) + " " + std::to_string(id) + " (" + argv[0] + ")"});

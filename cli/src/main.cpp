@@ -170,6 +170,7 @@ int main(int argc, char** argv) {
   if (*launch_cmd) {
     std::error_code ec;
     launch.self = std::filesystem::canonical("/proc/self/exe", ec).string();
+    launch.log_level = log_level;
     return pursuit::cli::runLaunch(launch);
   }
   return kUsageError;

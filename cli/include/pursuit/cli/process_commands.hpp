@@ -40,6 +40,7 @@ struct LaunchArgs {
   std::vector<std::string> agent_exes;  // [odd=|even=|ID,ID=]PATH
   std::string self;                     // this executable, for the children
   std::uint32_t timeout_s = 0;          // 0: no limit
+  std::string log_level = "warn";       // passed on to every child
 };
 
 struct ViewArgs {
