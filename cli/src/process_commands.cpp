@@ -114,9 +114,12 @@ int runAgent(const AgentArgs& args) {
   options.coalition = args.coalition.empty() ? scenario->coalition.method : args.coalition;
   options.seed = args.seed.value_or(scenario->seed);
   dds::DdsOptions dds_options{args.domain, "pursuit agent " + std::to_string(args.id), {}};
-  for (dds::Topic t : {dds::Topic::kMap, dds::Topic::kState, dds::Topic::kAdvert, dds::Topic::kProposal,
-                       dds::Topic::kCommit, dds::Topic::kStatus})
-    dds_options.topics.add(t);
+  // Evaders read the map and the state only; the coalition topics and the peers' heartbeats concern the
+  // pursuers, and every sample read costs this process a wake-up.
+  dds_options.topics.add(dds::Topic::kMap).add(dds::Topic::kState);
+  if (pursuer)
+    for (dds::Topic t : {dds::Topic::kAdvert, dds::Topic::kProposal, dds::Topic::kCommit, dds::Topic::kStatus})
+      dds_options.topics.add(t);
   auto bus = dds::makeDdsBus(dds_options);
   if (!bus) {
     std::cerr << "pursuit agent: " << bus.error().message << "\n";

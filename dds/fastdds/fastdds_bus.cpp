@@ -41,6 +41,9 @@ void applyQos(Topic t, f::DataWriterQos& w, f::DataReaderQos& r) {
   // one) cannot push an agent's own sample out before the listener takes it.
   r.history().depth = kReaderDepth;
   w.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50'000'000);
+  // No heartbeat piggybacked on every sample: each one makes every reader schedule an acknowledgement, a
+  // wake-up of its event thread; the periodic heartbeat above acknowledges in batches.
+  w.reliable_writer_qos().disable_heartbeat_piggyback = true;
   // One instance per agent (4096 at most on the wire); Fast DDS's default of 10 instances would silently
   // drop every agent past the tenth.
   for (auto* limits : {&w.resource_limits(), &r.resource_limits()}) {
