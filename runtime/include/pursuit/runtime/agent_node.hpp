@@ -34,7 +34,7 @@ struct AgentNodeOptions {
   std::chrono::milliseconds heartbeat{100};
   std::chrono::milliseconds lease{1000};
   std::chrono::milliseconds round_timeout{500};
-  std::size_t distance_fields = 512;           // cache bound of the agent's own distance fields
+  std::size_t distance_fields = 64;            // cache bound of the agent's own distance fields
   world::GeodesicDistances* shared = nullptr;  // in process: one precomputed cache for every agent
   GameCache* games = nullptr;                  // in process: one for every agent
 };
