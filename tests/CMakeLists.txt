@@ -57,6 +57,8 @@ else()
   set_tests_properties(dds.mixed_vendor PROPERTIES LABELS integration
                        ENVIRONMENT "REASON=PURSUIT_OTHER_EXE is not set: configure with the other vendor's pursuit")
 endif()
+add_test(NAME dds.launch_stops COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/launch_stops.sh --exe $<TARGET_FILE:pursuit>)
+set_tests_properties(dds.launch_stops PROPERTIES LABELS integration TIMEOUT 120 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 add_test(NAME dds.late_observer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/late_observer.sh --exe $<TARGET_FILE:pursuit>)
 set_tests_properties(dds.late_observer PROPERTIES LABELS integration TIMEOUT 120 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 if(PURSUIT_OTHER_EXE)

@@ -59,6 +59,8 @@ std::string exeFor(std::uint32_t id, const LaunchArgs& args) {
   return exe;
 }
 
+constexpr auto kStopGrace = std::chrono::seconds(5);  // from SIGTERM to SIGKILL
+
 }  // namespace
 
 int runLaunch(const LaunchArgs& args) {
@@ -100,8 +102,8 @@ int runLaunch(const LaunchArgs& args) {
 
   const auto start = std::chrono::steady_clock::now();
   std::size_t running = children.size();
-  bool failed = false, stopping = false;
-  std::optional<std::chrono::steady_clock::time_point> world_ended;
+  bool failed = false, stopping = false, killed = false;
+  std::optional<std::chrono::steady_clock::time_point> world_ended, stop_began;
   while (running > 0) {
     int status = 0;
     const pid_t pid = waitpid(-1, &status, WNOHANG);
@@ -129,8 +131,20 @@ int runLaunch(const LaunchArgs& args) {
       if (timed_out) std::cerr << "launch: --timeout " << args.timeout_s << " s reached\n";
       failed = failed || timed_out;
       stopping = true;
+      stop_began = now;
       for (const Child& c : children)
         if (c.status < 0) kill(c.pid, SIGTERM);
+    }
+    // A child that does not end within the grace period after SIGTERM (stuck inside a DDS call, say) is
+    // killed, so that launch never outlives its --timeout by more than that.
+    if (stop_began && !killed && now - *stop_began > kStopGrace) {
+      killed = true;
+      for (const Child& c : children)
+        if (c.status < 0) {
+          std::cerr << "launch: " << c.what << " still running " << kStopGrace.count()
+                    << " s after SIGTERM; killed\n";
+          kill(c.pid, SIGKILL);
+        }
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
