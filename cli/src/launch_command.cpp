@@ -79,8 +79,12 @@ int runLaunch(const LaunchArgs& args) {
   }
   const std::string out = args.out.empty() ? "out/launch" : args.out;
   const std::string domain = std::to_string(args.domain);
-  std::vector<std::string> common_run;
-  if (args.seed) common_run = {"--seed", std::to_string(*args.seed)};
+  if (auto error = checkLiveness(args.liveness)) {
+    std::cerr << "pursuit launch: " << *error << "\n";
+    return 2;
+  }
+  std::vector<std::string> common_run = {"--lease-ms", std::to_string(args.liveness.lease_ms)};
+  if (args.seed) common_run.insert(common_run.end(), {"--seed", std::to_string(*args.seed)});
   std::vector<Child> children;
   std::vector<std::string> world_argv = {args.self,      "--log-level", args.log_level, "world", "--scenario",
                                          args.scenario,  "--episodes",  std::to_string(args.episodes),
@@ -93,6 +97,7 @@ int runLaunch(const LaunchArgs& args) {
     std::vector<std::string> argv = {exeFor(id, args), "--log-level", args.log_level, "agent", "--role", role,
                                      "--id", std::to_string(id), "--scenario", args.scenario, "--domain", domain};
     argv.insert(argv.end(), common_run.begin(), common_run.end());
+    argv.insert(argv.end(), {"--heartbeat-ms", std::to_string(args.liveness.heartbeat_ms)});
     if (!args.coalition.empty()) argv.insert(argv.end(), {"--coalition", args.coalition});
     children.push_back({spawn(argv), std::string(role) + " " + std::to_string(id) + " (" + argv[0] + ")"});
   };

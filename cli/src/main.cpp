@@ -28,6 +28,17 @@ struct SimArgs {
   std::string out;
 };
 
+void addLeaseOption(CLI::App* command, pursuit::cli::Liveness& l) {
+  command->add_option("--lease-ms", l.lease_ms, "A peer whose last heartbeat is older than this is lost")
+      ->check(CLI::Range(20u, 600000u));
+}
+
+void addLivenessOptions(CLI::App* command, pursuit::cli::Liveness& l) {
+  command->add_option("--heartbeat-ms", l.heartbeat_ms, "Period of the agents' AgentStatus heartbeats")
+      ->check(CLI::Range(10u, 60000u));
+  addLeaseOption(command, l);
+}
+
 int runSim(const SimArgs& args) {
   auto loaded = pursuit::world::loadScenarioFile(args.scenario);
   if (!loaded) {
@@ -120,6 +131,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1u, 600000u));
   world_cmd->add_option("--startup-ms", world.startup_ms, "How long to wait for every agent before starting")
       ->check(CLI::Range(0u, 3600000u));
+  addLeaseOption(world_cmd, world.liveness);
 
   pursuit::cli::AgentArgs agent;
   CLI::App* agent_cmd = app.add_subcommand("agent", "Run one agent (pursuer or evader) as a DDS process");
@@ -130,6 +142,7 @@ int main(int argc, char** argv) {
   agent_cmd->add_option("--seed", agent.seed, "Run seed (default: the scenario's); the world's must match");
   agent_cmd->add_option("--coalition", agent.coalition, "yamam or agr (default: the scenario's)")
       ->check(CLI::IsMember({"yamam", "agr"}));
+  addLivenessOptions(agent_cmd, agent.liveness);
 
   pursuit::cli::LaunchArgs launch;
   CLI::App* launch_cmd = app.add_subcommand("launch", "Start the world and one process per agent, show progress, print Table 1");
@@ -144,6 +157,7 @@ int main(int argc, char** argv) {
   launch_cmd->add_option("--agent-exe", launch.agent_exes,
                          "[odd=|even=|ID,ID=]PATH: run those agents (all without a selector) from another build");
   launch_cmd->add_option("--timeout", launch.timeout_s, "Stop everything and fail after this many seconds (0: never)");
+  addLivenessOptions(launch_cmd, launch.liveness);
 
   pursuit::cli::ViewArgs view;
   CLI::App* view_cmd = app.add_subcommand("view", "Watch a running domain: the map, then one line per world state");

@@ -33,6 +33,13 @@ std::optional<world::Scenario> load(const std::string& path, const char* command
 
 }  // namespace
 
+std::optional<std::string> checkLiveness(const Liveness& l) {
+  if (l.lease_ms <= l.heartbeat_ms)
+    return "--lease-ms " + std::to_string(l.lease_ms) + " must be longer than --heartbeat-ms " +
+           std::to_string(l.heartbeat_ms) + " (every peer would be lost between two heartbeats)";
+  return std::nullopt;
+}
+
 bool stopRequested() { return g_stop != 0; }
 void installStopHandlers() {
   std::signal(SIGINT, onSignal);
@@ -49,6 +56,7 @@ int runWorld(const WorldArgs& args) {
   options.coalition = args.coalition.empty() ? scenario->coalition.method : args.coalition;
   options.intent_timeout = std::chrono::milliseconds(args.intent_timeout_ms);
   options.startup = std::chrono::milliseconds(args.startup_ms);
+  options.lease = std::chrono::milliseconds(args.liveness.lease_ms);
   options.run_id = static_cast<std::uint64_t>(dds::Clock::now().time_since_epoch().count());
   OutputFiles files(args.out);
   if (auto error = files.open()) {
@@ -110,7 +118,13 @@ int runAgent(const AgentArgs& args) {
               << (pursuer ? "a pursuer" : "an evader") << " in " << args.scenario << "\n";
     return kUsageError;
   }
+  if (auto error = checkLiveness(args.liveness)) {
+    std::cerr << "pursuit agent: " << *error << "\n";
+    return kUsageError;
+  }
   runtime::AgentNodeOptions options;
+  options.heartbeat = std::chrono::milliseconds(args.liveness.heartbeat_ms);
+  options.lease = std::chrono::milliseconds(args.liveness.lease_ms);
   options.coalition = args.coalition.empty() ? scenario->coalition.method : args.coalition;
   options.seed = args.seed.value_or(scenario->seed);
   dds::DdsOptions dds_options{args.domain, "pursuit agent " + std::to_string(args.id), {}};

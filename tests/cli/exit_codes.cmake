@@ -39,6 +39,12 @@ expect_exit(2 "--solver" ${PURSUIT} solve --solver magic)
 expect_exit(2 "--max-coalitions" ${PURSUIT} solve --solver enumerate --input ${SOURCE_DIR}/tests/fixtures/worked_example.json --max-coalitions 100)
 expect_exit(0 "0.5176105449" ${PURSUIT} solve --input ${SOURCE_DIR}/tests/fixtures/worked_example.json)
 
+# Liveness options are checked before any DDS participant is created.
+expect_exit(2 "--lease-ms 100 must be longer than --heartbeat-ms 100" ${PURSUIT} agent --role pursuer --id 0 --scenario ${paper} --heartbeat-ms 100 --lease-ms 100)
+expect_exit(2 "--lease-ms 50 must be longer" ${PURSUIT} launch --scenario ${paper} --lease-ms 50)
+expect_exit(2 "--heartbeat-ms" ${PURSUIT} launch --scenario ${paper} --heartbeat-ms 0)
+expect_exit(2 "--lease-ms" ${PURSUIT} world --scenario ${paper} --lease-ms 5)
+
 # A good run writes both files; a second run into the same folder replaces them whole.
 expect_exit(0 "Table 1" ${PURSUIT} sim --scenario ${paper} --episodes 1 --planner shortest --out ${WORK_DIR}/run)
 foreach(f results.json trace.jsonl)

@@ -8,6 +8,14 @@
 
 namespace pursuit::cli {
 
+// The peers' liveness (DESIGN §5): heartbeat period and lease, in milliseconds; the same on every process.
+struct Liveness {
+  std::uint32_t heartbeat_ms = 100;
+  std::uint32_t lease_ms = 1000;
+};
+// Nullopt when usable, else what is wrong (a lease no longer than the heartbeat loses every peer).
+std::optional<std::string> checkLiveness(const Liveness& l);
+
 struct WorldArgs {
   std::string scenario;
   std::uint32_t episodes = 1;
@@ -18,6 +26,7 @@ struct WorldArgs {
   std::string out;
   std::uint32_t intent_timeout_ms = 2000;
   std::uint32_t startup_ms = 30000;
+  Liveness liveness;  // the world uses the lease only
 };
 
 struct AgentArgs {
@@ -27,6 +36,7 @@ struct AgentArgs {
   int domain = 0;
   std::optional<std::uint64_t> seed;
   std::string coalition;  // default: the scenario's
+  Liveness liveness;
 };
 
 struct LaunchArgs {
@@ -41,6 +51,7 @@ struct LaunchArgs {
   std::string self;                     // this executable, for the children
   std::uint32_t timeout_s = 0;          // 0: no limit
   std::string log_level = "warn";       // passed on to every child
+  Liveness liveness;                    // passed on to every child
 };
 
 struct ViewArgs {
