@@ -8,7 +8,7 @@ target_link_libraries(pursuit_bus PUBLIC pursuit::coordinator)
 # The wire types and the backend of the vendor chosen by PURSUIT_DDS; nothing else includes a vendor header.
 pursuit_idl_library(pursuit_idl "${PROJECT_SOURCE_DIR}/idl/pursuit.idl")
 if(PURSUIT_DDS STREQUAL "fastdds")
-  add_library(pursuit_dds fastdds/fastdds_bus.cpp fastdds/convert.cpp)
+  add_library(pursuit_dds fastdds/fastdds_bus.cpp fastdds/convert.cpp fastdds/tid_cache.cpp)
 else()
   add_library(pursuit_dds cyclonedds/cyclonedds_bus.cpp cyclonedds/convert.cpp)
 endif()

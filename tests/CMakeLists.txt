@@ -32,6 +32,11 @@ pursuit_unit_test(cli_tests
   cli/solve_command_test.cpp
   cli/simulation_test.cpp
 )
+if(PURSUIT_DDS STREQUAL "fastdds")  # the Fast DDS backend's gettid cache
+  pursuit_unit_test(dds_tests dds/tid_cache_test.cpp)
+  target_include_directories(dds_tests PRIVATE ${PROJECT_SOURCE_DIR}/dds/fastdds)
+  target_link_libraries(dds_tests PRIVATE pursuit::dds)
+endif()
 
 # The executable itself: bad arguments and bad input exit 2 with a message (DESIGN §8).
 add_test(NAME cli.exit_codes COMMAND ${CMAKE_COMMAND}

@@ -17,6 +17,7 @@
 
 #include "../src/inbox.hpp"
 #include "convert.hpp"
+#include "tid_cache.hpp"
 #include "pursuit/dds/dds_bus.hpp"
 
 namespace pursuit::dds {
@@ -86,6 +87,7 @@ class FastDdsBus final : public Bus {
   }
 
   std::optional<std::string> open(const DdsOptions& options) {
+    fastdds::installTidCache();
     // The factory's default QoS: the default profile of FASTRTPS_DEFAULT_PROFILES_FILE when one is given.
     f::DomainParticipantQos qos = f::DomainParticipantFactory::get_instance()->get_default_participant_qos();
     qos.name(options.name.empty() ? "pursuit" : options.name);
