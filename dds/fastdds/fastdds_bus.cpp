@@ -89,9 +89,14 @@ class FastDdsBus final : public Bus {
   std::optional<std::string> open(const DdsOptions& options) {
     fastdds::installTidCache();
     // The factory's default QoS: the default profile of FASTRTPS_DEFAULT_PROFILES_FILE when one is given.
-    f::DomainParticipantQos qos = f::DomainParticipantFactory::get_instance()->get_default_participant_qos();
+    // The factory reads that file only in load_profiles() (or create_participant); asking for the default
+    // QoS before would return the built-in one and silently drop the profile.
+    auto* factory = f::DomainParticipantFactory::get_instance();
+    if (factory->load_profiles() != ReturnCode_t::RETCODE_OK)
+      return std::string("Fast DDS could not load the XML profiles (FASTRTPS_DEFAULT_PROFILES_FILE)");
+    f::DomainParticipantQos qos = factory->get_default_participant_qos();
     qos.name(options.name.empty() ? "pursuit" : options.name);
-    participant_ = f::DomainParticipantFactory::get_instance()->create_participant(options.domain, qos);
+    participant_ = factory->create_participant(options.domain, qos);
     if (!participant_) return "Fast DDS refused to create a participant on domain " + std::to_string(options.domain);
     publisher_ = participant_->create_publisher(f::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(f::SUBSCRIBER_QOS_DEFAULT);
