@@ -36,15 +36,15 @@ void forgetInChild() { t_tid = 0; }  // the forking thread is the child's only t
 
 // The system call number and up to six arguments, as the C library's own `syscall` takes them.
 extern "C" long syscall(long number, ...) noexcept {
+  if (number == SYS_gettid) {  // the hot case: no arguments to read
+    if (t_tid == 0) t_tid = next()(SYS_gettid);
+    return t_tid;
+  }
   std::va_list ap;
   va_start(ap, number);
   long a[6];
   for (long& x : a) x = va_arg(ap, long);
   va_end(ap);
-  if (number == SYS_gettid) {
-    if (t_tid == 0) t_tid = next()(SYS_gettid);
-    return t_tid;
-  }
   return next()(number, a[0], a[1], a[2], a[3], a[4], a[5]);
 }
 

@@ -309,6 +309,6 @@ void AgentNode::tick(Clock::time_point now) {
 
 bool AgentNode::finished() const { return s_->done; }
 bool AgentNode::failed() const { return s_->bad_map; }
-std::uint64_t AgentNode::rejectedMessages() const { return s_->rejected + s_->agreement.epoch() * 0; }
+std::uint64_t AgentNode::rejectedMessages() const { return s_->rejected; }
 
 }  // namespace pursuit::runtime
