@@ -3,6 +3,7 @@ add_library(pursuit_runtime
   src/spawn.cpp
   src/world_server.cpp
   src/agent_node.cpp
+  src/joining.cpp
 )
 add_library(pursuit::runtime ALIAS pursuit_runtime)
 target_include_directories(pursuit_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

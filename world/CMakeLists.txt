@@ -5,6 +5,7 @@ add_library(pursuit_world
   src/game.cpp
   src/evader_policy.cpp
   src/scenario.cpp
+  src/scenario_description.cpp
 )
 add_library(pursuit::world ALIAS pursuit_world)
 target_include_directories(pursuit_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

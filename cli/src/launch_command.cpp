@@ -83,7 +83,10 @@ int runLaunch(const LaunchArgs& args) {
     std::cerr << "pursuit launch: " << *error << "\n";
     return 2;
   }
+  if (!resolveNetworkOrSay(args.network, "launch")) return 2;
   std::vector<std::string> common_run = {"--lease-ms", std::to_string(args.liveness.lease_ms)};
+  const auto network = args.network.arguments();
+  common_run.insert(common_run.end(), network.begin(), network.end());
   if (args.seed) common_run.insert(common_run.end(), {"--seed", std::to_string(*args.seed)});
   std::vector<Child> children;
   std::vector<std::string> world_argv = {args.self,      "--log-level", args.log_level, "world", "--scenario",

@@ -39,6 +39,21 @@ void addLivenessOptions(CLI::App* command, pursuit::cli::Liveness& l) {
   addLeaseOption(command, l);
 }
 
+// How this process reaches its peers (README, "Run across machines"); the built vendor's configuration.
+void addNetworkOptions(CLI::App* command, pursuit::dds::NetworkOptions& n) {
+  command->add_option("--dds-profile", n.profile,
+                      "DDS XML profile of the built vendor (config/fastdds/*.xml or config/cyclonedds/*.xml); "
+                      "the options below apply on top of it");
+  command->add_option("--peers", n.peers,
+                      "Unicast discovery through these hosts (names or IPv4 addresses, comma-separated; list every "
+                      "host of the run, this one included); no multicast")
+      ->delimiter(',');
+  command->add_option("--interface", n.interface_name, "Network interface for DDS, by name or IPv4 address (default: the vendor's choice)");
+  command->add_option("--discovery-server", n.discovery_server,
+                      "HOST:PORT of a Fast DDS discovery server, id 0 (start one with `fastdds discovery -i 0 -l "
+                      "ADDRESS -p PORT`); Fast DDS builds only");
+}
+
 int runSim(const SimArgs& args) {
   auto loaded = pursuit::world::loadScenarioFile(args.scenario);
   if (!loaded) {
@@ -132,17 +147,23 @@ int main(int argc, char** argv) {
   world_cmd->add_option("--startup-ms", world.startup_ms, "How long to wait for every agent before starting")
       ->check(CLI::Range(0u, 3600000u));
   addLeaseOption(world_cmd, world.liveness);
+  addNetworkOptions(world_cmd, world.network);
 
   pursuit::cli::AgentArgs agent;
   CLI::App* agent_cmd = app.add_subcommand("agent", "Run one agent (pursuer or evader) as a DDS process");
   agent_cmd->add_option("--role", agent.role, "pursuer or evader")->required()->check(CLI::IsMember({"pursuer", "evader"}));
-  agent_cmd->add_option("--id", agent.id, "The agent's id in the scenario")->required();
+  agent_cmd->add_option("--id", agent.id,
+                        "The agent's id in the scenario, or 'auto': a free id of its role, claimed over DDS (ties "
+                        "resolved by a random nonce, no allocator)")
+      ->required();
   agent_cmd->add_option("--scenario", agent.scenario, "Scenario YAML file")->required();
   agent_cmd->add_option("--domain", agent.domain, "DDS domain id")->check(CLI::Range(0, 232));
-  agent_cmd->add_option("--seed", agent.seed, "Run seed (default: the scenario's); the world's must match");
-  agent_cmd->add_option("--coalition", agent.coalition, "yamam or agr (default: the scenario's)")
+  agent_cmd->add_option("--seed", agent.seed, "Run seed (default: the world's, announced with its map)");
+  agent_cmd->add_option("--coalition", agent.coalition,
+                        "yamam or agr (default: the world's; a different one refuses to join)")
       ->check(CLI::IsMember({"yamam", "agr"}));
   addLivenessOptions(agent_cmd, agent.liveness);
+  addNetworkOptions(agent_cmd, agent.network);
 
   pursuit::cli::LaunchArgs launch;
   CLI::App* launch_cmd = app.add_subcommand("launch", "Start the world and one process per agent, show progress, print Table 1");
@@ -158,12 +179,14 @@ int main(int argc, char** argv) {
                          "[odd=|even=|ID,ID=]PATH: run those agents (all without a selector) from another build");
   launch_cmd->add_option("--timeout", launch.timeout_s, "Stop everything and fail after this many seconds (0: never)");
   addLivenessOptions(launch_cmd, launch.liveness);
+  addNetworkOptions(launch_cmd, launch.network);
 
   pursuit::cli::ViewArgs view;
   CLI::App* view_cmd = app.add_subcommand("view", "Watch a running domain: the map, then one line per world state");
   view_cmd->add_option("--domain", view.domain, "DDS domain id")->check(CLI::Range(0, 232));
   view_cmd->add_flag("--once", view.once, "Exit as soon as the map has arrived");
   view_cmd->add_option("--timeout", view.timeout_s, "Give up (exit 1) after this many seconds (0: never)");
+  addNetworkOptions(view_cmd, view.network);
 
   try {
     app.parse(argc, argv);

@@ -3,15 +3,19 @@
 #include <spdlog/spdlog.h>
 
 #include <csignal>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <random>
 
 #include "pursuit/cli/files.hpp"
 #include "pursuit/dds/dds_bus.hpp"
 #include "pursuit/runtime/agent_node.hpp"
+#include "pursuit/runtime/joining.hpp"
 #include "pursuit/runtime/world_server.hpp"
 #include "pursuit/world/scenario.hpp"
+#include "pursuit/world/scenario_description.hpp"
 
 namespace pursuit::cli {
 namespace {
@@ -31,7 +35,24 @@ std::optional<world::Scenario> load(const std::string& path, const char* command
   return std::move(s).value();
 }
 
+// A random non-zero 64-bit number, different in every process: tells two processes of one id apart.
+std::uint64_t processNonce() {
+  std::random_device device;
+  std::uint64_t n = 0;
+  while (n == 0) n = (static_cast<std::uint64_t>(device()) << 32) ^ device();
+  return n;
+}
+
 }  // namespace
+
+std::optional<dds::NetworkConfig> resolveNetworkOrSay(const dds::NetworkOptions& options, const char* command) {
+  auto resolved = dds::resolveNetwork(options);
+  if (!resolved) {
+    std::cerr << "pursuit " << command << ": " << resolved.error().message << "\n";
+    return std::nullopt;
+  }
+  return resolved.value();
+}
 
 std::optional<std::string> checkLiveness(const Liveness& l) {
   if (l.lease_ms <= l.heartbeat_ms)
@@ -58,12 +79,14 @@ int runWorld(const WorldArgs& args) {
   options.startup = std::chrono::milliseconds(args.startup_ms);
   options.lease = std::chrono::milliseconds(args.liveness.lease_ms);
   options.run_id = static_cast<std::uint64_t>(dds::Clock::now().time_since_epoch().count());
+  auto network = resolveNetworkOrSay(args.network, "world");
+  if (!network) return kUsageError;
   OutputFiles files(args.out);
   if (auto error = files.open()) {
     std::cerr << "pursuit world: " << *error << "\n";
     return kUsageError;
   }
-  dds::DdsOptions dds_options{args.domain, "pursuit world", {}};
+  dds::DdsOptions dds_options{args.domain, "pursuit world", {}, *network};
   dds_options.topics.add(dds::Topic::kIntent).add(dds::Topic::kCommit).add(dds::Topic::kStatus);
   auto bus = dds::makeDdsBus(dds_options);
   if (!bus) {
@@ -95,6 +118,10 @@ int runWorld(const WorldArgs& args) {
     }
   }
   bus.value()->flush(std::chrono::milliseconds(2000));
+  if (!world.refusal().empty()) {
+    std::cerr << "pursuit world: refusing to start the run: " << world.refusal() << "\n";
+    return 1;
+  }
   if (auto error = files.finish(runtime::toJson(world.result()))) {
     std::cerr << "pursuit world: " << *error << "\n";
     return 1;
@@ -104,48 +131,170 @@ int runWorld(const WorldArgs& args) {
   return stopRequested() ? 130 : 0;
 }
 
+namespace {
+
+// The agent's id from `--id` (a number of the scenario with that role) into `id`, left empty for `auto`;
+// false after printing why the option is wrong (exit 2).
+bool agentId(const AgentArgs& args, const world::Scenario& scenario, std::optional<std::uint32_t>& result) {
+  const bool want_pursuer = args.role == "pursuer";
+  if (args.id == "auto") {
+    if ((want_pursuer ? scenario.pursuers.size() : scenario.evaders.size()) == 0) {
+      std::cerr << "pursuit agent: --id auto: " << args.scenario << " has no " << args.role << "\n";
+      return false;
+    }
+    return true;
+  }
+  if (args.id.empty() || args.id.size() > 10 || args.id.find_first_not_of("0123456789") != std::string::npos ||
+      std::stoull(args.id) > 0xfffffffeULL) {
+    std::cerr << "pursuit agent: --id '" << args.id << "': expected an agent id of the scenario or 'auto'\n";
+    return false;
+  }
+  const auto id = static_cast<std::uint32_t>(std::stoul(args.id));
+  const bool pursuer = std::any_of(scenario.pursuers.begin(), scenario.pursuers.end(), [&](auto& p) { return p.id == id; });
+  const bool evader = std::any_of(scenario.evaders.begin(), scenario.evaders.end(), [&](auto& e) { return e.id == id; });
+  if (!pursuer && !evader) {
+    std::cerr << "pursuit agent: --id " << id << ": no agent with that id in " << args.scenario << "\n";
+    return false;
+  }
+  if (want_pursuer != pursuer) {
+    std::cerr << "pursuit agent: --role " << args.role << ": agent " << id << " is "
+              << (pursuer ? "a pursuer" : "an evader") << " in " << args.scenario << "\n";
+    return false;
+  }
+  result = id;
+  return true;
+}
+
+// Messages that arrive before the agent has joined, for the node once it exists: the coalition topics and
+// the states, not the heartbeats (the next one comes soon), and at most a bounded number.
+void keepEarly(std::deque<dds::Message>& early, dds::Message m) {
+  if (std::holds_alternative<dds::AgentStatusMsg>(m)) return;
+  if (early.size() >= 4096) early.pop_front();
+  early.push_back(std::move(m));
+}
+
+}  // namespace
+
 int runAgent(const AgentArgs& args) {
   auto scenario = load(args.scenario, "agent");
   if (!scenario) return kUsageError;
-  const bool pursuer = std::any_of(scenario->pursuers.begin(), scenario->pursuers.end(), [&](auto& p) { return p.id == args.id; });
-  const bool evader = std::any_of(scenario->evaders.begin(), scenario->evaders.end(), [&](auto& e) { return e.id == args.id; });
-  if (!pursuer && !evader) {
-    std::cerr << "pursuit agent: --id " << args.id << ": no agent with that id in " << args.scenario << "\n";
-    return kUsageError;
-  }
-  if ((args.role == "pursuer") != pursuer) {
-    std::cerr << "pursuit agent: --role " << args.role << ": agent " << args.id << " is "
-              << (pursuer ? "a pursuer" : "an evader") << " in " << args.scenario << "\n";
-    return kUsageError;
-  }
+  std::optional<std::uint32_t> fixed_id;
+  if (!agentId(args, *scenario, fixed_id)) return kUsageError;
   if (auto error = checkLiveness(args.liveness)) {
     std::cerr << "pursuit agent: " << *error << "\n";
     return kUsageError;
   }
-  runtime::AgentNodeOptions options;
-  options.heartbeat = std::chrono::milliseconds(args.liveness.heartbeat_ms);
-  options.lease = std::chrono::milliseconds(args.liveness.lease_ms);
-  options.coalition = args.coalition.empty() ? scenario->coalition.method : args.coalition;
-  options.seed = args.seed.value_or(scenario->seed);
-  dds::DdsOptions dds_options{args.domain, "pursuit agent " + std::to_string(args.id), {}};
-  // Evaders read the map and the state only; the coalition topics and the peers' heartbeats concern the
-  // pursuers, and every sample read costs this process a wake-up.
+  auto network = resolveNetworkOrSay(args.network, "agent");
+  if (!network) return kUsageError;
+  const bool pursuer = args.role == "pursuer";
+  const world::Role role = pursuer ? world::Role::kPursuer : world::Role::kEvader;
+  const std::uint64_t nonce = processNonce();
+  const std::uint64_t digest = world::scenarioDigest(*scenario);
+  const std::string label = fixed_id ? std::to_string(*fixed_id) : std::string("auto");
+  dds::DdsOptions dds_options{args.domain, "pursuit agent " + label, {}, *network};
+  // Evaders read the map and the state only (and the heartbeats while they claim an id); the coalition
+  // topics and the peers' heartbeats concern the pursuers, and every sample read costs a wake-up.
   dds_options.topics.add(dds::Topic::kMap).add(dds::Topic::kState);
   if (pursuer)
     for (dds::Topic t : {dds::Topic::kAdvert, dds::Topic::kProposal, dds::Topic::kCommit, dds::Topic::kStatus})
       dds_options.topics.add(t);
-  auto bus = dds::makeDdsBus(dds_options);
-  if (!bus) {
-    std::cerr << "pursuit agent: " << bus.error().message << "\n";
+  if (!fixed_id) dds_options.topics.add(dds::Topic::kStatus);
+  auto made = dds::makeDdsBus(dds_options);
+  if (!made) {
+    std::cerr << "pursuit agent: " << made.error().message << "\n";
     return 1;
   }
-  runtime::AgentNode node(*scenario, args.id, options, *bus.value());
+  dds::Bus& bus = *made.value();
+  std::deque<dds::Message> early;
+
+  std::uint32_t id = 0;
+  if (fixed_id) {
+    id = *fixed_id;
+  } else {
+    runtime::IdClaimOptions claim_options;
+    claim_options.heartbeat = std::chrono::milliseconds(args.liveness.heartbeat_ms);
+    claim_options.lease = std::chrono::milliseconds(args.liveness.lease_ms);
+    claim_options.settle = 2 * claim_options.lease;
+    runtime::IdClaim claim(*scenario, role, nonce, claim_options, dds::Clock::now());
+    while (!claim.id() && claim.error().empty() && !stopRequested()) {
+      if (auto m = bus.receive(dds::Clock::now() + kPoll)) {
+        if (auto* st = std::get_if<dds::AgentStatusMsg>(&*m)) claim.handle(*st, dds::Clock::now());
+        keepEarly(early, std::move(*m));
+      }
+      if (auto announcement = claim.poll(dds::Clock::now())) bus.publish(*announcement);
+    }
+    if (stopRequested()) return 130;
+    if (!claim.error().empty()) {
+      std::cerr << "pursuit agent: " << claim.error() << "\n";
+      return kUsageError;
+    }
+    id = *claim.id();
+    spdlog::info("agent: --id auto: took {} id {} (nonce {})", args.role, id, nonce);
+    std::cerr << "pursuit agent: --id auto: this process is " << args.role << " " << id << "\n";
+  }
+
+  // The world's map carries the run's configuration; until it comes, heartbeats say so to the world.
+  dds::AgentStatusMsg waiting;
+  waiting.agent_id = id;
+  waiting.role = static_cast<std::uint8_t>(role);
+  waiting.vendor = bus.vendor().substr(0, 32);
+  waiting.nonce = nonce;
+  waiting.stage = dds::AgentStage::kWaitingForWorld;
+  waiting.scenario_digest = digest;
+  const auto heartbeat = std::chrono::milliseconds(args.liveness.heartbeat_ms);
+  std::optional<dds::GridMapMsg> map;
+  const auto began = dds::Clock::now();
+  auto next_heartbeat = began, next_note = began + std::chrono::seconds(10);
+  while (!map && !stopRequested()) {
+    if (auto m = bus.receive(dds::Clock::now() + kPoll)) {
+      if (auto* g = std::get_if<dds::GridMapMsg>(&*m)) map = *g;
+      else keepEarly(early, std::move(*m));
+    }
+    const auto now = dds::Clock::now();
+    if (now >= next_heartbeat) {
+      bus.publish(waiting);
+      next_heartbeat = now + heartbeat;
+    }
+    if (now >= next_note) {
+      spdlog::warn("agent {}: no world heard on domain {} for {} s (is it started? can this host reach it? see the "
+                   "README, 'Run across machines')", id, args.domain,
+                   std::chrono::duration_cast<std::chrono::seconds>(now - began).count());
+      next_note = now + std::chrono::seconds(10);
+    }
+  }
+  if (stopRequested()) return 130;
+  auto settings = runtime::settingsFromWorld(*scenario, *map, args.seed, args.coalition);
+  if (!settings) {
+    std::cerr << "pursuit agent " << id << ": refusing to join the run: " << settings.error().message << "\n";
+    waiting.stage = dds::AgentStage::kRefused;  // so that the world's report names this agent and why
+    for (int i = 0; i < 5; ++i) {
+      bus.publish(waiting);
+      bus.receive(dds::Clock::now() + heartbeat);
+    }
+    return kUsageError;
+  }
+  for (const std::string& note : settings.value().notes) spdlog::warn("agent {}: {}", id, note);
+
+  runtime::AgentNodeOptions options;
+  options.heartbeat = heartbeat;
+  options.lease = std::chrono::milliseconds(args.liveness.lease_ms);
+  options.coalition = settings.value().coalition;
+  options.seed = settings.value().seed;
+  options.nonce = nonce;
+  options.scenario_digest = digest;
+  runtime::AgentNode node(*scenario, id, options, bus);
+  node.handle(*map, dds::Clock::now());
+  for (const dds::Message& m : early) node.handle(m, dds::Clock::now());
+  early.clear();
   while (!node.finished() && !node.failed() && !stopRequested()) {
-    if (auto m = bus.value()->receive(dds::Clock::now() + kPoll)) node.handle(*m, dds::Clock::now());
+    if (auto m = bus.receive(dds::Clock::now() + kPoll)) node.handle(*m, dds::Clock::now());
     node.tick(dds::Clock::now());
   }
-  bus.value()->flush(std::chrono::milliseconds(1000));
-  if (node.failed()) return 1;
+  bus.flush(std::chrono::milliseconds(1000));
+  if (node.failed()) {
+    std::cerr << "pursuit agent " << id << ": " << node.failure() << "\n";
+    return 1;
+  }
   return stopRequested() ? 130 : 0;
 }
 

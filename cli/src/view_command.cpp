@@ -7,7 +7,9 @@
 namespace pursuit::cli {
 
 int runView(const ViewArgs& args) {
-  dds::DdsOptions options{args.domain, "pursuit view", {}};
+  auto network = resolveNetworkOrSay(args.network, "view");
+  if (!network) return 2;
+  dds::DdsOptions options{args.domain, "pursuit view", {}, *network};
   options.topics.add(dds::Topic::kMap).add(dds::Topic::kState);
   auto bus = dds::makeDdsBus(options);
   if (!bus) {
@@ -24,12 +26,18 @@ int runView(const ViewArgs& args) {
       for (auto c : map->cells) obstacles += c;
       std::cout << "map " << map->width << "x" << map->height << " scenario '" << map->scenario << "' obstacles "
                 << obstacles << std::endl;
+      std::cout << "run seed " << map->seed << " coalition " << map->coalition << " scenario digest " << std::hex
+                << map->scenario_digest << std::dec << std::endl;
       have_map = true;
       if (args.once) return 0;
     } else if (auto* st = std::get_if<dds::WorldStateMsg>(&*m)) {
       std::cout << "episode " << st->episode << " tick " << st->tick << " task_epoch " << st->task_epoch
                 << " agents " << st->agents.size() << " phase " << static_cast<int>(st->phase) << std::endl;
       if (st->phase == dds::Phase::kRunOver && !args.once) return 0;
+      if (st->phase == dds::Phase::kRefused) {
+        std::cerr << "pursuit view: the world refused to start the run (its log says which agents cannot reach which)\n";
+        return 1;
+      }
     }
   }
   if (stopRequested()) return 130;

@@ -42,10 +42,26 @@ void toWire(const GridMapMsg& m, GridMapWire& w) {
   point(w.sample.cells, w.cells, 1048576);
   copyString(w.sample.scenario, m.scenario);
   w.sample.run_id = m.run_id;
+  w.sample.seed = m.seed;
+  copyString(w.sample.coalition, m.coalition);
+  w.sample.scenario_digest = m.scenario_digest;
+  w.scenario_text.assign(m.scenario_text.begin(), m.scenario_text.end());
+  point(w.sample.scenario_text, w.scenario_text, 1048576);
 }
 
 Message fromWire(const pursuit_GridMap& w) {
-  return GridMapMsg{w.width, w.height, copyOf(w.cells), stringOf(w.scenario), w.run_id};
+  GridMapMsg m;
+  m.width = w.width;
+  m.height = w.height;
+  m.cells = copyOf(w.cells);
+  m.scenario = stringOf(w.scenario);
+  m.run_id = w.run_id;
+  m.seed = w.seed;
+  m.coalition = stringOf(w.coalition);
+  m.scenario_digest = w.scenario_digest;
+  const auto text = copyOf(w.scenario_text);
+  m.scenario_text.assign(text.begin(), text.end());
+  return m;
 }
 
 void toWire(const WorldStateMsg& m, WorldStateWire& w) {
@@ -76,7 +92,7 @@ Message fromWire(const pursuit_WorldState& w) {
     m.agents.push_back({p.agent_id, p.role, p.x, p.y, p.group});
   }
   m.run_id = w.run_id;
-  m.phase = static_cast<Phase>(std::min<std::uint8_t>(w.phase, 2));
+  m.phase = static_cast<Phase>(w.phase);  // an unknown phase is refused by the reader
   m.captured = copyOf(w.captured);
   m.refused = copyOf(w.refused);
   m.epoch_start_tick = w.epoch_start_tick;
@@ -169,10 +185,30 @@ void toWire(const AgentStatusMsg& m, AgentStatusWire& w) {
   w.sample.committed = m.committed ? 1 : 0;
   copyString(w.sample.vendor, m.vendor);
   w.sample.peers = m.peers;
+  w.sample.nonce = m.nonce;
+  w.sample.stage = static_cast<std::uint8_t>(m.stage);
+  w.sample.scenario_digest = m.scenario_digest;
+  w.sample.seed = m.seed;
+  w.heard = m.heard;
+  point(w.sample.heard, w.heard, 4096);
 }
 
 Message fromWire(const pursuit_AgentStatus& w) {
-  return AgentStatusMsg{w.agent_id, w.role, w.episode, w.tick, w.epoch, w.committed != 0, stringOf(w.vendor), w.peers};
+  AgentStatusMsg m;
+  m.agent_id = w.agent_id;
+  m.role = w.role;
+  m.episode = w.episode;
+  m.tick = w.tick;
+  m.epoch = w.epoch;
+  m.committed = w.committed != 0;
+  m.vendor = stringOf(w.vendor);
+  m.peers = w.peers;
+  m.nonce = w.nonce;
+  m.stage = static_cast<AgentStage>(w.stage);  // an unknown stage is refused by the reader
+  m.scenario_digest = w.scenario_digest;
+  m.seed = w.seed;
+  m.heard = copyOf(w.heard);
+  return m;
 }
 
 }  // namespace pursuit::dds::cyclonedds

@@ -12,7 +12,7 @@ namespace pursuit::dds::cyclonedds {
 
 struct GridMapWire {
   pursuit_GridMap sample{};
-  std::vector<std::uint8_t> cells;
+  std::vector<std::uint8_t> cells, scenario_text;
 };
 struct WorldStateWire {
   pursuit_WorldState sample{};
@@ -38,6 +38,7 @@ struct RoleCommitWire {
 };
 struct AgentStatusWire {
   pursuit_AgentStatus sample{};
+  std::vector<std::uint32_t> heard;
 };
 
 void toWire(const GridMapMsg& m, GridMapWire& w);

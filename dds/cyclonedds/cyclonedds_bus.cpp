@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include <array>
+#include <cstdlib>
 
 #include "../src/inbox.hpp"
 #include "convert.hpp"
@@ -40,13 +41,42 @@ dds_qos_t* qosFor(Topic t, bool reader) {
 
 std::string why(dds_return_t rc) { return dds_strretcode(rc); }
 
+// The command's network options as a Cyclone configuration (network.hpp), after CYCLONEDDS_URI and the
+// profile, so that they win: unicast peers without multicast and with participant indices for
+// kParticipantsPerAddress processes behind one address, and the interface. Empty when there is nothing to
+// add (the vendor then reads CYCLONEDDS_URI itself).
+std::string configFor(const NetworkConfig& net) {
+  std::string xml;
+  if (!net.interface_name.empty())
+    xml += "<General><Interfaces><NetworkInterface name=\"" + net.interface_name + "\"/></Interfaces></General>";
+  if (!net.peer_addresses.empty()) {
+    xml += "<General><AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
+           "<MaxAutoParticipantIndex>" + std::to_string(kParticipantsPerAddress - 1) + "</MaxAutoParticipantIndex><Peers>";
+    for (const std::string& peer : net.peer_addresses) xml += "<Peer address=\"" + peer + "\"/>";
+    xml += "</Peers></Discovery>";
+  }
+  std::string sources;
+  if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri && *uri) sources = uri;
+  if (!net.profile.empty()) sources += (sources.empty() ? "" : ",") + std::string("file://") + net.profile;
+  if (!xml.empty()) sources += (sources.empty() ? "" : ",") + std::string("<CycloneDDS><Domain id=\"any\">") + xml + "</Domain></CycloneDDS>";
+  return net.profile.empty() && xml.empty() ? std::string() : sources;
+}
+
 class CycloneDdsBus final : public Bus {
  public:
   ~CycloneDdsBus() override {
     if (participant_ > 0) dds_delete(participant_);
+    if (domain_ > 0) dds_delete(domain_);
   }
 
   std::optional<std::string> open(const DdsOptions& options) {
+    const std::string config = configFor(options.network);
+    if (!config.empty()) {
+      domain_ = dds_create_domain(static_cast<dds_domainid_t>(options.domain), config.c_str());
+      if (domain_ < 0)
+        return "Cyclone DDS refused the configuration of domain " + std::to_string(options.domain) + " (" + why(domain_) +
+               "; its errors are printed above): " + config;
+    }
     dds_qos_t* pq = dds_create_qos();
     dds_qset_entity_name(pq, options.name.empty() ? "pursuit" : options.name.c_str());
     participant_ = dds_create_participant(static_cast<dds_domainid_t>(options.domain), pq, nullptr);
@@ -134,6 +164,7 @@ class CycloneDdsBus final : public Bus {
     return std::nullopt;
   }
 
+  dds_entity_t domain_ = 0;
   dds_entity_t participant_ = 0;
   std::array<dds_entity_t, kTopicCount> writers_{};
   detail::Inbox inbox_;

@@ -18,11 +18,25 @@ std::vector<T> bounded(const std::vector<T>& v, std::size_t bound) {
   w.cells(bounded(m.cells, 1048576));
   w.scenario(m.scenario.substr(0, 64));
   w.run_id(m.run_id);
+  w.seed(m.seed);
+  w.coalition(m.coalition.substr(0, 16));
+  w.scenario_digest(m.scenario_digest);
+  w.scenario_text(bounded(std::vector<std::uint8_t>(m.scenario_text.begin(), m.scenario_text.end()), 1048576));
   return w;
 }
 
 GridMapMsg fromWire(const ::pursuit::GridMap& w) {
-  return {w.width(), w.height(), w.cells(), w.scenario().to_string(), w.run_id()};
+  GridMapMsg m;
+  m.width = w.width();
+  m.height = w.height();
+  m.cells = w.cells();
+  m.scenario = w.scenario().to_string();
+  m.run_id = w.run_id();
+  m.seed = w.seed();
+  m.coalition = w.coalition().to_string();
+  m.scenario_digest = w.scenario_digest();
+  m.scenario_text.assign(w.scenario_text().begin(), w.scenario_text().end());
+  return m;
 }
 
 ::pursuit::WorldState toWire(const WorldStateMsg& m) {
@@ -56,7 +70,7 @@ WorldStateMsg fromWire(const ::pursuit::WorldState& w) {
   m.digest = w.digest();
   for (const auto& p : w.agents()) m.agents.push_back({p.agent_id(), p.role(), p.x(), p.y(), p.group()});
   m.run_id = w.run_id();
-  m.phase = static_cast<Phase>(std::min<uint8_t>(w.phase(), 2));
+  m.phase = static_cast<Phase>(w.phase());  // an unknown phase is refused by the reader
   m.captured = w.captured();
   m.refused = w.refused();
   m.epoch_start_tick = w.epoch_start_tick();
@@ -159,11 +173,30 @@ RoleCommitMsg fromWire(const ::pursuit::RoleCommit& w) {
   w.committed(m.committed ? 1 : 0);
   w.vendor(m.vendor.substr(0, 32));
   w.peers(m.peers);
+  w.nonce(m.nonce);
+  w.stage(static_cast<std::uint8_t>(m.stage));
+  w.scenario_digest(m.scenario_digest);
+  w.seed(m.seed);
+  w.heard(bounded(m.heard, 4096));
   return w;
 }
 
 AgentStatusMsg fromWire(const ::pursuit::AgentStatus& w) {
-  return {w.agent_id(), w.role(), w.episode(), w.tick(), w.epoch(), w.committed() != 0, w.vendor().to_string(), w.peers()};
+  AgentStatusMsg m;
+  m.agent_id = w.agent_id();
+  m.role = w.role();
+  m.episode = w.episode();
+  m.tick = w.tick();
+  m.epoch = w.epoch();
+  m.committed = w.committed() != 0;
+  m.vendor = w.vendor().to_string();
+  m.peers = w.peers();
+  m.nonce = w.nonce();
+  m.stage = static_cast<AgentStage>(w.stage());  // an unknown stage is refused by the reader
+  m.scenario_digest = w.scenario_digest();
+  m.seed = w.seed();
+  m.heard = w.heard();
+  return m;
 }
 
 }  // namespace pursuit::dds::fastdds

@@ -10,7 +10,11 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/config.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <spdlog/spdlog.h>
 
 #include <array>
@@ -58,6 +62,48 @@ void applyQos(Topic t, f::DataWriterQos& w, f::DataReaderQos& r) {
   r.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
 }
 
+// The command's network options on top of the profile (network.hpp): unicast peers with a participant
+// range large enough for kParticipantsPerAddress processes behind one address, the interface, and a
+// discovery server (a CLIENT of server id 0).
+std::optional<std::string> applyNetwork(const NetworkConfig& net, f::DomainParticipantQos& qos) {
+  namespace rtps = eprosima::fastrtps::rtps;
+  auto& builtin = qos.wire_protocol().builtin;
+  auto locator = [](const std::string& address, std::uint32_t port) {
+    rtps::Locator_t l;
+    l.kind = LOCATOR_KIND_UDPv4;
+    rtps::IPLocator::setIPv4(l, address);
+    l.port = port;
+    return l;
+  };
+  for (const std::string& peer : net.peer_addresses) builtin.initialPeersList.push_back(locator(peer, 0));
+  if (!net.server_address.empty()) {
+    rtps::RemoteServerAttributes server;
+    if (!eprosima::fastdds::rtps::get_server_client_default_guidPrefix(0, server.guidPrefix))
+      return std::string("Fast DDS has no default GUID prefix for discovery server 0");
+    server.metatrafficUnicastLocatorList.push_back(locator(net.server_address, net.server_port));
+    builtin.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
+    builtin.discovery_config.m_DiscoveryServers.push_back(server);
+  }
+  if (net.peer_addresses.empty() && net.interface_name.empty()) return std::nullopt;
+  // The UDP transports get the participant range and the interface; with the built-in transports, they
+  // become an explicit UDPv4 transport plus shared memory (what the built-ins are).
+  auto& transport = qos.transport();
+  if (transport.use_builtin_transports) {
+    transport.use_builtin_transports = false;
+    transport.user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+    transport.user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+  }
+  bool udp = false;
+  for (auto& t : transport.user_transports)
+    if (auto* u = dynamic_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(t.get())) {
+      udp = true;
+      if (!net.peer_addresses.empty()) u->maxInitialPeersRange = std::max<std::uint32_t>(u->maxInitialPeersRange, kParticipantsPerAddress);
+      if (!net.interface_address.empty()) u->interfaceWhiteList = {net.interface_address};
+    }
+  if (!udp) return std::string("the Fast DDS profile has no UDPv4 transport, which --peers and --interface need");
+  return std::nullopt;
+}
+
 class FastDdsBus;
 
 template <typename Wire>
@@ -94,8 +140,13 @@ class FastDdsBus final : public Bus {
     auto* factory = f::DomainParticipantFactory::get_instance();
     if (factory->load_profiles() != ReturnCode_t::RETCODE_OK)
       return std::string("Fast DDS could not load the XML profiles (FASTRTPS_DEFAULT_PROFILES_FILE)");
+    // --dds-profile: its default participant profile (is_default_profile="true") becomes the factory's.
+    const NetworkConfig& net = options.network;
+    if (!net.profile.empty() && factory->load_XML_profiles_file(net.profile) != ReturnCode_t::RETCODE_OK)
+      return "Fast DDS could not load --dds-profile " + net.profile + " (its XML errors are printed above)";
     f::DomainParticipantQos qos = factory->get_default_participant_qos();
     qos.name(options.name.empty() ? "pursuit" : options.name);
+    if (auto e = applyNetwork(net, qos)) return e;
     participant_ = factory->create_participant(options.domain, qos);
     if (!participant_) return "Fast DDS refused to create a participant on domain " + std::to_string(options.domain);
     publisher_ = participant_->create_publisher(f::PUBLISHER_QOS_DEFAULT);

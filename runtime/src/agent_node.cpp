@@ -22,6 +22,9 @@ struct WorldReport {
   double reward = 0;
 };
 
+// Heartbeats from another process under an agent's own id before the two settle who keeps it.
+constexpr int kRivalHeartbeats = 3;
+
 struct AgentNode::State {
   State(const world::Scenario& sc, std::uint32_t i, AgentNodeOptions o, dds::Bus& b)
       : scenario(sc), id(i), options(std::move(o)), bus(b),
@@ -72,7 +75,9 @@ struct AgentNode::State {
   bool acted = false;           // an intent was sent for last_tick
   std::optional<dds::WorldStateMsg> pending;  // a state to answer once the coalition is committed
   WorldReport pending_report;
-  bool done = false, bad_map = false;
+  bool done = false;
+  std::string failure;  // set once: the map is not the scenario's, another process plays this id
+  std::map<std::uint64_t, int> rivals_heard;  // heartbeats of other processes heard under this id, by nonce
   std::uint64_t rejected = 0;
 
   Clock::time_point next_heartbeat{};
@@ -146,6 +151,20 @@ struct AgentNode::State {
   }
 
   void onState(const dds::WorldStateMsg& m, Clock::time_point now) {
+    if (!dds::knownPhase(m.phase)) {
+      ++rejected;
+      spdlog::warn("agent {}: world state with unknown phase {} refused", id, static_cast<int>(m.phase));
+      return;
+    }
+    if (m.phase == dds::Phase::kRefused) {
+      if (failure.empty()) {
+        failure = "the world refused to start the run: not every agent reached every other (its log names them)";
+        if (pursuer)
+          failure += "; this pursuer hears " + std::to_string(live_peers.size()) + " of its " +
+                     std::to_string(scenario.pursuers.size() - 1) + " peers";
+      }
+      return;
+    }
     if (started_at == Clock::time_point::max()) started_at = now;
     if (m.phase == dds::Phase::kRunOver) {
       if (pursuer) pursuer->endRole();
@@ -209,14 +228,41 @@ struct AgentNode::State {
 
   void onMap(const dds::GridMapMsg& m) {
     if (m.width != scenario.grid.width() || m.height != scenario.grid.height() || m.cells != scenario.grid.cells()) {
-      if (!bad_map) spdlog::error("agent {}: the world's map ({}x{}) is not the one of scenario '{}'", id, m.width,
-                                  m.height, scenario.name);
-      bad_map = true;
+      if (failure.empty()) {
+        failure = "the world's map (" + std::to_string(m.width) + "x" + std::to_string(m.height) +
+                  ") is not the one of scenario '" + scenario.name + "'";
+        spdlog::error("agent {}: {}", id, failure);
+      }
+    }
+  }
+
+  // Another process heartbeats under this agent's id: of the two, the one with the lower nonce stays
+  // (the same rule on both sides, so exactly one of them stops). A real agent has a non-zero nonce and
+  // heartbeats steadily: a stray sample (or a forged one without a nonce) stops nobody.
+  void onRival(const dds::AgentStatusMsg& m) {
+    if (m.nonce == options.nonce || m.stage == dds::AgentStage::kClaiming) return;
+    if (m.nonce == 0) {
+      ++rejected;
+      spdlog::warn("agent {}: heartbeat under this agent's id without a nonce refused", id);
+      return;
+    }
+    if (++rivals_heard[m.nonce] != kRivalHeartbeats) return;
+    if (m.nonce < options.nonce) {
+      if (failure.empty())
+        failure = "another process plays agent " + std::to_string(id) + " (nonce " + std::to_string(m.nonce) +
+                  " < this one's " + std::to_string(options.nonce) + "): agent ids must be unique, this one stops";
+      spdlog::error("agent {}: {}", id, failure);
+    } else {
+      spdlog::error("agent {}: another process also plays agent {} (nonce {} > this one's {}); it will stop", id, id,
+                    m.nonce, options.nonce);
     }
   }
 
   void onStatus(const dds::AgentStatusMsg& m, Clock::time_point now) {
+    if (m.agent_id == id && options.heartbeats) return onRival(m);
     if (!roles.count(m.agent_id) || m.agent_id == id) return;
+    // Only an agent that joined the run plays it; one still claiming an id or waiting for the world does not.
+    if (m.stage != dds::AgentStage::kJoined) return;
     last_seen[m.agent_id] = now;
     if (roles.at(m.agent_id) == Role::kPursuer && live_peers.insert(m.agent_id).second && pursuer)
       publish(agreement.onPeerAlive(m.agent_id, ms(now)));
@@ -261,8 +307,11 @@ void AgentNode::handle(const dds::Message& message, Clock::time_point now) {
       spdlog::warn("agent {}: coalition message from {} ignored: not a pursuer of the scenario", s.id, sender);
       return;
     }
-    if (s.options.heartbeats && !s.live_peers.count(sender))
-      s.onStatus(dds::AgentStatusMsg{sender, 0, 0, 0, 0, false, "", 0}, now);  // a message proves its sender alive
+    if (s.options.heartbeats && !s.live_peers.count(sender)) {  // a message proves its sender alive (and joined)
+      dds::AgentStatusMsg alive;
+      alive.agent_id = sender;
+      s.onStatus(alive, now);
+    }
     const auto t = State::ms(now);
     if (auto* a = std::get_if<dds::SkillAdvertMsg>(&message)) s.publish(s.agreement.onAdvert(*a, t));
     else if (auto* p = std::get_if<dds::RoleProposalMsg>(&message)) s.publish(s.agreement.onProposal(*p, t));
@@ -284,6 +333,11 @@ void AgentNode::tick(Clock::time_point now) {
     m.committed = s.agreement.decision().has_value();
     m.vendor = s.bus.vendor().substr(0, 32);
     m.peers = s.pursuer ? static_cast<std::uint32_t>(s.live_peers.size()) : 0;
+    m.nonce = s.options.nonce;
+    m.stage = dds::AgentStage::kJoined;
+    m.scenario_digest = s.options.scenario_digest;
+    m.seed = s.options.seed;
+    if (s.pursuer) m.heard.assign(s.live_peers.begin(), s.live_peers.end());
     s.bus.publish(m);
     s.next_heartbeat = now + s.options.heartbeat;
   }
@@ -308,7 +362,8 @@ void AgentNode::tick(Clock::time_point now) {
 }
 
 bool AgentNode::finished() const { return s_->done; }
-bool AgentNode::failed() const { return s_->bad_map; }
+bool AgentNode::failed() const { return !s_->failure.empty(); }
+const std::string& AgentNode::failure() const { return s_->failure; }
 std::uint64_t AgentNode::rejectedMessages() const { return s_->rejected; }
 
 }  // namespace pursuit::runtime

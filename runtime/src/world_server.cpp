@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "pursuit/runtime/spawn.hpp"
+#include "pursuit/world/scenario_description.hpp"
 
 namespace pursuit::runtime {
 
@@ -17,7 +18,7 @@ using world::Role;
 
 struct WorldServer::State {
   State(const world::Scenario& sc, WorldOptions o, dds::Bus& b, std::ostream* t)
-      : scenario(sc), options(std::move(o)), bus(b), trace(t) {
+      : scenario(sc), options(std::move(o)), bus(b), trace(t), scenario_digest(world::scenarioDigest(sc)) {
     run.scenario = sc.name;
     run.seed = options.seed;
     run.coalition = options.coalition;
@@ -34,7 +35,9 @@ struct WorldServer::State {
   std::ostream* trace;
   std::map<std::uint32_t, Role> roles;
 
-  enum class Stage { kWaitingForAgents, kRunning, kEpisodeOver, kRunOver } stage = Stage::kWaitingForAgents;
+  std::uint64_t scenario_digest;
+
+  enum class Stage { kWaitingForAgents, kRunning, kEpisodeOver, kRunOver, kRefused } stage = Stage::kWaitingForAgents;
   std::unique_ptr<world::Game> game;
   std::uint32_t episode = 0;
   std::uint32_t task_epoch = 0;
@@ -44,8 +47,19 @@ struct WorldServer::State {
   std::map<std::uint32_t, std::int32_t> groups;         // last group each pursuer announced
   Clock::time_point deadline{};
   Clock::time_point startup_deadline{};
-  std::map<std::uint32_t, Clock::time_point> last_seen;
-  std::map<std::uint32_t, std::uint32_t> peers_heard;  // from each agent's heartbeat
+  std::map<std::uint32_t, Clock::time_point> last_seen;  // agents that joined the run, by their heartbeats
+  // What each agent said of itself in its last heartbeat, joined or not: for the start and its report.
+  struct Presence {
+    std::uint64_t nonce = 0;
+    dds::AgentStage stage = dds::AgentStage::kWaitingForWorld;
+    std::uint64_t scenario_digest = 0;
+    std::vector<std::uint32_t> heard;  // pursuers it hears
+    Clock::time_point seen{};
+  };
+  std::map<std::uint32_t, Presence> presence;
+  std::map<std::uint32_t, Clock::time_point> duplicate_until;  // two processes heard under one id
+  std::set<std::pair<std::uint32_t, std::uint64_t>> reported;  // (agent, what) already logged once
+  std::string refusal;  // why the run was not started
   std::set<std::uint32_t> lost;
   std::uint64_t missing = 0, rejected = 0;
 
@@ -81,7 +95,8 @@ struct WorldServer::State {
     m.task_epoch = task_epoch;
     m.digest = game ? game->digest() : 0;
     m.run_id = options.run_id;
-    m.phase = stage == Stage::kRunOver       ? dds::Phase::kRunOver
+    m.phase = stage == Stage::kRefused       ? dds::Phase::kRefused
+              : stage == Stage::kRunOver     ? dds::Phase::kRunOver
               : stage == Stage::kEpisodeOver ? dds::Phase::kEpisodeOver
                                              : dds::Phase::kRunning;
     if (game)
@@ -286,25 +301,99 @@ struct WorldServer::State {
         std::chrono::duration_cast<std::chrono::microseconds>(now - epoch_began).count());
   }
 
+  // Logs `what` once per agent and kind (`kind` tells the kinds apart), as an error.
+  void reportOnce(std::uint32_t id, std::uint64_t kind, const std::string& what) {
+    if (reported.insert({id, kind}).second) spdlog::error("world: {}", what);
+  }
+
   void onStatus(const dds::AgentStatusMsg& m, Clock::time_point now) {
-    if (!roles.count(m.agent_id)) return;
+    if (m.agent_id == dds::kClaimKey) return;  // an agent still claiming an id (`--id auto`)
+    auto role = roles.find(m.agent_id);
+    if (role == roles.end()) return reject("heartbeat from unknown agent " + std::to_string(m.agent_id) + " ignored");
+    if (!dds::knownStage(static_cast<std::uint8_t>(m.stage)))
+      return reject("heartbeat from agent " + std::to_string(m.agent_id) + " with unknown stage " +
+                    std::to_string(static_cast<int>(m.stage)) + " refused");
+    const std::string who = (role->second == Role::kPursuer ? "pursuer " : "evader ") + std::to_string(m.agent_id);
+    if (m.nonce == 0 && options.use_leases) return reject("heartbeat from " + who + " without a nonce refused");
+    Presence& p = presence[m.agent_id];
+    if (p.nonce != 0 && p.nonce != m.nonce && now - p.seen < options.lease && m.stage != dds::AgentStage::kClaiming) {
+      duplicate_until[m.agent_id] = now + options.lease;
+      reportOnce(m.agent_id, m.nonce ^ p.nonce, "two processes play " + who + " (nonces " + std::to_string(p.nonce) +
+                                                  " and " + std::to_string(m.nonce) +
+                                                  "): agent ids must be unique; the higher nonce stops");
+    }
+    p.nonce = m.nonce;
+    p.stage = m.stage;
+    p.scenario_digest = m.scenario_digest;
+    p.heard = m.heard;
+    p.seen = now;
+    if (m.stage == dds::AgentStage::kRefused)
+      return reportOnce(m.agent_id, 1, who + " refused to join: its scenario or flags differ from the world's (its log says how)");
+    if (m.stage != dds::AgentStage::kJoined) return;
+    if (m.scenario_digest != scenario_digest)
+      return reportOnce(m.agent_id, 2, who + " plays a different scenario (digest " + std::to_string(m.scenario_digest) +
+                                           ", the world's " + std::to_string(scenario_digest) + "): not counted");
+    if (m.seed != options.seed)
+      reportOnce(m.agent_id, 3, who + " plays with seed " + std::to_string(m.seed) + ", not the run's " +
+                                    std::to_string(options.seed) + " (told so with --seed): this run will not "
+                                    "reproduce `pursuit sim --seed " + std::to_string(options.seed) + "`");
     last_seen[m.agent_id] = now;
-    peers_heard[m.agent_id] = m.peers;
     if (lost.erase(m.agent_id)) spdlog::warn("world: agent {} is back", m.agent_id);
-    if (stage == Stage::kWaitingForAgents && ready()) {
+    if (stage == Stage::kWaitingForAgents && problems(now).empty()) {
       spdlog::info("world: all {} agents present, the pursuers hear each other", roles.size());
       beginEpisode(now);
     }
   }
 
-  // Every agent is present and every pursuer hears every other pursuer: the first epoch's views are full.
-  bool ready() const {
-    if (last_seen.size() != roles.size()) return false;
-    std::uint32_t pursuers = 0;
-    for (const auto& [id, role] : roles) pursuers += role == Role::kPursuer;
+  // Why the run cannot start yet: one line per agent that the world does not hear, that does not hear the
+  // world, that refused or plays another scenario, that shares its id, and per pursuer that does not hear
+  // every other pursuer. Empty when every view of the first epoch will be full.
+  std::vector<std::string> problems(Clock::time_point now) const {
+    std::vector<std::string> lines;
+    std::vector<std::uint32_t> pursuers;
     for (const auto& [id, role] : roles)
-      if (role == Role::kPursuer && peers_heard.at(id) + 1 < pursuers) return false;
-    return true;
+      if (role == Role::kPursuer) pursuers.push_back(id);
+    for (const auto& [id, role] : roles) {
+      const std::string who = (role == Role::kPursuer ? "pursuer " : "evader ") + std::to_string(id);
+      auto p = presence.find(id);
+      if (p == presence.end()) {
+        lines.push_back(who + ": the world hears nothing from it (not started, or it cannot reach the world)");
+        continue;
+      }
+      if (auto d = duplicate_until.find(id); d != duplicate_until.end() && now < d->second)
+        lines.push_back(who + ": two processes play it");
+      switch (p->second.stage) {
+        case dds::AgentStage::kClaiming: continue;
+        case dds::AgentStage::kWaitingForWorld:
+          lines.push_back(who + ": it does not receive the world's map (the world hears it, it does not hear the world)");
+          continue;
+        case dds::AgentStage::kRefused:
+          lines.push_back(who + ": it refused to join (its scenario or flags differ from the world's)");
+          continue;
+        case dds::AgentStage::kJoined: break;
+      }
+      if (p->second.scenario_digest != scenario_digest) {
+        lines.push_back(who + ": it plays a different scenario");
+        continue;
+      }
+      if (role != Role::kPursuer) continue;
+      std::string unheard;
+      for (std::uint32_t other : pursuers)
+        if (other != id && !std::binary_search(p->second.heard.begin(), p->second.heard.end(), other))
+          unheard += (unheard.empty() ? "" : ", ") + std::to_string(other);
+      if (!unheard.empty()) lines.push_back(who + " does not hear pursuer(s) " + unheard);
+    }
+    return lines;
+  }
+
+  // At the start-up deadline with problems left: the run is refused, and the agents are told so.
+  void refuse(Clock::time_point now) {
+    const auto lines = problems(now);
+    refusal = "not every agent reached every other within " + std::to_string(options.startup.count()) + " ms:";
+    for (const std::string& line : lines) refusal += "\n  " + line;
+    spdlog::error("world: refusing to start the run: {}", refusal);
+    stage = Stage::kRefused;
+    publishState(now);
   }
 };
 
@@ -319,6 +408,10 @@ void WorldServer::start(Clock::time_point now) {
   map.cells = s_->scenario.grid.cells();
   map.scenario = s_->scenario.name.substr(0, 64);
   map.run_id = s_->options.run_id;
+  map.seed = s_->options.seed;
+  map.coalition = s_->options.coalition;
+  map.scenario_text = world::scenarioText(s_->scenario);
+  map.scenario_digest = s_->scenario_digest;
   s_->bus.publish(map);
   s_->startup_deadline = now + s_->options.startup;
   if (!s_->options.use_leases) s_->beginEpisode(now);
@@ -333,15 +426,10 @@ void WorldServer::handle(const dds::Message& message, Clock::time_point now) {
 void WorldServer::tick(Clock::time_point now) {
   auto& s = *s_;
   if (s.stage == State::Stage::kWaitingForAgents) {
-    if (now >= s.startup_deadline) {
-      spdlog::warn("world: only {} of {} agents appeared; starting without the others", s.last_seen.size(),
-                   s.roles.size());
-      for (const auto& [id, role] : s.roles)
-        if (!s.last_seen.count(id)) s.lost.insert(id);
-      s.beginEpisode(now);
-    }
+    if (now >= s.startup_deadline) s.refuse(now);
     return;
   }
+  if (s.stage == State::Stage::kRefused) return;
   if (s.options.use_leases)
     for (const auto& [id, seen] : s.last_seen)
       if (now - seen > s.options.lease && s.lost.insert(id).second) spdlog::warn("world: agent {} lost (lease)", id);
@@ -354,7 +442,10 @@ void WorldServer::tick(Clock::time_point now) {
   s.maybeAdvance(now);  // a lost agent may have been the last one awaited
 }
 
-bool WorldServer::finished() const { return s_->stage == State::Stage::kRunOver; }
+bool WorldServer::finished() const {
+  return s_->stage == State::Stage::kRunOver || s_->stage == State::Stage::kRefused;
+}
+const std::string& WorldServer::refusal() const { return s_->refusal; }
 const RunResult& WorldServer::result() const { return s_->run; }
 std::uint32_t WorldServer::episode() const { return s_->episode; }
 std::uint32_t WorldServer::currentTick() const { return s_->game ? s_->game->tick() : 0; }

@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--domain")) domain = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--seconds")) seconds = std::atoi(argv[i + 1]);
   }
-  d::DdsOptions options{domain, "pursuit inject", {}};
+  d::DdsOptions options{domain, "pursuit inject", {}, {}};
   options.topics.add(d::Topic::kState);
   auto bus = d::makeDdsBus(options);
   if (!bus) {

@@ -30,4 +30,7 @@ grep -q "waiting for" "$work/world.err" || { echo "the world did not start" >&2;
 out="$(timeout 60 ip netns exec "$ns" env FASTRTPS_DEFAULT_PROFILES_FILE="$root/config/fastdds/localhost.xml" \
   CYCLONEDDS_URI="file://$root/config/cyclonedds/localhost.xml" "$observer" view --domain 9 --once --timeout 30)"
 echo "$out"
-[ "$out" = "map 80x80 scenario 'paper' obstacles 340" ] || { echo "unexpected observer output" >&2; exit 1; }
+[ "$(echo "$out" | sed -n 1p)" = "map 80x80 scenario 'paper' obstacles 340" ] || { echo "unexpected observer output" >&2; exit 1; }
+# The run's configuration comes with the map: the scenario's seed (7) and method (yamam).
+echo "$out" | sed -n 2p | grep -q "^run seed 7 coalition yamam scenario digest [0-9a-f]*$" \
+  || { echo "the map did not carry the run's configuration" >&2; exit 1; }

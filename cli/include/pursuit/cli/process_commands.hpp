@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "pursuit/dds/network.hpp"
+
 namespace pursuit::cli {
 
 // The peers' liveness (DESIGN §5): heartbeat period and lease, in milliseconds; the same on every process.
@@ -27,16 +29,18 @@ struct WorldArgs {
   std::uint32_t intent_timeout_ms = 2000;
   std::uint32_t startup_ms = 30000;
   Liveness liveness;  // the world uses the lease only
+  dds::NetworkOptions network;
 };
 
 struct AgentArgs {
   std::string role;
-  std::uint32_t id = 0;
+  std::string id;         // an id of the scenario, or "auto": a free id of the role, claimed over DDS
   std::string scenario;
   int domain = 0;
-  std::optional<std::uint64_t> seed;
-  std::string coalition;  // default: the scenario's
+  std::optional<std::uint64_t> seed;  // default: the world's
+  std::string coalition;              // default: the world's
   Liveness liveness;
+  dds::NetworkOptions network;
 };
 
 struct LaunchArgs {
@@ -52,13 +56,18 @@ struct LaunchArgs {
   std::uint32_t timeout_s = 0;          // 0: no limit
   std::string log_level = "warn";       // passed on to every child
   Liveness liveness;                    // passed on to every child
+  dds::NetworkOptions network;          // passed on to every child
 };
 
 struct ViewArgs {
   int domain = 0;
   bool once = false;            // exit as soon as the map arrived
   std::uint32_t timeout_s = 0;  // 0: until the run is over
+  dds::NetworkOptions network;
 };
+
+// The options resolved for the built vendor, or nullopt after printing "pursuit COMMAND: <why>" (exit 2).
+std::optional<dds::NetworkConfig> resolveNetworkOrSay(const dds::NetworkOptions& options, const char* command);
 
 int runWorld(const WorldArgs& args);
 int runView(const ViewArgs& args);

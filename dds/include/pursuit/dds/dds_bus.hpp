@@ -6,6 +6,7 @@
 #include <string>
 
 #include "pursuit/dds/bus.hpp"
+#include "pursuit/dds/network.hpp"
 #include "pursuit/world/result.hpp"
 
 namespace pursuit::dds {
@@ -14,6 +15,7 @@ struct DdsOptions {
   int domain = 0;
   std::string name;    // the participant's name, as external tools show it ("pursuit world", "pursuit agent 3")
   TopicSet topics;     // what this endpoint reads
+  NetworkConfig network;  // resolveNetwork() of the command's options
 };
 
 // The participant with its readers and writers, or an error that names what the vendor refused.

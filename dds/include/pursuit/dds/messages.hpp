@@ -22,6 +22,11 @@ struct GridMapMsg {
   std::vector<std::uint8_t> cells;  // row-major, 1 = obstacle
   std::string scenario;
   std::uint64_t run_id = 0;
+  // The run's configuration (DESIGN §7: one run, one configuration).
+  std::uint64_t seed = 0;
+  std::string coalition;             // yamam or agr
+  std::uint64_t scenario_digest = 0;  // world::scenarioDigest of scenario_text
+  std::string scenario_text;          // world::describeScenario, one "key: value" line per setting
 };
 
 struct AgentPoseMsg {
@@ -32,7 +37,10 @@ struct AgentPoseMsg {
   std::int32_t group = -1;
 };
 
-enum class Phase : std::uint8_t { kRunning = 0, kEpisodeOver = 1, kRunOver = 2 };
+// kRefused: the world would not start the run (not every agent reached every other, see its log).
+enum class Phase : std::uint8_t { kRunning = 0, kEpisodeOver = 1, kRunOver = 2, kRefused = 3 };
+inline bool knownPhase(Phase p) { return static_cast<std::uint8_t>(p) <= 3; }
+inline bool knownStage(std::uint8_t stage) { return stage <= 3; }
 
 struct WorldStateMsg {
   std::uint32_t episode = 0;
@@ -58,6 +66,11 @@ struct MoveIntentMsg {
   double reward = 0;    // the previous tick: reward
 };
 
+// Where an agent process is on its way into a run (AgentStatus.stage).
+enum class AgentStage : std::uint8_t { kClaiming = 0, kWaitingForWorld = 1, kJoined = 2, kRefused = 3 };
+// The key of a claim for `--id auto`, before the agent has an id.
+inline constexpr std::uint32_t kClaimKey = 0xffffffffu;
+
 struct AgentStatusMsg {
   std::uint32_t agent_id = 0;
   std::uint8_t role = 0;
@@ -67,6 +80,11 @@ struct AgentStatusMsg {
   bool committed = false;
   std::string vendor;
   std::uint32_t peers = 0;  // pursuers whose heartbeat it hears (0 for an evader)
+  std::uint64_t nonce = 0;  // random per process
+  AgentStage stage = AgentStage::kJoined;
+  std::uint64_t scenario_digest = 0;  // of its own copy of the scenario
+  std::uint64_t seed = 0;             // the seed it plays with (0 before it joined)
+  std::vector<std::uint32_t> heard;   // pursuers whose lease holds, ascending
 };
 
 using Message = std::variant<GridMapMsg, WorldStateMsg, MoveIntentMsg, SkillAdvertMsg, RoleProposalMsg,

@@ -35,6 +35,8 @@ struct AgentNodeOptions {
   std::chrono::milliseconds lease{1000};
   std::chrono::milliseconds round_timeout{500};
   std::size_t distance_fields = 64;            // cache bound of the agent's own distance fields
+  std::uint64_t nonce = 0;            // this process's, in every heartbeat (tells two processes of one id apart)
+  std::uint64_t scenario_digest = 0;  // world::scenarioDigest of the scenario, in every heartbeat
   world::GeodesicDistances* shared = nullptr;  // in process: one precomputed cache for every agent
   GameCache* games = nullptr;                  // in process: one for every agent
 };
@@ -48,7 +50,8 @@ class AgentNode {
   void handle(const dds::Message& message, dds::Clock::time_point now);
   void tick(dds::Clock::time_point now);  // heartbeats, leases, agreement deadlines
   bool finished() const;                  // the world announced the end of the run
-  bool failed() const;                    // the map on the wire is not the scenario's
+  bool failed() const;                    // the map on the wire is not the scenario's, or the id is taken
+  const std::string& failure() const;     // why, when failed()
   std::uint64_t rejectedMessages() const;
 
  private:

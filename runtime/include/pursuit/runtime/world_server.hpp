@@ -33,13 +33,17 @@ class WorldServer {
   WorldServer(const world::Scenario& scenario, WorldOptions options, dds::Bus& bus, std::ostream* trace);
   ~WorldServer();
 
-  // Publishes the map; the first episode begins once every agent is present (at once without leases).
+  // Publishes the map with the run's configuration (seed, coalition, scenario description); the first
+  // episode begins once every agent joined and every pursuer hears every other (at once without leases).
+  // At the start-up deadline with one of them missing, the run is refused (refusal() says why).
   void start(dds::Clock::time_point now);
   void handle(const dds::Message& message, dds::Clock::time_point now);
   // Intent deadlines, leases, the wait for agents at start.
   void tick(dds::Clock::time_point now);
 
-  bool finished() const;
+  bool finished() const;  // the run is over, or was refused
+  // Why the run was not started (the agents that cannot reach each other), or empty.
+  const std::string& refusal() const;
   const RunResult& result() const;
   std::uint32_t episode() const;
   std::uint32_t currentTick() const;

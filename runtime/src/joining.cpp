@@ -1,0 +1,78 @@
+#include "pursuit/runtime/joining.hpp"
+
+#include <algorithm>
+
+#include "pursuit/world/scenario_description.hpp"
+
+namespace pursuit::runtime {
+
+Result<RunSettings> settingsFromWorld(const world::Scenario& ours, const dds::GridMapMsg& map,
+                                      std::optional<std::uint64_t> seed, const std::string& coalition) {
+  if (map.scenario_digest != world::scenarioDigest(ours)) {
+    std::string why = "its scenario (" + ours.source + ") differs from the world's ('" + map.scenario + "'):";
+    for (const std::string& line : world::scenarioDifferences(ours, map.scenario_text, "the world's"))
+      why += "\n  " + line;
+    return Error{why};
+  }
+  RunSettings s;
+  s.coalition = map.coalition.empty() ? ours.coalition.method : map.coalition;
+  if (!coalition.empty() && coalition != s.coalition)
+    return Error{"--coalition " + coalition + " here, but the world runs " + s.coalition +
+                 " (leave --coalition out to take the world's)"};
+  s.seed = seed.value_or(map.seed);
+  if (seed && *seed != map.seed)
+    s.notes.push_back("--seed " + std::to_string(*seed) + " here, the world's run has seed " + std::to_string(map.seed) +
+                      ": playing with " + std::to_string(*seed) + " as told; the run will not reproduce `pursuit sim`");
+  return s;
+}
+
+IdClaim::IdClaim(const world::Scenario& scenario, world::Role role, std::uint64_t nonce, IdClaimOptions options,
+                 Clock::time_point now)
+    : role_(role), nonce_(nonce), options_(options), deadline_(now + options.settle), next_announcement_(now) {
+  if (role == world::Role::kPursuer)
+    for (const auto& p : scenario.pursuers) ids_.push_back(p.id);
+  else
+    for (const auto& e : scenario.evaders) ids_.push_back(e.id);
+  std::sort(ids_.begin(), ids_.end());
+}
+
+void IdClaim::handle(const dds::AgentStatusMsg& m, Clock::time_point now) {
+  if (m.nonce == nonce_) return;
+  if (m.stage == dds::AgentStage::kClaiming) {
+    if (m.role == static_cast<std::uint8_t>(role_)) rivals_[m.nonce] = now;
+  } else if (std::binary_search(ids_.begin(), ids_.end(), m.agent_id)) {
+    taken_[m.agent_id] = now;
+    rivals_.erase(m.nonce);  // a claimer that took its id no longer ranks among the claimers
+  }
+}
+
+std::optional<dds::AgentStatusMsg> IdClaim::poll(Clock::time_point now) {
+  if (id_ || !error_.empty()) return std::nullopt;
+  if (now >= deadline_) {
+    auto recent = [&](Clock::time_point seen) { return now - seen <= options_.lease; };
+    std::vector<std::uint32_t> free;
+    for (std::uint32_t id : ids_)
+      if (!taken_.count(id) || !recent(taken_.at(id))) free.push_back(id);
+    std::size_t rank = 0;  // claimers of the role with a lower nonce
+    for (const auto& [nonce, seen] : rivals_) rank += nonce < nonce_ && recent(seen);
+    if (rank < free.size()) {
+      id_ = free[rank];
+      return std::nullopt;
+    }
+    const char* role = role_ == world::Role::kPursuer ? "pursuer" : "evader";
+    error_ = "--id auto: no free " + std::string(role) + " id: the scenario has " + std::to_string(ids_.size()) + ", " +
+             std::to_string(ids_.size() - free.size()) + " are taken and " + std::to_string(rank) +
+             " other claimers come first";
+    return std::nullopt;
+  }
+  if (now < next_announcement_) return std::nullopt;
+  next_announcement_ = now + options_.heartbeat;
+  dds::AgentStatusMsg m;
+  m.agent_id = dds::kClaimKey;
+  m.role = static_cast<std::uint8_t>(role_);
+  m.nonce = nonce_;
+  m.stage = dds::AgentStage::kClaiming;
+  return m;
+}
+
+}  // namespace pursuit::runtime
