@@ -13,6 +13,7 @@ pursuit_unit_test(world_tests
   world/game_test.cpp
   world/evader_policy_test.cpp
   world/scenario_test.cpp
+  world/scenario_description_test.cpp
 )
 pursuit_unit_test(coordinator_tests
   coordinator/skills_test.cpp
@@ -27,6 +28,8 @@ pursuit_unit_test(agents_tests
 )
 pursuit_unit_test(runtime_tests
   runtime/untrusted_messages_test.cpp
+  runtime/joining_test.cpp
+  runtime/world_start_test.cpp
 )
 pursuit_unit_test(cli_tests
   cli/solve_command_test.cpp
@@ -40,7 +43,7 @@ endif()
 
 # The executable itself: bad arguments and bad input exit 2 with a message (DESIGN §8).
 add_test(NAME cli.exit_codes COMMAND ${CMAKE_COMMAND}
-         -DPURSUIT=$<TARGET_FILE:pursuit> -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/exit_codes
+         -DPURSUIT=$<TARGET_FILE:pursuit> -DVENDOR=${PURSUIT_DDS} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/exit_codes
          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/exit_codes.cmake)
 set_tests_properties(cli.exit_codes PROPERTIES LABELS unit TIMEOUT 120)
 

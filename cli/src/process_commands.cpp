@@ -206,6 +206,11 @@ int runAgent(const AgentArgs& args) {
   }
   dds::Bus& bus = *made.value();
   std::deque<dds::Message> early;
+  std::optional<dds::GridMapMsg> map;  // the world's, with the run's configuration
+  auto keep = [&](dds::Message m) {
+    if (auto* g = std::get_if<dds::GridMapMsg>(&m)) map = std::move(*g);
+    else keepEarly(early, std::move(m));
+  };
 
   std::uint32_t id = 0;
   if (fixed_id) {
@@ -219,7 +224,7 @@ int runAgent(const AgentArgs& args) {
     while (!claim.id() && claim.error().empty() && !stopRequested()) {
       if (auto m = bus.receive(dds::Clock::now() + kPoll)) {
         if (auto* st = std::get_if<dds::AgentStatusMsg>(&*m)) claim.handle(*st, dds::Clock::now());
-        keepEarly(early, std::move(*m));
+        keep(std::move(*m));
       }
       if (auto announcement = claim.poll(dds::Clock::now())) bus.publish(*announcement);
     }
@@ -242,14 +247,10 @@ int runAgent(const AgentArgs& args) {
   waiting.stage = dds::AgentStage::kWaitingForWorld;
   waiting.scenario_digest = digest;
   const auto heartbeat = std::chrono::milliseconds(args.liveness.heartbeat_ms);
-  std::optional<dds::GridMapMsg> map;
   const auto began = dds::Clock::now();
   auto next_heartbeat = began, next_note = began + std::chrono::seconds(10);
   while (!map && !stopRequested()) {
-    if (auto m = bus.receive(dds::Clock::now() + kPoll)) {
-      if (auto* g = std::get_if<dds::GridMapMsg>(&*m)) map = *g;
-      else keepEarly(early, std::move(*m));
-    }
+    if (auto m = bus.receive(dds::Clock::now() + kPoll)) keep(std::move(*m));
     const auto now = dds::Clock::now();
     if (now >= next_heartbeat) {
       bus.publish(waiting);

@@ -45,6 +45,29 @@ expect_exit(2 "--lease-ms 50 must be longer" ${PURSUIT} launch --scenario ${pape
 expect_exit(2 "--heartbeat-ms" ${PURSUIT} launch --scenario ${paper} --heartbeat-ms 0)
 expect_exit(2 "--lease-ms" ${PURSUIT} world --scenario ${paper} --lease-ms 5)
 
+# Network options are checked before DDS starts (README, "Run across machines"); the other vendor's
+# profile and what the built vendor cannot do are refused with the reason.
+expect_exit(2 "--peers: cannot resolve host 'no-such-host.invalid'" ${PURSUIT} world --scenario ${paper} --peers 10.0.0.1,no-such-host.invalid --out ${WORK_DIR}/never)
+expect_exit(2 "--interface no-such-if0: no interface of that name" ${PURSUIT} agent --role pursuer --id 0 --scenario ${paper} --interface no-such-if0)
+expect_exit(2 "--interface 203.0.113.77: no interface" ${PURSUIT} view --interface 203.0.113.77)
+expect_exit(2 "--dds-profile ${WORK_DIR}/missing.xml: no such file" ${PURSUIT} launch --scenario ${paper} --dds-profile ${WORK_DIR}/missing.xml)
+file(WRITE "${WORK_DIR}/not-dds.xml" "<?xml version=\"1.0\"?>\n<!-- a comment -->\n<html/>\n")
+expect_exit(2 "not a DDS XML profile \\(root element <html>\\)" ${PURSUIT} view --dds-profile ${WORK_DIR}/not-dds.xml)
+expect_exit(2 "--id 'seven': expected an agent id of the scenario or 'auto'" ${PURSUIT} agent --role pursuer --id seven --scenario ${paper})
+expect_exit(2 "--id 100: .*agent 100 is an evader|agent 100 is an evader" ${PURSUIT} agent --role pursuer --id 100 --scenario ${paper})
+if(VENDOR STREQUAL "cyclonedds")
+  expect_exit(2 "Cyclone DDS has no discovery server" ${PURSUIT} agent --role pursuer --id 0 --scenario ${paper} --discovery-server 127.0.0.1:11811)
+  expect_exit(2 "a Fast DDS profile \\(<profiles>\\), but this pursuit is built on cyclonedds" ${PURSUIT} view --dds-profile ${SOURCE_DIR}/config/fastdds/localhost.xml)
+else()
+  expect_exit(2 "port '70000' is not in 1..65535" ${PURSUIT} view --discovery-server 127.0.0.1:70000)
+  expect_exit(2 "expected HOST:PORT" ${PURSUIT} view --discovery-server 127.0.0.1)
+  expect_exit(2 "--discovery-server and --peers exclude each other" ${PURSUIT} view --discovery-server 127.0.0.1:11811 --peers 127.0.0.1)
+  expect_exit(2 "a Cyclone DDS configuration \\(<CycloneDDS>\\), but this pursuit is built on fastdds" ${PURSUIT} view --dds-profile ${SOURCE_DIR}/config/cyclonedds/localhost.xml)
+endif()
+if(EXISTS "${WORK_DIR}/never")
+  message(FATAL_ERROR "a refused world created its --out folder")
+endif()
+
 # A good run writes both files; a second run into the same folder replaces them whole.
 expect_exit(0 "Table 1" ${PURSUIT} sim --scenario ${paper} --episodes 1 --planner shortest --out ${WORK_DIR}/run)
 foreach(f results.json trace.jsonl)

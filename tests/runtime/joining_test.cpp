@@ -1,0 +1,163 @@
+// Getting into a run (DESIGN §7): an agent takes the world's seed and method from its map or refuses to
+// join naming the difference; `--id auto` claimers that hear the same announcements take distinct ids.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <set>
+
+#include "pursuit/runtime/joining.hpp"
+#include "pursuit/world/scenario_description.hpp"
+
+namespace d = pursuit::dds;
+namespace r = pursuit::runtime;
+namespace w = pursuit::world;
+using std::chrono::milliseconds;
+
+namespace {
+
+w::Scenario paper() {
+  auto s = w::loadScenarioFile(std::string(PURSUIT_SOURCE_DIR) + "/scenarios/paper.yaml");
+  EXPECT_TRUE(s.ok());
+  return std::move(s).value();
+}
+
+d::GridMapMsg mapOf(const w::Scenario& s, std::uint64_t seed, const std::string& coalition) {
+  d::GridMapMsg m;
+  m.scenario = s.name;
+  m.seed = seed;
+  m.coalition = coalition;
+  m.scenario_text = w::scenarioText(s);
+  m.scenario_digest = w::scenarioDigest(s);
+  return m;
+}
+
+d::AgentStatusMsg claimOf(std::uint64_t nonce, w::Role role) {
+  d::AgentStatusMsg m;
+  m.agent_id = d::kClaimKey;
+  m.role = static_cast<std::uint8_t>(role);
+  m.nonce = nonce;
+  m.stage = d::AgentStage::kClaiming;
+  return m;
+}
+
+d::AgentStatusMsg holderOf(std::uint32_t id, std::uint64_t nonce) {
+  d::AgentStatusMsg m;
+  m.agent_id = id;
+  m.nonce = nonce;
+  m.stage = d::AgentStage::kWaitingForWorld;
+  return m;
+}
+
+}  // namespace
+
+TEST(SettingsFromWorld, TakesTheWorldsSeedAndMethod) {
+  const w::Scenario s = paper();
+  auto got = r::settingsFromWorld(s, mapOf(s, 11, "agr"), std::nullopt, "");
+  ASSERT_TRUE(got.ok()) << got.error().message;
+  EXPECT_EQ(got.value().seed, 11u);
+  EXPECT_EQ(got.value().coalition, "agr");
+  EXPECT_TRUE(got.value().notes.empty());
+}
+
+TEST(SettingsFromWorld, AnExplicitSeedWinsWithAWarning) {
+  const w::Scenario s = paper();
+  auto got = r::settingsFromWorld(s, mapOf(s, 11, "yamam"), 5, "");
+  ASSERT_TRUE(got.ok());
+  EXPECT_EQ(got.value().seed, 5u);
+  ASSERT_EQ(got.value().notes.size(), 1u);
+  EXPECT_NE(got.value().notes[0].find("--seed 5 here, the world's run has seed 11"), std::string::npos);
+  EXPECT_TRUE(r::settingsFromWorld(s, mapOf(s, 11, "yamam"), 11, "").value().notes.empty());
+}
+
+TEST(SettingsFromWorld, ADifferentMethodRefuses) {
+  const w::Scenario s = paper();
+  auto got = r::settingsFromWorld(s, mapOf(s, 7, "yamam"), std::nullopt, "agr");
+  ASSERT_FALSE(got.ok());
+  EXPECT_NE(got.error().message.find("--coalition agr here, but the world runs yamam"), std::string::npos);
+  EXPECT_TRUE(r::settingsFromWorld(s, mapOf(s, 7, "yamam"), std::nullopt, "yamam").ok());
+}
+
+TEST(SettingsFromWorld, ADifferentScenarioRefusesNamingTheDifference) {
+  const w::Scenario ours = paper();
+  w::Scenario theirs = ours;
+  theirs.episodes.max_ticks = 500;
+  auto got = r::settingsFromWorld(ours, mapOf(theirs, 7, "yamam"), std::nullopt, "");
+  ASSERT_FALSE(got.ok());
+  EXPECT_NE(got.error().message.find("episodes.max_ticks: 1000 here, 500 in the world's"), std::string::npos)
+      << got.error().message;
+}
+
+TEST(IdClaim, AloneTakesTheLowestFreeId) {
+  const w::Scenario s = paper();
+  const r::Clock::time_point t0{};
+  r::IdClaim claim(s, w::Role::kPursuer, 42, {}, t0);
+  claim.handle(holderOf(0, 7), t0 + milliseconds(1500));    // pursuer 0 already runs
+  claim.handle(holderOf(100, 8), t0 + milliseconds(1500));  // an evader: not a pursuer id
+  auto first = claim.poll(t0);
+  ASSERT_TRUE(first);
+  EXPECT_EQ(first->agent_id, d::kClaimKey);
+  EXPECT_EQ(first->stage, d::AgentStage::kClaiming);
+  EXPECT_FALSE(claim.poll(t0 + milliseconds(1999)) && claim.id());
+  claim.poll(t0 + milliseconds(2000));
+  ASSERT_TRUE(claim.id());
+  EXPECT_EQ(*claim.id(), 1u);
+}
+
+TEST(IdClaim, ClaimersThatHearEachOtherTakeDistinctIdsInNonceOrder) {
+  const w::Scenario s = paper();
+  std::mt19937_64 rng(3);
+  for (int trial = 0; trial < 50; ++trial) {
+    std::vector<std::uint64_t> nonces;
+    while (nonces.size() < s.pursuers.size()) nonces.push_back(rng() | 1);
+    const r::Clock::time_point t0{};
+    std::vector<r::IdClaim> claims;
+    for (std::uint64_t n : nonces) claims.emplace_back(s, w::Role::kPursuer, n, r::IdClaimOptions{}, t0);
+    for (auto& c : claims)
+      for (std::uint64_t n : nonces) c.handle(claimOf(n, w::Role::kPursuer), t0 + milliseconds(1500));
+    std::set<std::uint32_t> ids;
+    for (auto& c : claims) {
+      c.poll(t0 + milliseconds(2000));
+      ASSERT_TRUE(c.id()) << c.error();
+      ids.insert(*c.id());
+    }
+    EXPECT_EQ(ids.size(), s.pursuers.size());
+    const auto lowest = std::min_element(nonces.begin(), nonces.end()) - nonces.begin();
+    EXPECT_EQ(*claims[static_cast<std::size_t>(lowest)].id(), 0u);
+  }
+}
+
+TEST(IdClaim, AClaimerThatTookItsIdIsNotCountedTwice) {
+  const w::Scenario s = paper();
+  const r::Clock::time_point t0{};
+  r::IdClaim late(s, w::Role::kPursuer, 50, {}, t0);
+  late.handle(claimOf(10, w::Role::kPursuer), t0 + milliseconds(1200));  // a claimer with a lower nonce ...
+  late.handle(holderOf(0, 10), t0 + milliseconds(1900));               // ... that then took pursuer 0
+  late.poll(t0 + milliseconds(2000));
+  ASSERT_TRUE(late.id());
+  EXPECT_EQ(*late.id(), 1u);
+}
+
+TEST(IdClaim, OtherRolesAndStaleClaimsDoNotCount) {
+  const w::Scenario s = paper();
+  const r::Clock::time_point t0{};
+  r::IdClaim claim(s, w::Role::kEvader, 50, {}, t0);
+  claim.handle(claimOf(1, w::Role::kPursuer), t0 + milliseconds(1900));  // another role
+  claim.handle(claimOf(2, w::Role::kEvader), t0);                        // gone: older than the lease
+  claim.poll(t0 + milliseconds(2000));
+  ASSERT_TRUE(claim.id());
+  EXPECT_EQ(*claim.id(), 100u);
+}
+
+TEST(IdClaim, NoFreeIdIsAnError) {
+  const w::Scenario s = paper();
+  const r::Clock::time_point t0{};
+  r::IdClaim claim(s, w::Role::kEvader, 50, {}, t0);
+  claim.handle(holderOf(100, 1), t0 + milliseconds(1500));
+  claim.handle(claimOf(3, w::Role::kEvader), t0 + milliseconds(1500));
+  claim.poll(t0 + milliseconds(2000));
+  EXPECT_FALSE(claim.id());
+  EXPECT_NE(claim.error().find("no free evader id: the scenario has 2, 1 are taken and 1 other claimers come first"),
+            std::string::npos)
+      << claim.error();
+}

@@ -1,0 +1,139 @@
+// The start of a run over a bus with leases (DESIGN §7): the world begins once every agent joined and
+// every pursuer hears every other; at the start-up deadline it refuses the run instead, naming who cannot
+// reach whom, and tells the agents so.
+#include <gtest/gtest.h>
+
+#include <functional>
+
+#include "pursuit/dds/memory_bus.hpp"
+#include "pursuit/runtime/world_server.hpp"
+#include "pursuit/world/scenario_description.hpp"
+
+namespace d = pursuit::dds;
+namespace r = pursuit::runtime;
+namespace w = pursuit::world;
+using std::chrono::milliseconds;
+
+namespace {
+
+struct Start {
+  const d::Clock::time_point t0 = d::Clock::time_point{} + std::chrono::hours(1);
+
+  Start() {
+    auto s = w::loadScenarioFile(std::string(PURSUIT_SOURCE_DIR) + "/scenarios/paper.yaml");
+    EXPECT_TRUE(s.ok());
+    scenario = std::move(s).value();
+    d::TopicSet observer_topics;
+    observer_topics.add(d::Topic::kMap).add(d::Topic::kState);
+    world_bus = hub.connect(d::TopicSet{});
+    observer = hub.connect(observer_topics);
+    r::WorldOptions o;
+    o.seed = 11;
+    o.startup = milliseconds(5000);
+    world = std::make_unique<r::WorldServer>(scenario, o, *world_bus, nullptr);
+    world->start(t0);
+  }
+  // A heartbeat of agent `id` that joined the run and hears the pursuers `heard`.
+  d::AgentStatusMsg joined(std::uint32_t id, std::vector<std::uint32_t> heard) const {
+    d::AgentStatusMsg m;
+    m.agent_id = id;
+    m.nonce = 1000 + id;
+    m.stage = d::AgentStage::kJoined;
+    m.scenario_digest = w::scenarioDigest(scenario);
+    m.seed = 11;
+    m.heard = std::move(heard);
+    return m;
+  }
+  std::vector<std::uint32_t> pursuersBut(std::uint32_t self, std::uint32_t missing = 9999) const {
+    std::vector<std::uint32_t> ids;
+    for (const auto& p : scenario.pursuers)
+      if (p.id != self && p.id != missing) ids.push_back(p.id);
+    return ids;
+  }
+  // Every agent joined, every pursuer hears every other, except what `edit` changes.
+  void announceAll(const std::function<void(d::AgentStatusMsg&)>& edit = {}, milliseconds at = milliseconds(100)) {
+    for (const auto& p : scenario.pursuers) send(joined(p.id, pursuersBut(p.id)), edit, at);
+    for (const auto& e : scenario.evaders) send(joined(e.id, {}), edit, at);
+  }
+  void send(d::AgentStatusMsg m, const std::function<void(d::AgentStatusMsg&)>& edit, milliseconds at) {
+    if (edit) edit(m);
+    world->handle(m, t0 + at);
+  }
+  std::optional<d::Phase> lastPhase() {
+    std::optional<d::Phase> phase;
+    while (auto m = observer->receive({}))
+      if (auto* st = std::get_if<d::WorldStateMsg>(&*m)) phase = st->phase;
+    return phase;
+  }
+
+  w::Scenario scenario;
+  d::MemoryBusHub hub;
+  std::unique_ptr<d::Bus> world_bus, observer;
+  std::unique_ptr<r::WorldServer> world;
+};
+
+}  // namespace
+
+TEST(WorldStart, TheMapCarriesTheRunsConfiguration) {
+  Start s;
+  auto m = s.observer->receive({});
+  ASSERT_TRUE(m);
+  const auto* map = std::get_if<d::GridMapMsg>(&*m);
+  ASSERT_TRUE(map);
+  EXPECT_EQ(map->seed, 11u);
+  EXPECT_EQ(map->coalition, "yamam");
+  EXPECT_EQ(map->scenario_digest, w::scenarioDigest(s.scenario));
+  EXPECT_EQ(map->scenario_text, w::scenarioText(s.scenario));
+}
+
+TEST(WorldStart, BeginsOnceEveryoneJoinedAndHearsEveryone) {
+  Start s;
+  s.announceAll();
+  EXPECT_EQ(s.world->episode(), 1u);
+  EXPECT_EQ(s.lastPhase(), d::Phase::kRunning);
+  EXPECT_TRUE(s.world->refusal().empty());
+}
+
+TEST(WorldStart, APursuerThatDoesNotHearAnotherRefusesTheRun) {
+  Start s;
+  s.announceAll([&](d::AgentStatusMsg& m) {
+    if (m.agent_id == 3) m.heard = s.pursuersBut(3, 5);
+  });
+  EXPECT_EQ(s.world->episode(), 0u);
+  s.world->tick(s.t0 + milliseconds(4999));
+  EXPECT_FALSE(s.world->finished());
+  s.world->tick(s.t0 + milliseconds(5000));
+  EXPECT_TRUE(s.world->finished());
+  EXPECT_NE(s.world->refusal().find("pursuer 3 does not hear pursuer(s) 5"), std::string::npos) << s.world->refusal();
+  EXPECT_EQ(s.lastPhase(), d::Phase::kRefused);
+  EXPECT_TRUE(s.world->result().episodes.empty());
+}
+
+TEST(WorldStart, NamesEveryKindOfAbsence) {
+  Start s;
+  const auto edit = [&](d::AgentStatusMsg& m) {
+    if (m.agent_id == 1) m.agent_id = 7;  // agent 1 never heard (and 7 twice, with two nonces)
+    if (m.agent_id == 2) m.stage = d::AgentStage::kWaitingForWorld;
+    if (m.agent_id == 4) m.scenario_digest ^= 1;
+    if (m.agent_id == 100) m.stage = d::AgentStage::kRefused;
+  };
+  s.announceAll(edit);
+  s.announceAll(edit, milliseconds(4500));  // the heartbeats go on until the deadline
+  s.world->tick(s.t0 + milliseconds(5000));
+  const std::string& why = s.world->refusal();
+  for (const char* expected :
+       {"pursuer 1: the world hears nothing from it", "pursuer 2: it does not receive the world's map",
+        "pursuer 4: it plays a different scenario", "evader 100: it refused to join", "pursuer 7: two processes play it"})
+    EXPECT_NE(why.find(expected), std::string::npos) << expected << "\n in: " << why;
+  EXPECT_EQ(why.find("evader 101"), std::string::npos) << why;
+}
+
+TEST(WorldStart, HeartbeatsWithoutANonceOrWithAnUnknownStageAreRefused) {
+  Start s;
+  s.announceAll([&](d::AgentStatusMsg& m) {
+    if (m.agent_id == 0) m.nonce = 0;
+    if (m.agent_id == 101) m.stage = static_cast<d::AgentStage>(9);
+  });
+  EXPECT_EQ(s.world->rejectedMessages(), 2u);
+  EXPECT_EQ(s.world->episode(), 0u);
+}
