@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 
-PACKAGES=(cmake g++ make python3 iproute2 libeigen3-dev libspdlog-dev libyaml-cpp-dev nlohmann-json3-dev
+PACKAGES=(cmake g++ make python3 iproute2 nftables util-linux docker-compose libeigen3-dev libspdlog-dev libyaml-cpp-dev nlohmann-json3-dev
           libcli11-dev libgtest-dev libbenchmark-dev gnuplot-nox
           libfastrtps-dev fastddsgen fastdds-tools cyclonedds-dev cyclonedds-tools)
 VENDORS=(fastdds cyclonedds)

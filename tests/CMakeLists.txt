@@ -79,3 +79,26 @@ endif()
 add_executable(pursuit_inject integration/inject_main.cpp)
 target_link_libraries(pursuit_inject PRIVATE pursuit::dds)
 pursuit_dds_test(dds.hostile_messages --episodes 2 --inject $<TARGET_FILE:pursuit_inject>)
+
+# Several hosts made of network namespaces (label `multihost`, scripts/netns-cluster.sh): the world on one
+# host, the agents on the others, digests against `pursuit sim`. The same names in both vendors' trees;
+# exit 77 (skipped, with the reason) where the cluster cannot be made.
+function(pursuit_multihost_test case)
+  add_test(NAME multihost.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multihost/run_case.sh
+           --exe $<TARGET_FILE:pursuit> --case ${case} ${ARGN})
+  set_tests_properties(multihost.${case} PROPERTIES LABELS multihost TIMEOUT 480 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endfunction()
+foreach(case multicast unicast discovery_server crowded container auto_ids late_viewer
+             loss_one_10 loss_one_30 loss_all_10 loss_all_30)
+  pursuit_multihost_test(${case})
+endforeach()
+if(PURSUIT_DDS STREQUAL "fastdds")  # shared memory between processes that do not share /dev/shm
+  pursuit_multihost_test(shm_pitfall)
+endif()  # Cyclone DDS: its shared memory stays off unless configured, so the pitfall does not exist
+if(PURSUIT_OTHER_EXE)
+  pursuit_multihost_test(mixed --other ${PURSUIT_OTHER_EXE})
+endif()
+
+# docker/: the compose files are valid for both vendors, the Dockerfile names only files that exist.
+add_test(NAME docker.compose_config COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker/check_docker.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(docker.compose_config PROPERTIES LABELS unit TIMEOUT 120 SKIP_RETURN_CODE 77)

@@ -140,7 +140,7 @@ int main(int argc, char** argv) {
   world_cmd->add_option("--spawn", world.spawn, "scenario or random")->check(CLI::IsMember({"scenario", "random"}));
   world_cmd->add_option("--coalition", world.coalition, "yamam or agr, as the agents run it (recorded in results.json)")
       ->check(CLI::IsMember({"yamam", "agr"}));
-  world_cmd->add_option("--domain", world.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  world_cmd->add_option("--domain", world.domain, "DDS domain id (0..231)")->check(CLI::Range(0, 231));
   world_cmd->add_option("--out", world.out, "Folder for results.json and trace.jsonl");
   world_cmd->add_option("--intent-timeout-ms", world.intent_timeout_ms, "A missing intent counts as stay after this")
       ->check(CLI::Range(1u, 600000u));
@@ -157,7 +157,7 @@ int main(int argc, char** argv) {
                         "resolved by a random nonce, no allocator)")
       ->required();
   agent_cmd->add_option("--scenario", agent.scenario, "Scenario YAML file")->required();
-  agent_cmd->add_option("--domain", agent.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  agent_cmd->add_option("--domain", agent.domain, "DDS domain id (0..231)")->check(CLI::Range(0, 231));
   agent_cmd->add_option("--seed", agent.seed, "Run seed (default: the world's, announced with its map)");
   agent_cmd->add_option("--coalition", agent.coalition,
                         "yamam or agr (default: the world's; a different one refuses to join)")
@@ -173,7 +173,7 @@ int main(int argc, char** argv) {
   launch_cmd->add_option("--coalition", launch.coalition, "yamam or agr (default: the scenario's)")
       ->check(CLI::IsMember({"yamam", "agr"}));
   launch_cmd->add_option("--spawn", launch.spawn, "scenario or random")->check(CLI::IsMember({"scenario", "random"}));
-  launch_cmd->add_option("--domain", launch.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  launch_cmd->add_option("--domain", launch.domain, "DDS domain id (0..231)")->check(CLI::Range(0, 231));
   launch_cmd->add_option("--out", launch.out, "Folder for results.json and trace.jsonl (default out/launch)");
   launch_cmd->add_option("--agent-exe", launch.agent_exes,
                          "[odd=|even=|ID,ID=]PATH: run those agents (all without a selector) from another build");
@@ -183,7 +183,7 @@ int main(int argc, char** argv) {
 
   pursuit::cli::ViewArgs view;
   CLI::App* view_cmd = app.add_subcommand("view", "Watch a running domain: the map, then one line per world state");
-  view_cmd->add_option("--domain", view.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  view_cmd->add_option("--domain", view.domain, "DDS domain id (0..231)")->check(CLI::Range(0, 231));
   view_cmd->add_flag("--once", view.once, "Exit as soon as the map has arrived");
   view_cmd->add_option("--timeout", view.timeout_s, "Give up (exit 1) after this many seconds (0: never)");
   addNetworkOptions(view_cmd, view.network);

@@ -138,12 +138,17 @@ class FastDdsBus final : public Bus {
     // The factory reads that file only in load_profiles() (or create_participant); asking for the default
     // QoS before would return the built-in one and silently drop the profile.
     auto* factory = f::DomainParticipantFactory::get_instance();
-    if (factory->load_profiles() != ReturnCode_t::RETCODE_OK)
-      return std::string("Fast DDS could not load the XML profiles (FASTRTPS_DEFAULT_PROFILES_FILE)");
-    // --dds-profile: its default participant profile (is_default_profile="true") becomes the factory's.
+    // (load_profiles() reports OK in 2.9.1 even when FASTRTPS_DEFAULT_PROFILES_FILE is broken; Fast DDS
+    // prints its XML errors itself.)
+    factory->load_profiles();
+    // --dds-profile: its default participant profile (is_default_profile="true") becomes the factory's;
+    // unlike load_profiles(), load_XML_profiles_file() fails on a malformed file.
     const NetworkConfig& net = options.network;
-    if (!net.profile.empty() && factory->load_XML_profiles_file(net.profile) != ReturnCode_t::RETCODE_OK)
-      return "Fast DDS could not load --dds-profile " + net.profile + " (its XML errors are printed above)";
+    if (!net.profile.empty()) {
+      if (factory->load_XML_profiles_file(net.profile) != ReturnCode_t::RETCODE_OK)
+        return "Fast DDS could not load --dds-profile " + net.profile + " (its XML errors are printed above)";
+      factory->set_default_participant_qos(f::PARTICIPANT_QOS_DEFAULT);  // the file's default profile
+    }
     f::DomainParticipantQos qos = factory->get_default_participant_qos();
     qos.name(options.name.empty() ? "pursuit" : options.name);
     if (auto e = applyNetwork(net, qos)) return e;

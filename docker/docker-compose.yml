@@ -1,0 +1,76 @@
+# The paper experiment in containers: one world, 10 pursuers, 2 evaders and a viewer, each its own container
+# and DDS participant on domain 0.
+#
+#   cd docker
+#   docker-compose up --build                               # Fast DDS image (pursuit:fastdds)
+#   PURSUIT_DDS=cyclonedds docker-compose up --build        # Cyclone DDS image (pursuit:cyclonedds)
+#   docker-compose up --exit-code-from world                # stop everything when the world is done
+#
+# The results (results.json, trace.jsonl) go to the named volume `results`, mounted at /data:
+#   docker cp "$(docker-compose ps -q world)":/data/results ./out
+# A bind mount (`./out:/data`) works too, but the containers run as the non-root user `pursuit`, so the
+# host folder must exist and be writable for that user first.
+#
+# Format 2.4, `scale:` per service: plain `docker-compose up` starts 10 pursuers and 2 evaders, and
+# `docker-compose up --scale pursuer=N` overrides it. The agents claim a free id of their role over DDS
+# (`--id auto`), so the replicas need no per-container id. The world waits for as many agents as the
+# scenario lists (paper.yaml: 10 pursuers, 2 evaders); tests/docker/check_docker.sh checks the scales
+# against it.
+#
+# Discovery: the default network below is a user-defined bridge network. A Linux bridge forwards multicast
+# between its ports, so both vendors' default SPDP multicast discovery works across the containers and no
+# DDS profile is needed. Fast DDS's shared-memory transport stays out of the way here: each container has
+# its own hostname and address, so Fast DDS sees the others as remote hosts and uses UDP (compare the host
+# override). Every DDS setting stays a flag of the command (world/agent/launch/view accept
+# --dds-profile FILE, --peers HOST[,HOST], --interface NAME|ADDRESS, --discovery-server HOST:PORT), e.g.
+# for a network without multicast:  --peers world  (the compose service names resolve on this network).
+# For host networking use the override: docker-compose -f docker-compose.yml -f docker-compose.host.yml up
+version: "2.4"
+
+# Every service: the same image, built from docker/Dockerfile (the build cache makes the 2nd..4th build free;
+# with `build:` on each, `up SERVICE` or `--no-deps` never tries to pull a `pursuit` image from a registry).
+x-pursuit: &pursuit
+  build:
+    context: ..
+    dockerfile: docker/Dockerfile
+    args:
+      PURSUIT_DDS: ${PURSUIT_DDS:-fastdds}
+  image: pursuit:${PURSUIT_DDS:-fastdds}
+
+services:
+  world:
+    <<: *pursuit
+    command: ["--log-level", "info", "world", "--scenario", "/opt/pursuit/scenarios/paper.yaml",
+              "--episodes", "40", "--domain", "0", "--out", "/data/results"]
+    volumes:
+      - results:/data
+
+  pursuer:
+    <<: *pursuit
+    command: ["agent", "--role", "pursuer", "--id", "auto", "--scenario", "/opt/pursuit/scenarios/paper.yaml",
+              "--domain", "0"]
+    scale: 10
+    depends_on: [world]
+    # exit 3: heard no world for a while; exit 1: the claimed id collided with another agent's. Both are
+    # worth a new start; 2 (bad arguments) is not, but on-failure cannot tell them apart, hence the bound.
+    restart: on-failure:5
+
+  evader:
+    <<: *pursuit
+    command: ["agent", "--role", "evader", "--id", "auto", "--scenario", "/opt/pursuit/scenarios/paper.yaml",
+              "--domain", "0"]
+    scale: 2
+    depends_on: [world]
+    restart: on-failure:5
+
+  viewer:
+    <<: *pursuit
+    command: ["view", "--domain", "0"]
+    depends_on: [world]
+
+networks:
+  default:
+    driver: bridge
+
+volumes:
+  results:

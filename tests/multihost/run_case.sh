@@ -1,0 +1,189 @@
+#!/usr/bin/env bash
+# Multi-host integration test (ctest label `multihost`): the world on one host of a cluster made of network
+# namespaces (scripts/netns-cluster.sh: a bridge, k hosts with their own address, hostname and /dev/shm)
+# and the agents spread over the others, each case checked digest by digest against `pursuit sim`.
+#
+# usage: run_case.sh --exe PURSUIT --case CASE [--other OTHER_PURSUIT] [--episodes N]
+# cases: multicast, unicast (multicast dropped by nftables, --peers), discovery_server (Fast DDS; on
+#   Cyclone DDS the option must be refused), crowded (12 agents and a viewer behind one address, unicast),
+#   container (agents sharing one network namespace, each with its own /dev/shm), shm_pitfall (the same
+#   without the UDP-only profile on Fast DDS: the world must refuse the run, naming who cannot hear whom),
+#   mixed (odd agents from OTHER), auto_ids (--id auto, the world's seed), late_viewer (a fourth host joins
+#   after the start and still gets the map), loss_one_P / loss_all_P (P % random drop on host 2 / on all).
+# Exit 77 (ctest: skipped) when the cluster cannot be made here (not root, tools missing).
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+cluster_sh="$root/scripts/netns-cluster.sh"
+exe="" other="" case="" episodes=2
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --exe) exe="$2"; shift 2 ;;
+    --other) other="$2"; shift 2 ;;
+    --case) case="$2"; shift 2 ;;
+    --episodes) episodes="$2"; shift 2 ;;
+    *) echo "run_case.sh: unknown argument $1" >&2; exit 2 ;;
+  esac
+done
+[ -x "$exe" ] || { echo "run_case.sh: --exe '$exe' is not an executable" >&2; exit 2; }
+[ -n "$case" ] || { echo "run_case.sh: --case is required" >&2; exit 2; }
+vendor="$("$exe" --version | sed -n 's/.*(\([a-z]*\) .*/\1/p')"
+scenario="$root/scenarios/paper.yaml"
+work="$(mktemp -d "${TMPDIR:-/tmp}/pursuit-mh-$case.XXXXXX")"
+name="mh$$"
+hosts=3
+[ "$case" = late_viewer ] && hosts=4
+cleanup() {
+  status=$?
+  if [ $status -ne 0 ] && [ -f "$work/world.err" ]; then
+    echo "--- world stderr (last lines):" >&2; tail -n 25 "$work/world.err" >&2
+    for f in "$work"/agent-*.err; do [ -s "$f" ] && { echo "--- $(basename "$f"):" >&2; tail -n 5 "$f" >&2; }; done
+  fi
+  "$cluster_sh" down "$name" >/dev/null 2>&1 || true
+  rm -rf "$work"
+  exit $status
+}
+trap cleanup EXIT
+rc=0
+"$cluster_sh" up "$name" "$hosts" > "$work/cluster.log" 2>&1 || rc=$?
+if [ $rc -eq 77 ]; then echo "run_case.sh: $(tail -n 1 "$work/cluster.log"): skipped" >&2; exit 77; fi
+[ $rc -eq 0 ] || { cat "$work/cluster.log" >&2; exit 1; }
+addr() { "$cluster_sh" addr "$name" "$1"; }
+on() { local h=$1; shift; "$cluster_sh" exec "$name" "$h" "$@"; }
+a1="$(addr 1)" a2="$(addr 2)" a3="$(addr 3)"
+
+# What each case changes: the network flags, the executable of each agent, the host of each agent.
+net=() world_net=() seed_args=() sim_seed=() agent_seed_free=0 per_agent_shm=0 expect_refusal=0
+agent_host() { if [ "$1" -ge 100 ]; then echo $((2 + ($1 % 2))); else echo $((2 + ($1 % 2))); fi; }
+agent_exe() { echo "$exe"; }
+profile() { echo "$root/config/$vendor/$1.xml"; }
+case "$case" in
+  multicast) net=(--dds-profile "$(profile multicast)") ;;
+  unicast)
+    "$cluster_sh" drop-multicast "$name" all
+    net=(--peers "$a1,$a2,$a3") ;;
+  discovery_server)
+    if [ "$vendor" = cyclonedds ]; then  # Cyclone has none: refused before DDS starts, with the reason
+      set +e; out="$(on 1 "$exe" world --scenario "$scenario" --discovery-server "$a1:11811" 2>&1)"; rc=$?; set -e
+      echo "$out"
+      [ $rc -eq 2 ] && echo "$out" | grep -q "Cyclone DDS has no discovery server" \
+        || { echo "a discovery server on Cyclone DDS was not refused with exit 2" >&2; exit 1; }
+      echo "run_case.sh: $case passed (refused on $vendor)"; exit 0
+    fi
+    "$cluster_sh" drop-multicast "$name" all
+    on 1 fastdds discovery -i 0 -l "$a1" -p 11811 > "$work/server.log" 2>&1 &
+    net=(--discovery-server "$a1:11811") ;;
+  crowded)  # 12 agents and a viewer: 13 processes behind host 2's address, unicast discovery only
+    "$cluster_sh" drop-multicast "$name" all
+    net=(--peers "$a1,$a2")
+    agent_host() { echo 2; } ;;
+  container|shm_pitfall)  # the agents share host 2's network namespace, each with a /dev/shm of its own
+    per_agent_shm=1
+    agent_host() { echo 2; }
+    if [ "$case" = container ]; then
+      [ "$vendor" = fastdds ] && net=(--dds-profile "$(profile udp-only)") || net=(--interface eth0)
+    else
+      expect_refusal=1 net=(--interface eth0)
+    fi ;;
+  mixed)
+    [ -x "$other" ] || { echo "run_case.sh: --other '$other' is not an executable" >&2; exit 2; }
+    net=(--interface eth0)
+    agent_exe() { if [ $(($1 % 2)) -eq 1 ]; then echo "$other"; else echo "$exe"; fi; } ;;
+  auto_ids)  # agents take free ids and the world's seed: nobody tells them either
+    net=(--interface eth0) seed_args=(--seed 11) sim_seed=(--seed 11) agent_seed_free=1 ;;
+  late_viewer) net=(--interface eth0) ;;
+  loss_one_*|loss_all_*)
+    percent="${case##*_}" where=2
+    [ "${case#loss_all}" != "$case" ] && where=all
+    "$cluster_sh" loss "$name" "$where" "$percent"
+    net=(--interface eth0) ;;
+  *) echo "run_case.sh: unknown case '$case'" >&2; exit 2 ;;
+esac
+world_net=("${net[@]}")
+
+"$exe" sim --scenario "$scenario" --episodes "$episodes" "${sim_seed[@]}" --out "$work/sim" > /dev/null
+
+started=$(date +%s.%N)
+startup_ms=60000
+[ $expect_refusal -eq 1 ] && startup_ms=8000
+on 1 "$exe" --log-level info world --scenario "$scenario" --episodes "$episodes" "${seed_args[@]}" --out "$work/dds" \
+  --startup-ms "$startup_ms" "${world_net[@]}" > "$work/world.out" 2> "$work/world.err" &
+world_pid=$!
+pids=()
+start_agent() {  # start_agent ROLE ID
+  local role=$1 id=$2 h idarg=$2 run=(on)
+  h="$(agent_host "$id")"
+  [ $agent_seed_free -eq 1 ] && idarg=auto
+  [ $per_agent_shm -eq 1 ] && run=("$cluster_sh" exec-private-shm "$name")
+  [ $per_agent_shm -eq 1 ] || run=(on)
+  if [ $per_agent_shm -eq 1 ]; then
+    "$cluster_sh" exec-private-shm "$name" "$h" "$(agent_exe "$id")" agent --role "$role" --id "$idarg" \
+      --scenario "$scenario" "${net[@]}" > /dev/null 2> "$work/agent-$role-$id.err" &
+  else
+    on "$h" "$(agent_exe "$id")" agent --role "$role" --id "$idarg" --scenario "$scenario" "${net[@]}" \
+      > /dev/null 2> "$work/agent-$role-$id.err" &
+  fi
+  pids+=($!)
+}
+for id in 0 1 2 3 4 5 6 7 8 9; do start_agent pursuer "$id"; done
+for id in 100 101; do start_agent evader "$id"; done
+if [ "$case" = crowded ]; then  # the thirteenth process behind host 2's address
+  on 2 "$exe" view --once --timeout 60 "${net[@]}" > "$work/crowded-view.out" 2>&1 &
+  pids+=($!)
+fi
+
+# The watchdog: every wait below has a deadline; ctest's TIMEOUT is the last resort.
+wait_for() {  # wait_for SECONDS PID: 0 when PID ended in time (its status in $ended), 1 otherwise
+  local deadline=$(( $(date +%s) + $1 )) pid=$2
+  while kill -0 "$pid" 2>/dev/null; do
+    [ "$(date +%s)" -lt $deadline ] || return 1
+    sleep 0.2
+  done
+  set +e; wait "$pid"; ended=$?; set -e
+  return 0
+}
+if [ "$case" = late_viewer ]; then  # join once the first episode runs, expect the map all the same
+  for _ in $(seq 1 300); do grep -q "episode 1 begins" "$work/world.err" && break; sleep 0.1; done
+  grep -q "episode 1 begins" "$work/world.err" || { echo "the run did not begin" >&2; exit 1; }
+  set +e; view_out="$(timeout 60 "$cluster_sh" exec "$name" 4 "$exe" view --once --timeout 30 "${net[@]}")"; set -e
+  echo "late viewer on host 4: $view_out" | head -n 2
+  [ "$(echo "$view_out" | sed -n 1p)" = "map 80x80 scenario 'paper' obstacles 340" ] \
+    || { echo "the late viewer did not get the map" >&2; exit 1; }
+fi
+wait_for 400 $world_pid || { echo "run_case.sh: the world did not end within 400 s" >&2; exit 1; }
+world_status=$ended
+wall=$(python3 -c "import sys; print(f'{float(sys.argv[2]) - float(sys.argv[1]):.1f}')" "$started" "$(date +%s.%N)")
+if [ $expect_refusal -eq 1 ]; then
+  [ "$world_status" -ne 0 ] || { echo "the world started a run whose agents cannot hear each other" >&2; exit 1; }
+  grep -q "refusing to start the run" "$work/world.err" || { echo "no refusal message" >&2; exit 1; }
+  grep -E "does not hear pursuer|hears nothing from it" "$work/world.err" | head -n 4
+  for p in "${pids[@]}"; do wait_for 30 "$p" || { echo "an agent outlived the refused run by 30 s" >&2; exit 1; }
+    [ "$ended" -ne 0 ] || { echo "an agent exited 0 from a refused run" >&2; exit 1; }; done
+  echo "run_case.sh: $case passed: the world refused the run (exit $world_status) in $wall s"
+  exit 0
+fi
+[ "$world_status" -eq 0 ] || { echo "run_case.sh: the world exited with $world_status" >&2; exit 1; }
+for p in "${pids[@]}"; do
+  wait_for 30 "$p" || { echo "run_case.sh: an agent did not end within 30 s of the world" >&2; exit 1; }
+  [ "$ended" -eq 0 ] || { echo "run_case.sh: an agent exited with $ended" >&2; exit 1; }
+done
+[ "$case" = crowded ] && { head -n 1 "$work/crowded-view.out"; grep -q "^map 80x80" "$work/crowded-view.out" \
+  || { echo "the viewer behind the crowded address got no map" >&2; exit 1; }; }
+if [ $agent_seed_free -eq 1 ]; then
+  ids="$(cat "$work"/agent-*.err | sed -n 's/.*this process is \([a-z]* [0-9]*\)$/\1/p' | sort | tr '\n' ' ')"
+  echo "claimed: $ids"
+  [ "$ids" = "evader 100 evader 101 pursuer 0 pursuer 1 pursuer 2 pursuer 3 pursuer 4 pursuer 5 pursuer 6 pursuer 7 pursuer 8 pursuer 9 " ] \
+    || { echo "the agents did not claim every id exactly once" >&2; exit 1; }
+fi
+python3 - "$work/sim/results.json" "$work/dds/results.json" <<'PY'
+import json, sys
+sim, dds = (json.load(open(p)) for p in sys.argv[1:3])
+a = [e["digest"] for e in sim["episodes"]]
+b = [e["digest"] for e in dds["episodes"]]
+print("sim digests:", a, " cluster digests:", b)
+if a != b:
+    sys.exit("trajectory digests differ between pursuit sim and the cluster run")
+if min(e["rounds"] for e in dds["epochs"]) < 1:
+    sys.exit("an epoch without a commit seen by the world")
+PY
+echo "run_case.sh: $case passed on $vendor in $wall s wall"
