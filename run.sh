@@ -73,10 +73,21 @@ case "${1:-}" in
     ;;
   test)
     build
+    status=0
+    log="$(mktemp)"
     for v in "${VENDORS[@]}"; do
       echo "== ctest: $v"
-      ctest --test-dir "build/$v" --output-on-failure -j "$JOBS"
+      ctest --test-dir "build/$v" --output-on-failure -j "$JOBS" 2>&1 | tee -a "$log" || status=1
     done
+    # A skipped test is not a passed one: say how many, and why they skipped (their own messages above).
+    skipped=$(grep -c '(Skipped)' "$log" || true)
+    rm -f "$log"
+    if [ "$skipped" -gt 0 ]; then
+      echo "run.sh: $skipped tests SKIPPED (the integration and multi-host tests need root for network namespaces)"
+    else
+      echo "run.sh: no test skipped"
+    fi
+    exit $status
     ;;
   build)
     build

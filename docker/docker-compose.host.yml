@@ -28,7 +28,7 @@ services:
   world:
     network_mode: host
     command: ["--log-level", "info", "world", "--scenario", "/opt/pursuit/scenarios/paper.yaml",
-              "--episodes", "40", "--domain", "0", "--out", "/data/results",
+              "--episodes", "40", "--domain", "0", "--out", "/data/results", "--startup-ms", "120000",
               "--dds-profile", "/opt/pursuit/config/${PURSUIT_DDS:-fastdds}/udp-only.xml"]
 
   pursuer:

@@ -41,7 +41,7 @@ services:
   world:
     <<: *pursuit
     command: ["--log-level", "info", "world", "--scenario", "/opt/pursuit/scenarios/paper.yaml",
-              "--episodes", "40", "--domain", "0", "--out", "/data/results"]
+              "--episodes", "40", "--domain", "0", "--out", "/data/results", "--startup-ms", "120000"]
     volumes:
       - results:/data
 

@@ -55,13 +55,12 @@ commands:
                                deleting a participant that has a multicast socket.
   allow-multicast NAME I|all   undo drop-multicast (either kind)
   loss NAME I|all PERCENT      silently drop PERCENT % (integer 0..100) at random of the IPv4/IPv6
-                               packets host I sends and, independently, of those delivered to it, at
-                               its switch port (table bridge ${LOSS_TABLE}_hI in NAME-sw: numgen random
-                               mod 100 < PERCENT drop; ARP is spared, and so is traffic inside host I).
-                               Between two lossy hosts a packet passes two such draws: with "all 30" a
-                               one-way packet is lost with 1-0.7^2 = 51 %, a ping round trip with
-                               1-0.7^4 = 76 %; with only one host at 30 %, 30 % and 51 %.
-                               PERCENT 0 removes it.
+                               packets host I sends, at its switch port (table bridge ${LOSS_TABLE}_hI
+                               in NAME-sw: numgen random mod 100 < PERCENT drop; ARP is spared, and so
+                               is traffic inside host I), as netem loss on host I's interface would:
+                               with "all 30" every packet between two hosts is lost with 30 % (a ping
+                               round trip with 1-0.7^2 = 51 %); with one host, the packets it sends
+                               (each copy of a multicast packet draws on its own). PERCENT 0 removes it.
 
 Typical test:
   c=pc\$\$; trap "scripts/$prog down \$c" EXIT
@@ -411,7 +410,6 @@ table bridge $t {
   chain wire {
     type filter hook forward priority -200; policy accept;
     iifname "v$i" meta protocol { ip, ip6 } numgen random mod 100 < $p drop
-    oifname "v$i" meta protocol { ip, ip6 } numgen random mod 100 < $p drop
   }
 }
 EOF

@@ -30,7 +30,7 @@ int runView(const ViewArgs& args) {
                 << map->scenario_digest << std::dec << std::endl;
       have_map = true;
       if (args.once) return 0;
-    } else if (auto* st = std::get_if<dds::WorldStateMsg>(&*m)) {
+    } else if (auto* st = std::get_if<dds::WorldStateMsg>(&*m); st && have_map) {  // the map first, then the states
       std::cout << "episode " << st->episode << " tick " << st->tick << " task_epoch " << st->task_epoch
                 << " agents " << st->agents.size() << " phase " << static_cast<int>(st->phase) << std::endl;
       if (st->phase == dds::Phase::kRunOver && !args.once) return 0;

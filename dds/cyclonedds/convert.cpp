@@ -39,14 +39,14 @@ void toWire(const GridMapMsg& m, GridMapWire& w) {
   w.sample.width = m.width;
   w.sample.height = m.height;
   w.cells = m.cells;
-  point(w.sample.cells, w.cells, 1048576);
+  point(w.sample.cells, w.cells, bounds::kCells);
   copyString(w.sample.scenario, m.scenario);
   w.sample.run_id = m.run_id;
   w.sample.seed = m.seed;
   copyString(w.sample.coalition, m.coalition);
   w.sample.scenario_digest = m.scenario_digest;
   w.scenario_text.assign(m.scenario_text.begin(), m.scenario_text.end());
-  point(w.sample.scenario_text, w.scenario_text, 1048576);
+  point(w.sample.scenario_text, w.scenario_text, bounds::kScenarioText);
 }
 
 Message fromWire(const pursuit_GridMap& w) {
@@ -71,13 +71,13 @@ void toWire(const WorldStateMsg& m, WorldStateWire& w) {
   w.sample.digest = m.digest;
   w.agents.clear();
   for (const auto& a : m.agents) w.agents.push_back({a.agent_id, a.role, a.x, a.y, a.group});
-  point(w.sample.agents, w.agents, 4096);
+  point(w.sample.agents, w.agents, bounds::kAgentIds);
   w.sample.run_id = m.run_id;
   w.sample.phase = static_cast<std::uint8_t>(m.phase);
   w.captured = m.captured;
   w.refused = m.refused;
-  point(w.sample.captured, w.captured, 4096);
-  point(w.sample.refused, w.refused, 4096);
+  point(w.sample.captured, w.captured, bounds::kAgentIds);
+  point(w.sample.refused, w.refused, bounds::kAgentIds);
   w.sample.epoch_start_tick = m.epoch_start_tick;
 }
 
@@ -116,17 +116,17 @@ void toWire(const SkillAdvertMsg& m, SkillAdvertWire& w) {
   w.sample.omega = m.omega;
   w.distances.clear();
   for (const auto& d : m.distances) w.distances.push_back({d.evader, d.distance});
-  point(w.sample.distances, w.distances, 1024);
-  const std::size_t entries = std::min<std::size_t>(m.tying.size(), 256);
+  point(w.sample.distances, w.distances, bounds::kDistances);
+  const std::size_t entries = std::min<std::size_t>(m.tying.size(), bounds::kTyingEntries);
   w.members.assign(entries, {});
   w.tying.assign(entries, {});
   for (std::size_t k = 0; k < entries; ++k) {
     w.members[k] = m.tying[k].pursuers;
     w.tying[k].evader = m.tying[k].evader;
-    point(w.tying[k].pursuers, w.members[k], 64);
+    point(w.tying[k].pursuers, w.members[k], bounds::kMembers);
     w.tying[k].value = m.tying[k].value;
   }
-  point(w.sample.tying, w.tying, 256);
+  point(w.sample.tying, w.tying, bounds::kTyingEntries);
 }
 
 Message fromWire(const pursuit_SkillAdvert& w) {
@@ -154,7 +154,7 @@ void toWire(const RoleProposalMsg& m, RoleProposalWire& w) {
   w.sample.coalition_digest = m.coalition_digest;
   w.sample.evader = m.evader;
   w.members = m.members;
-  point(w.sample.members, w.members, 64);
+  point(w.sample.members, w.members, bounds::kMembers);
 }
 
 Message fromWire(const pursuit_RoleProposal& w) {
@@ -168,7 +168,7 @@ void toWire(const RoleCommitMsg& m, RoleCommitWire& w) {
   w.sample.view_digest = m.view_digest;
   w.sample.digest = m.coalition_digest;
   w.view = m.view;
-  point(w.sample.view, w.view, 4096);
+  point(w.sample.view, w.view, bounds::kAgentIds);
   w.sample.tsd = m.tsd;
 }
 
@@ -190,7 +190,7 @@ void toWire(const AgentStatusMsg& m, AgentStatusWire& w) {
   w.sample.scenario_digest = m.scenario_digest;
   w.sample.seed = m.seed;
   w.heard = m.heard;
-  point(w.sample.heard, w.heard, 4096);
+  point(w.sample.heard, w.heard, bounds::kAgentIds);
 }
 
 Message fromWire(const pursuit_AgentStatus& w) {

@@ -41,10 +41,11 @@ dds_qos_t* qosFor(Topic t, bool reader) {
 
 std::string why(dds_return_t rc) { return dds_strretcode(rc); }
 
-// The command's network options as a Cyclone configuration (network.hpp), after CYCLONEDDS_URI and the
-// profile, so that they win: unicast peers without multicast and with participant indices for
-// kParticipantsPerAddress processes behind one address, and the interface. Empty when there is nothing to
-// add (the vendor then reads CYCLONEDDS_URI itself).
+// The project's defaults, then CYCLONEDDS_URI, then the profile, then the command's network options
+// (network.hpp), so that each later source wins: reliable writers heartbeat every 50 ms while data is
+// unacknowledged, as the Fast DDS backend's do (Cyclone's default of 100 ms doubles the repair time of a
+// lost sample; at 10 % loss a lockstep tick waits on one most of the time); unicast peers without multicast
+// and with participant indices for kParticipantsPerAddress processes behind one address; the interface.
 std::string configFor(const NetworkConfig& net) {
   std::string xml;
   if (!net.interface_name.empty())
@@ -55,11 +56,15 @@ std::string configFor(const NetworkConfig& net) {
     for (const std::string& peer : net.peer_addresses) xml += "<Peer address=\"" + peer + "\"/>";
     xml += "</Peers></Discovery>";
   }
-  std::string sources;
-  if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri && *uri) sources = uri;
-  if (!net.profile.empty()) sources += (sources.empty() ? "" : ",") + std::string("file://") + net.profile;
-  if (!xml.empty()) sources += (sources.empty() ? "" : ",") + std::string("<CycloneDDS><Domain id=\"any\">") + xml + "</Domain></CycloneDDS>";
-  return net.profile.empty() && xml.empty() ? std::string() : sources;
+  auto domain = [](const std::string& body) { return "<CycloneDDS><Domain id=\"any\">" + body + "</Domain></CycloneDDS>"; };
+  std::string sources = domain("<Internal><HeartbeatInterval>50ms</HeartbeatInterval></Internal>");
+  if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri && *uri) sources += std::string(",") + uri;
+  if (!net.profile.empty()) sources += ",file://" + net.profile;
+  if (!xml.empty()) {
+    sources += ',';  // (two appends: `"," + std::string&&` trips a false -Wrestrict of g++ 12)
+    sources += domain(xml);
+  }
+  return sources;
 }
 
 class CycloneDdsBus final : public Bus {
@@ -71,12 +76,10 @@ class CycloneDdsBus final : public Bus {
 
   std::optional<std::string> open(const DdsOptions& options) {
     const std::string config = configFor(options.network);
-    if (!config.empty()) {
-      domain_ = dds_create_domain(static_cast<dds_domainid_t>(options.domain), config.c_str());
-      if (domain_ < 0)
-        return "Cyclone DDS refused the configuration of domain " + std::to_string(options.domain) + " (" + why(domain_) +
-               "; its errors are printed above): " + config;
-    }
+    domain_ = dds_create_domain(static_cast<dds_domainid_t>(options.domain), config.c_str());
+    if (domain_ < 0)
+      return "Cyclone DDS refused the configuration of domain " + std::to_string(options.domain) + " (" + why(domain_) +
+             "; its errors are printed above): " + config;
     dds_qos_t* pq = dds_create_qos();
     dds_qset_entity_name(pq, options.name.empty() ? "pursuit" : options.name.c_str());
     participant_ = dds_create_participant(static_cast<dds_domainid_t>(options.domain), pq, nullptr);

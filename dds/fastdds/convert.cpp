@@ -15,13 +15,13 @@ std::vector<T> bounded(const std::vector<T>& v, std::size_t bound) {
   ::pursuit::GridMap w;
   w.width(m.width);
   w.height(m.height);
-  w.cells(bounded(m.cells, 1048576));
-  w.scenario(m.scenario.substr(0, 64));
+  w.cells(bounded(m.cells, bounds::kCells));
+  w.scenario(m.scenario.substr(0, bounds::kScenarioName));
   w.run_id(m.run_id);
   w.seed(m.seed);
   w.coalition(m.coalition.substr(0, 16));
   w.scenario_digest(m.scenario_digest);
-  w.scenario_text(bounded(std::vector<std::uint8_t>(m.scenario_text.begin(), m.scenario_text.end()), 1048576));
+  w.scenario_text(bounded(std::vector<std::uint8_t>(m.scenario_text.begin(), m.scenario_text.end()), bounds::kScenarioText));
   return w;
 }
 
@@ -45,7 +45,7 @@ GridMapMsg fromWire(const ::pursuit::GridMap& w) {
   w.tick(m.tick);
   w.task_epoch(m.task_epoch);
   w.digest(m.digest);
-  for (const auto& a : bounded(m.agents, 4096)) {
+  for (const auto& a : bounded(m.agents, bounds::kAgentIds)) {
     ::pursuit::AgentPose p;
     p.agent_id(a.agent_id);
     p.role(a.role);
@@ -56,8 +56,8 @@ GridMapMsg fromWire(const ::pursuit::GridMap& w) {
   }
   w.run_id(m.run_id);
   w.phase(static_cast<uint8_t>(m.phase));
-  w.captured(bounded(m.captured, 4096));
-  w.refused(bounded(m.refused, 4096));
+  w.captured(bounded(m.captured, bounds::kAgentIds));
+  w.refused(bounded(m.refused, bounds::kAgentIds));
   w.epoch_start_tick(m.epoch_start_tick);
   return w;
 }
@@ -102,16 +102,16 @@ MoveIntentMsg fromWire(const ::pursuit::MoveIntent& w) {
   w.tasks_achieved(m.tasks_achieved);
   w.tasks_affected(m.tasks_affected);
   w.omega(m.omega);
-  for (const auto& d : bounded(m.distances, 1024)) {
+  for (const auto& d : bounded(m.distances, bounds::kDistances)) {
     ::pursuit::EvaderDistance e;
     e.evader(d.evader);
     e.distance(d.distance);
     w.distances().push_back(e);
   }
-  for (const auto& t : bounded(m.tying, 256)) {
+  for (const auto& t : bounded(m.tying, bounds::kTyingEntries)) {
     ::pursuit::TyingEntry e;
     e.evader(t.evader);
-    e.pursuers(bounded(t.pursuers, 64));
+    e.pursuers(bounded(t.pursuers, bounds::kMembers));
     e.value(t.value);
     w.tying().push_back(e);
   }
@@ -139,7 +139,7 @@ SkillAdvertMsg fromWire(const ::pursuit::SkillAdvert& w) {
   w.view_digest(m.view_digest);
   w.coalition_digest(m.coalition_digest);
   w.evader(m.evader);
-  w.members(bounded(m.members, 64));
+  w.members(bounded(m.members, bounds::kMembers));
   return w;
 }
 
@@ -154,7 +154,7 @@ RoleProposalMsg fromWire(const ::pursuit::RoleProposal& w) {
   w.round(m.round);
   w.view_digest(m.view_digest);
   w.digest(m.coalition_digest);
-  w.view(bounded(m.view, 4096));
+  w.view(bounded(m.view, bounds::kAgentIds));
   w.tsd(m.tsd);
   return w;
 }
@@ -177,7 +177,7 @@ RoleCommitMsg fromWire(const ::pursuit::RoleCommit& w) {
   w.stage(static_cast<std::uint8_t>(m.stage));
   w.scenario_digest(m.scenario_digest);
   w.seed(m.seed);
-  w.heard(bounded(m.heard, 4096));
+  w.heard(bounded(m.heard, bounds::kAgentIds));
   return w;
 }
 

@@ -1,6 +1,8 @@
 // The in-process runtime: determinism, the results.json contract and the metrics' invariants.
 #include <gtest/gtest.h>
 
+#include "../fixtures/paper_scenario.hpp"
+
 #include <sstream>
 
 #include "pursuit/cli/simulation.hpp"
@@ -10,11 +12,7 @@ namespace w = pursuit::world;
 
 namespace {
 
-w::Scenario paper() {
-  auto s = w::loadScenarioFile(std::string(PURSUIT_SOURCE_DIR) + "/scenarios/paper.yaml");
-  EXPECT_TRUE(s.ok());
-  return std::move(s).value();
-}
+w::Scenario paper() { return pursuit::testing::paperScenario(); }
 
 std::vector<std::uint64_t> digests(const cli::RunResult& r) {
   std::vector<std::uint64_t> out;

@@ -92,10 +92,13 @@ case "$case" in
   auto_ids)  # agents take free ids and the world's seed: nobody tells them either
     net=(--interface eth0) seed_args=(--seed 11) sim_seed=(--seed 11) agent_seed_free=1 ;;
   late_viewer) net=(--interface eth0) ;;
-  loss_one_*|loss_all_*)
+  loss_one_*|loss_all_*)  # every lost sample stalls the lockstep until a heartbeat repairs it: 150 ticks
     percent="${case##*_}" where=2
     [ "${case#loss_all}" != "$case" ] && where=all
     "$cluster_sh" loss "$name" "$where" "$percent"
+    sed 's/max_ticks: 1000/max_ticks: 150/' "$scenario" > "$work/paper150.yaml"
+    grep -q "max_ticks: 150" "$work/paper150.yaml" || { echo "run_case.sh: cannot shorten $scenario" >&2; exit 1; }
+    scenario="$work/paper150.yaml" episodes=1
     net=(--interface eth0) ;;
   *) echo "run_case.sh: unknown case '$case'" >&2; exit 2 ;;
 esac
@@ -111,11 +114,9 @@ on 1 "$exe" --log-level info world --scenario "$scenario" --episodes "$episodes"
 world_pid=$!
 pids=()
 start_agent() {  # start_agent ROLE ID
-  local role=$1 id=$2 h idarg=$2 run=(on)
+  local role=$1 id=$2 h idarg=$2
   h="$(agent_host "$id")"
   [ $agent_seed_free -eq 1 ] && idarg=auto
-  [ $per_agent_shm -eq 1 ] && run=("$cluster_sh" exec-private-shm "$name")
-  [ $per_agent_shm -eq 1 ] || run=(on)
   if [ $per_agent_shm -eq 1 ]; then
     "$cluster_sh" exec-private-shm "$name" "$h" "$(agent_exe "$id")" agent --role "$role" --id "$idarg" \
       --scenario "$scenario" "${net[@]}" > /dev/null 2> "$work/agent-$role-$id.err" &

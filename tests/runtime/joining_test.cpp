@@ -2,6 +2,8 @@
 // join naming the difference; `--id auto` claimers that hear the same announcements take distinct ids.
 #include <gtest/gtest.h>
 
+#include "../fixtures/paper_scenario.hpp"
+
 #include <algorithm>
 #include <random>
 #include <set>
@@ -16,11 +18,7 @@ using std::chrono::milliseconds;
 
 namespace {
 
-w::Scenario paper() {
-  auto s = w::loadScenarioFile(std::string(PURSUIT_SOURCE_DIR) + "/scenarios/paper.yaml");
-  EXPECT_TRUE(s.ok());
-  return std::move(s).value();
-}
+w::Scenario paper() { return pursuit::testing::paperScenario(); }
 
 d::GridMapMsg mapOf(const w::Scenario& s, std::uint64_t seed, const std::string& coalition) {
   d::GridMapMsg m;

@@ -3,6 +3,8 @@
 // reach whom, and tells the agents so.
 #include <gtest/gtest.h>
 
+#include "../fixtures/paper_scenario.hpp"
+
 #include <functional>
 
 #include "pursuit/dds/memory_bus.hpp"
@@ -20,9 +22,7 @@ struct Start {
   const d::Clock::time_point t0 = d::Clock::time_point{} + std::chrono::hours(1);
 
   Start() {
-    auto s = w::loadScenarioFile(std::string(PURSUIT_SOURCE_DIR) + "/scenarios/paper.yaml");
-    EXPECT_TRUE(s.ok());
-    scenario = std::move(s).value();
+    scenario = pursuit::testing::paperScenario();
     d::TopicSet observer_topics;
     observer_topics.add(d::Topic::kMap).add(d::Topic::kState);
     world_bus = hub.connect(d::TopicSet{});

@@ -3,6 +3,8 @@
 // the differences are named key by key.
 #include <gtest/gtest.h>
 
+#include "../fixtures/paper_scenario.hpp"
+
 #include <functional>
 
 #include "pursuit/world/scenario_description.hpp"
@@ -11,11 +13,7 @@ namespace w = pursuit::world;
 
 namespace {
 
-w::Scenario paper() {
-  auto s = w::loadScenarioFile(std::string(PURSUIT_SOURCE_DIR) + "/scenarios/paper.yaml");
-  EXPECT_TRUE(s.ok());
-  return std::move(s).value();
-}
+w::Scenario paper() { return pursuit::testing::paperScenario(); }
 
 }  // namespace
 

@@ -2,6 +2,7 @@
 // converted to and from these at the edge of each backend; nothing above dds/ sees a vendor type.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -15,6 +16,17 @@ namespace pursuit::dds {
 using coordinator::RoleCommitMsg;
 using coordinator::RoleProposalMsg;
 using coordinator::SkillAdvertMsg;
+
+// The bounds of idl/pursuit.idl's strings and sequences, for the converters of both backends.
+namespace bounds {
+inline constexpr std::size_t kCells = 1048576;         // GridMap.cells
+inline constexpr std::size_t kScenarioName = 64;       // GridMap.scenario
+inline constexpr std::size_t kScenarioText = 1048576;  // GridMap.scenario_text
+inline constexpr std::size_t kAgentIds = 4096;         // WorldState.agents/captured/refused, RoleCommit.view, AgentStatus.heard
+inline constexpr std::size_t kDistances = 1024;        // SkillAdvert.distances
+inline constexpr std::size_t kTyingEntries = 256;      // SkillAdvert.tying
+inline constexpr std::size_t kMembers = 64;            // TyingEntry.pursuers, RoleProposal.members
+}  // namespace bounds
 
 struct GridMapMsg {
   std::uint16_t width = 0;
