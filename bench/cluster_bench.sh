@@ -6,7 +6,8 @@
 # cost is a ratio; multicast and unicast (--peers, multicast dropped); then, unless LOSS=0, the wall time
 # of one 150-tick episode of the paper scenario under random loss (0, 10 and 30 %, on host 2 and on all
 # hosts), as the multi-host tests run it. Prints Markdown tables.
-# usage: [LOSS=0|1] bench/cluster_bench.sh [EPISODES] [REPEATS]   (root; after ./run.sh build)
+# usage: [LOSS=0|1] [RATIOS=0|1] bench/cluster_bench.sh [EPISODES] [REPEATS]   (root; after ./run.sh build)
+#   RATIOS=0 skips the first table, LOSS=0 the second.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 episodes="${1:-6}" repeats="${2:-3}"
@@ -52,9 +53,10 @@ agree() { python3 -c "import json,statistics,sys; r=json.load(open(sys.argv[1]))
 wall() { python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print(sum(e['wall_us'] for e in r['episodes'])/1e6)" "$1/results.json"; }
 median() { sort -n | awk '{a[NR]=$1} END {if (NR%2) print a[(NR+1)/2]; else print (a[NR/2]+a[NR/2+1])/2}'; }
 
-echo "| vendor | discovery | paper ticks/s one host | cluster | ratio | agreement 10 one host | cluster | ratio |"
-echo "|---|---|---|---|---|---|---|---|"
+[ "${RATIOS:-1}" = 0 ] || echo "| vendor | discovery | paper ticks/s one host | cluster | ratio | agreement 10 one host | cluster | ratio |"
+[ "${RATIOS:-1}" = 0 ] || echo "|---|---|---|---|---|---|---|---|"
 for v in fastdds cyclonedds; do
+  [ "${RATIOS:-1}" = 0 ] && break
   for mode in multicast unicast; do
     net=(--interface eth0)
     if [ "$mode" = unicast ]; then

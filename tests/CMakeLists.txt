@@ -97,6 +97,9 @@ if(PURSUIT_DDS STREQUAL "fastdds")  # shared memory between processes that do no
 endif()  # Cyclone DDS: its shared memory stays off unless configured, so the pitfall does not exist
 if(PURSUIT_OTHER_EXE)
   pursuit_multihost_test(mixed --other ${PURSUIT_OTHER_EXE})
+  add_test(NAME multihost.late_viewer_other_vendor COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/multihost/run_case.sh
+           --exe $<TARGET_FILE:pursuit> --case late_viewer --other ${PURSUIT_OTHER_EXE})
+  set_tests_properties(multihost.late_viewer_other_vendor PROPERTIES LABELS multihost TIMEOUT 480 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 endif()
 
 # docker/: the compose files are valid for both vendors, the Dockerfile names only files that exist.

@@ -9,7 +9,8 @@
 #   container (agents sharing one network namespace, each with its own /dev/shm), shm_pitfall (the same
 #   without the UDP-only profile on Fast DDS: the world must refuse the run, naming who cannot hear whom),
 #   mixed (odd agents from OTHER), auto_ids (--id auto, the world's seed), late_viewer (a fourth host joins
-#   after the start and still gets the map), loss_one_P / loss_all_P (P % random drop on host 2 / on all).
+#   after the start and still gets the map; from OTHER when given: a reader of the other vendor),
+#   loss_one_P / loss_all_P (P % of the packets host 2 / every host sends dropped; one 150-tick episode).
 # Exit 77 (ctest: skipped) when the cluster cannot be made here (not root, tools missing).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -146,8 +147,9 @@ wait_for() {  # wait_for SECONDS PID: 0 when PID ended in time (its status in $e
 if [ "$case" = late_viewer ]; then  # join once the first episode runs, expect the map all the same
   for _ in $(seq 1 300); do grep -q "episode 1 begins" "$work/world.err" && break; sleep 0.1; done
   grep -q "episode 1 begins" "$work/world.err" || { echo "the run did not begin" >&2; exit 1; }
-  set +e; view_out="$(timeout 60 "$cluster_sh" exec "$name" 4 "$exe" view --once --timeout 30 "${net[@]}")"; set -e
-  echo "late viewer on host 4: $view_out" | head -n 2
+  viewer="${other:-$exe}"  # with --other: a reader of the other vendor joins a history it must still get
+  set +e; view_out="$(timeout 60 "$cluster_sh" exec "$name" 4 "$viewer" view --once --timeout 30 "${net[@]}")"; set -e
+  echo "late viewer on host 4 ($("$viewer" --version)): $view_out" | head -n 2
   [ "$(echo "$view_out" | sed -n 1p)" = "map 80x80 scenario 'paper' obstacles 340" ] \
     || { echo "the late viewer did not get the map" >&2; exit 1; }
 fi

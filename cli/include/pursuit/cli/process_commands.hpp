@@ -7,13 +7,14 @@
 #include <vector>
 
 #include "pursuit/dds/network.hpp"
+#include "pursuit/runtime/liveness.hpp"
 
 namespace pursuit::cli {
 
 // The peers' liveness (DESIGN §5): heartbeat period and lease, in milliseconds; the same on every process.
 struct Liveness {
-  std::uint32_t heartbeat_ms = 100;
-  std::uint32_t lease_ms = 1000;
+  std::uint32_t heartbeat_ms = static_cast<std::uint32_t>(runtime::kDefaultHeartbeat.count());
+  std::uint32_t lease_ms = static_cast<std::uint32_t>(runtime::kDefaultLease.count());
 };
 // Nullopt when usable, else what is wrong (a lease no longer than the heartbeat loses every peer).
 std::optional<std::string> checkLiveness(const Liveness& l);

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "pursuit/dds/bus.hpp"
+#include "pursuit/runtime/liveness.hpp"
 #include "pursuit/world/game.hpp"
 #include "pursuit/world/geodesic.hpp"
 #include "pursuit/world/scenario.hpp"
@@ -31,8 +32,8 @@ struct AgentNodeOptions {
   std::string coalition = "yamam";  // yamam (the exact TSD optimum) or agr
   std::uint64_t seed = 1;
   bool heartbeats = true;  // false in process: every pursuer is live, nobody sends AgentStatus
-  std::chrono::milliseconds heartbeat{100};
-  std::chrono::milliseconds lease{1000};
+  std::chrono::milliseconds heartbeat = kDefaultHeartbeat;
+  std::chrono::milliseconds lease = kDefaultLease;
   std::chrono::milliseconds round_timeout{500};
   std::size_t distance_fields = 64;            // cache bound of the agent's own distance fields
   std::uint64_t nonce = 0;            // this process's, in every heartbeat (tells two processes of one id apart)

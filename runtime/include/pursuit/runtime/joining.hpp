@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "pursuit/dds/messages.hpp"
+#include "pursuit/runtime/liveness.hpp"
 #include "pursuit/world/game.hpp"
 #include "pursuit/world/result.hpp"
 #include "pursuit/world/scenario.hpp"
@@ -34,8 +35,8 @@ Result<RunSettings> settingsFromWorld(const world::Scenario& ours, const dds::Gr
 
 struct IdClaimOptions {
   std::chrono::milliseconds settle{2000};     // how long claimers listen before they take an id
-  std::chrono::milliseconds heartbeat{100};   // claim announcements
-  std::chrono::milliseconds lease{1000};      // an id or claimer not heard from for longer is gone
+  std::chrono::milliseconds heartbeat = kDefaultHeartbeat;   // claim announcements
+  std::chrono::milliseconds lease = kDefaultLease;      // an id or claimer not heard from for longer is gone
 };
 
 // `--id auto`: a free id of `role` in the scenario, without a central allocator. A claimer announces

@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "pursuit/dds/bus.hpp"
+#include "pursuit/runtime/liveness.hpp"
 #include "pursuit/runtime/results.hpp"
 #include "pursuit/world/game.hpp"
 #include "pursuit/world/scenario.hpp"
@@ -22,7 +23,7 @@ struct WorldOptions {
   bool random_spawn = false;
   std::string coalition = "yamam";  // recorded in the results; the agents choose it
   std::chrono::milliseconds intent_timeout{2000};
-  std::chrono::milliseconds lease{1000};    // an agent whose heartbeat is older is lost
+  std::chrono::milliseconds lease = kDefaultLease;    // an agent whose heartbeat is older is lost
   std::chrono::milliseconds startup{30000}; // how long to wait for every agent of the scenario to appear
   bool use_leases = true;                    // false in process: every agent is live and present
   std::uint64_t run_id = 1;
