@@ -45,7 +45,8 @@ run() {
     pids+=($!)
   done
   timeout 600 tail --pid="$world" -f /dev/null || true
-  for p in "${pids[@]}"; do timeout 30 tail --pid="$p" -f /dev/null || kill "$p" 2>/dev/null || true; done
+  local pid
+  for pid in "${pids[@]}"; do timeout 30 tail --pid="$pid" -f /dev/null || kill "$pid" 2>/dev/null || true; done
   wait 2>/dev/null || true
 }
 ticks() { python3 -c "import json,statistics,sys; r=json.load(open(sys.argv[1])); print(statistics.median(e['ticks']/(e['wall_us']/1e6) for e in r['episodes'] if e['wall_us']>0))" "$1/results.json"; }
