@@ -51,8 +51,9 @@ services:
               "--domain", "0"]
     scale: 10
     depends_on: [world]
-    # exit 3: heard no world for a while; exit 1: the claimed id collided with another agent's. Both are
-    # worth a new start; 2 (bad arguments) is not, but on-failure cannot tell them apart, hence the bound.
+    # exit 1: the claimed id collided with another agent's, or the world refused the run; worth a new
+    # start. 2 (bad arguments, a scenario that differs from the world's) is not, but on-failure cannot tell
+    # them apart, hence the bound. (An agent that hears no world waits, warning every 10 s.)
     restart: on-failure:5
 
   evader:

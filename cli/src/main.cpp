@@ -144,8 +144,10 @@ int main(int argc, char** argv) {
   world_cmd->add_option("--out", world.out, "Folder for results.json and trace.jsonl");
   world_cmd->add_option("--intent-timeout-ms", world.intent_timeout_ms, "A missing intent counts as stay after this")
       ->check(CLI::Range(1u, 600000u));
-  world_cmd->add_option("--startup-ms", world.startup_ms, "How long to wait for every agent before starting")
-      ->check(CLI::Range(0u, 3600000u));
+  world_cmd->add_option("--startup-ms", world.startup_ms,
+                        "How long to wait for every agent to join and every pursuer to hear every other; then the "
+                        "run is refused (exit 1), naming who cannot reach whom")
+      ->check(CLI::Range(100u, 3600000u));
   addLeaseOption(world_cmd, world.liveness);
   addNetworkOptions(world_cmd, world.network);
 

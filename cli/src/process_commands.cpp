@@ -128,7 +128,13 @@ int runWorld(const WorldArgs& args) {
   }
   std::cout << runtime::formatTable1({world.result()});
   if (world.missingIntents() > 0) std::cerr << "world: " << world.missingIntents() << " intents missed their deadline\n";
-  return stopRequested() ? 130 : 0;
+  if (stopRequested()) return 130;
+  if (const auto twice = world.duplicatedEvaders(); !twice.empty()) {
+    std::cerr << "pursuit world: two processes played evader " << twice.front()
+              << " during the run (agent ids must be unique): its results are not to be trusted\n";
+    return 1;
+  }
+  return 0;
 }
 
 namespace {
@@ -268,9 +274,10 @@ int runAgent(const AgentArgs& args) {
   if (!settings) {
     std::cerr << "pursuit agent " << id << ": refusing to join the run: " << settings.error().message << "\n";
     waiting.stage = dds::AgentStage::kRefused;  // so that the world's report names this agent and why
-    for (int i = 0; i < 5; ++i) {
+    for (int i = 0; i < 5 && !stopRequested(); ++i) {  // best effort: five heartbeats, a heartbeat apart
       bus.publish(waiting);
-      bus.receive(dds::Clock::now() + heartbeat);
+      const auto next = dds::Clock::now() + heartbeat;
+      while (dds::Clock::now() < next) bus.receive(next);
     }
     return kUsageError;
   }

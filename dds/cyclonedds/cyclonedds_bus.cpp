@@ -44,7 +44,10 @@ std::string why(dds_return_t rc) { return dds_strretcode(rc); }
 // The project's defaults, then CYCLONEDDS_URI, then the profile, then the command's network options
 // (network.hpp), so that each later source wins: reliable writers heartbeat every 50 ms while data is
 // unacknowledged, as the Fast DDS backend's do (Cyclone's default of 100 ms doubles the repair time of a
-// lost sample; at 10 % loss a lockstep tick waits on one most of the time); unicast peers without multicast
+// lost sample; at 10 % loss a lockstep tick waits on one most of the time), a reader asks for what it
+// misses 10 ms after a heartbeat (default 100 ms) and asks again after 200 ms when the repair itself was
+// lost (default 3 s, longer than the world's 2 s intent deadline: at 30 % loss a tick then timed out and
+// the run left the `sim` trajectory); unicast peers without multicast
 // and with participant indices for kParticipantsPerAddress processes behind one address; the interface.
 std::string configFor(const NetworkConfig& net) {
   std::string xml;
@@ -57,7 +60,9 @@ std::string configFor(const NetworkConfig& net) {
     xml += "</Peers></Discovery>";
   }
   auto domain = [](const std::string& body) { return "<CycloneDDS><Domain id=\"any\">" + body + "</Domain></CycloneDDS>"; };
-  std::string sources = domain("<Internal><HeartbeatInterval>50ms</HeartbeatInterval></Internal>");
+  std::string sources = domain(
+      "<Internal><HeartbeatInterval>50ms</HeartbeatInterval><NackDelay>10ms</NackDelay>"
+      "<AutoReschedNackDelay>200ms</AutoReschedNackDelay></Internal>");
   if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri && *uri) sources += std::string(",") + uri;
   if (!net.profile.empty()) sources += ",file://" + net.profile;
   if (!xml.empty()) {

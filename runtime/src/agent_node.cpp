@@ -307,7 +307,7 @@ void AgentNode::handle(const dds::Message& message, Clock::time_point now) {
       spdlog::warn("agent {}: coalition message from {} ignored: not a pursuer of the scenario", s.id, sender);
       return;
     }
-    if (s.options.heartbeats && !s.live_peers.count(sender)) {  // a message proves its sender alive (and joined)
+    if (s.options.heartbeats && sender != s.id && !s.live_peers.count(sender)) {  // a message proves its sender alive (and joined)
       dds::AgentStatusMsg alive;
       alive.agent_id = sender;
       s.onStatus(alive, now);

@@ -39,9 +39,12 @@ IdClaim::IdClaim(const world::Scenario& scenario, world::Role role, std::uint64_
 void IdClaim::handle(const dds::AgentStatusMsg& m, Clock::time_point now) {
   if (m.nonce == nonce_) return;
   if (m.stage == dds::AgentStage::kClaiming) {
-    if (m.role == static_cast<std::uint8_t>(role_)) rivals_[m.nonce] = now;
+    // A claim that arrives after its sender's first heartbeat under its id (the vendors deliver per
+    // instance, not in writing order) is stale: that claimer holds an id already.
+    if (m.role == static_cast<std::uint8_t>(role_) && !settled_.count(m.nonce)) rivals_[m.nonce] = now;
   } else if (std::binary_search(ids_.begin(), ids_.end(), m.agent_id)) {
     taken_[m.agent_id] = now;
+    settled_.insert(m.nonce);
     rivals_.erase(m.nonce);  // a claimer that took its id no longer ranks among the claimers
   }
 }

@@ -58,6 +58,7 @@ struct WorldServer::State {
   };
   std::map<std::uint32_t, Presence> presence;
   std::map<std::uint32_t, Clock::time_point> duplicate_until;  // two processes heard under one id
+  std::set<std::uint32_t> duplicated_evaders;                  // ... and, for evaders, during the run
   std::set<std::pair<std::uint32_t, std::uint64_t>> reported;  // (agent, what) already logged once
   std::string refusal;  // why the run was not started
   std::set<std::uint32_t> lost;
@@ -318,9 +319,14 @@ struct WorldServer::State {
     Presence& p = presence[m.agent_id];
     if (p.nonce != 0 && p.nonce != m.nonce && now - p.seen < options.lease && m.stage != dds::AgentStage::kClaiming) {
       duplicate_until[m.agent_id] = now + options.lease;
-      reportOnce(m.agent_id, m.nonce ^ p.nonce, "two processes play " + who + " (nonces " + std::to_string(p.nonce) +
-                                                  " and " + std::to_string(m.nonce) +
-                                                  "): agent ids must be unique; the higher nonce stops");
+      // Pursuers settle it themselves (the higher nonce stops); evaders do not read heartbeats, so a run
+      // in which two of them played one id is reported as failed.
+      if (role->second == Role::kEvader && stage != Stage::kWaitingForAgents) duplicated_evaders.insert(m.agent_id);
+      reportOnce(m.agent_id, m.nonce ^ p.nonce,
+                 "two processes play " + who + " (nonces " + std::to_string(p.nonce) + " and " + std::to_string(m.nonce) +
+                     "): agent ids must be unique; " +
+                     (role->second == Role::kPursuer ? "the one with the higher nonce stops"
+                                                     : "this run's results are not to be trusted"));
     }
     p.nonce = m.nonce;
     p.stage = m.stage;
@@ -360,10 +366,18 @@ struct WorldServer::State {
         lines.push_back(who + ": the world hears nothing from it (not started, or it cannot reach the world)");
         continue;
       }
+      if (now - p->second.seen > options.lease) {
+        lines.push_back(who + ": not heard for " +
+                        std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(now - p->second.seen).count()) +
+                        " ms (it stopped, or lost its way to the world)");
+        continue;
+      }
       if (auto d = duplicate_until.find(id); d != duplicate_until.end() && now < d->second)
         lines.push_back(who + ": two processes play it");
       switch (p->second.stage) {
-        case dds::AgentStage::kClaiming: continue;
+        case dds::AgentStage::kClaiming:
+          lines.push_back(who + ": its heartbeat says it is still claiming an id");
+          continue;
         case dds::AgentStage::kWaitingForWorld:
           lines.push_back(who + ": it does not receive the world's map (the world hears it, it does not hear the world)");
           continue;
@@ -446,6 +460,9 @@ bool WorldServer::finished() const {
   return s_->stage == State::Stage::kRunOver || s_->stage == State::Stage::kRefused;
 }
 const std::string& WorldServer::refusal() const { return s_->refusal; }
+std::vector<std::uint32_t> WorldServer::duplicatedEvaders() const {
+  return {s_->duplicated_evaders.begin(), s_->duplicated_evaders.end()};
+}
 const RunResult& WorldServer::result() const { return s_->run; }
 std::uint32_t WorldServer::episode() const { return s_->episode; }
 std::uint32_t WorldServer::currentTick() const { return s_->game ? s_->game->tick() : 0; }

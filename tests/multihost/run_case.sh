@@ -153,21 +153,31 @@ if [ "$case" = late_viewer ]; then  # join once the first episode runs, expect t
   [ "$(echo "$view_out" | sed -n 1p)" = "map 80x80 scenario 'paper' obstacles 340" ] \
     || { echo "the late viewer did not get the map" >&2; exit 1; }
 fi
-wait_for 400 $world_pid || { echo "run_case.sh: the world did not end within 400 s" >&2; exit 1; }
+wait_for 360 $world_pid || { echo "run_case.sh: the world did not end within 360 s" >&2; exit 1; }
 world_status=$ended
 wall=$(python3 -c "import sys; print(f'{float(sys.argv[2]) - float(sys.argv[1]):.1f}')" "$started" "$(date +%s.%N)")
 if [ $expect_refusal -eq 1 ]; then
   [ "$world_status" -ne 0 ] || { echo "the world started a run whose agents cannot hear each other" >&2; exit 1; }
   grep -q "refusing to start the run" "$work/world.err" || { echo "no refusal message" >&2; exit 1; }
-  grep -E "does not hear pursuer|hears nothing from it" "$work/world.err" | head -n 4
-  for p in "${pids[@]}"; do wait_for 30 "$p" || { echo "an agent outlived the refused run by 30 s" >&2; exit 1; }
+  # The refusal must be for the reason under test: every agent reached the world, the pursuers do not hear
+  # each other (not agents that never started).
+  grep "does not hear pursuer" "$work/world.err" | head -n 4
+  grep -q "does not hear pursuer" "$work/world.err" || { echo "the refusal names no deaf pursuer" >&2; exit 1; }
+  if grep -E "hears nothing from it|not heard for" "$work/world.err"; then
+    echo "an agent never reached the world: not the case under test" >&2; exit 1
+  fi
+  agents_deadline=$(( $(date +%s) + 30 ))
+  for p in "${pids[@]}"; do wait_for $(( agents_deadline - $(date +%s) )) "$p" \
+      || { echo "an agent outlived the refused run by 30 s" >&2; exit 1; }
     [ "$ended" -ne 0 ] || { echo "an agent exited 0 from a refused run" >&2; exit 1; }; done
   echo "run_case.sh: $case passed: the world refused the run (exit $world_status) in $wall s"
   exit 0
 fi
 [ "$world_status" -eq 0 ] || { echo "run_case.sh: the world exited with $world_status" >&2; exit 1; }
+agents_deadline=$(( $(date +%s) + 30 ))  # one deadline for all: the whole case stays within ctest's TIMEOUT
 for p in "${pids[@]}"; do
-  wait_for 30 "$p" || { echo "run_case.sh: an agent did not end within 30 s of the world" >&2; exit 1; }
+  wait_for $(( agents_deadline - $(date +%s) )) "$p" \
+    || { echo "run_case.sh: an agent did not end within 30 s of the world" >&2; exit 1; }
   [ "$ended" -eq 0 ] || { echo "run_case.sh: an agent exited with $ended" >&2; exit 1; }
 done
 [ "$case" = crowded ] && { head -n 1 "$work/crowded-view.out"; grep -q "^map 80x80" "$work/crowded-view.out" \

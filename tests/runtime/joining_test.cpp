@@ -159,3 +159,14 @@ TEST(IdClaim, NoFreeIdIsAnError) {
             std::string::npos)
       << claim.error();
 }
+
+TEST(IdClaim, AClaimThatArrivesAfterItsSendersHeartbeatIsStale) {
+  const w::Scenario s = paper();
+  const r::Clock::time_point t0{};
+  r::IdClaim claim(s, w::Role::kPursuer, 50, {}, t0);
+  claim.handle(holderOf(0, 10), t0 + milliseconds(1800));               // nonce 10 holds pursuer 0 ...
+  claim.handle(claimOf(10, w::Role::kPursuer), t0 + milliseconds(1900));  // ... its last claim comes after
+  claim.poll(t0 + milliseconds(2000));
+  ASSERT_TRUE(claim.id());
+  EXPECT_EQ(*claim.id(), 1u);  // not 2: nonce 10 counts once, as the holder of 0
+}

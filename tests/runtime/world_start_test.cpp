@@ -96,9 +96,11 @@ TEST(WorldStart, BeginsOnceEveryoneJoinedAndHearsEveryone) {
 
 TEST(WorldStart, APursuerThatDoesNotHearAnotherRefusesTheRun) {
   Start s;
-  s.announceAll([&](d::AgentStatusMsg& m) {
+  const auto deaf = [&](d::AgentStatusMsg& m) {
     if (m.agent_id == 3) m.heard = s.pursuersBut(3, 5);
-  });
+  };
+  s.announceAll(deaf);
+  s.announceAll(deaf, milliseconds(4500));  // the heartbeats go on until the deadline
   EXPECT_EQ(s.world->episode(), 0u);
   s.world->tick(s.t0 + milliseconds(4999));
   EXPECT_FALSE(s.world->finished());
@@ -136,4 +138,28 @@ TEST(WorldStart, HeartbeatsWithoutANonceOrWithAnUnknownStageAreRefused) {
   });
   EXPECT_EQ(s.world->rejectedMessages(), 2u);
   EXPECT_EQ(s.world->episode(), 0u);
+}
+
+TEST(WorldStart, AnAgentThatFellSilentBeforeTheStartIsNamed) {
+  Start s;
+  s.announceAll([&](d::AgentStatusMsg& m) {
+    if (m.agent_id == 0) m.heard = s.pursuersBut(0, 1);  // keeps the run from starting at once
+  });
+  s.announceAll([&](d::AgentStatusMsg& m) {  // the same, 4.4 s later, without evader 101
+    if (m.agent_id == 0) m.heard = s.pursuersBut(0, 1);
+    if (m.agent_id == 101) m.agent_id = 100;
+  }, milliseconds(4500));
+  s.world->tick(s.t0 + milliseconds(5000));
+  EXPECT_NE(s.world->refusal().find("evader 101: not heard for 4900 ms"), std::string::npos) << s.world->refusal();
+}
+
+TEST(WorldStart, AStaleHeartbeatDoesNotCountAsPresent) {
+  Start s;
+  s.announceAll({}, milliseconds(100));
+  EXPECT_EQ(s.world->episode(), 1u);  // everyone fresh: the run begins
+  Start late;
+  for (const auto& p : late.scenario.pursuers) late.send(late.joined(p.id, late.pursuersBut(p.id)), {}, milliseconds(100));
+  late.send(late.joined(100, {}), {}, milliseconds(100));
+  late.send(late.joined(101, {}), {}, milliseconds(1200));  // the others' last word is 1.1 s old by now
+  EXPECT_EQ(late.world->episode(), 0u);
 }

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,7 @@ class IdClaim {
   Clock::time_point deadline_, next_announcement_;
   std::map<std::uint32_t, Clock::time_point> taken_;   // id → last heard
   std::map<std::uint64_t, Clock::time_point> rivals_;  // nonces of other claimers of the role → last heard
+  std::set<std::uint64_t> settled_;                    // nonces heard under an id: no longer claimers
   std::optional<std::uint32_t> id_;
   std::string error_;
 };

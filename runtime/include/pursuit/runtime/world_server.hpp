@@ -8,6 +8,7 @@
 #include <iosfwd>
 #include <map>
 #include <memory>
+#include <vector>
 
 #include "pursuit/dds/bus.hpp"
 #include "pursuit/runtime/liveness.hpp"
@@ -45,6 +46,8 @@ class WorldServer {
   bool finished() const;  // the run is over, or was refused
   // Why the run was not started (the agents that cannot reach each other), or empty.
   const std::string& refusal() const;
+  // Evaders that two processes played during the run (they do not settle it themselves): a failed run.
+  std::vector<std::uint32_t> duplicatedEvaders() const;
   const RunResult& result() const;
   std::uint32_t episode() const;
   std::uint32_t currentTick() const;
