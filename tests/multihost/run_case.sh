@@ -77,6 +77,10 @@ case "$case" in
   crowded)  # 12 agents and a viewer: 13 processes behind host 2's address, unicast discovery only
     "$cluster_sh" drop-multicast "$name" all
     net=(--peers "$a1,$a2")
+    # Fast DDS without shared memory, so that the 13 talk through the address's UDP ports, the capacity
+    # under test (with shared memory, one of 13 Fast DDS processes once heard none of its local peers while
+    # the world heard it over UDP, and the world refused the run; docs/decisions.md).
+    [ "$vendor" = fastdds ] && net+=(--dds-profile "$(profile udp-only)")
     agent_host() { echo 2; } ;;
   container|shm_pitfall)  # the agents share host 2's network namespace, each with a /dev/shm of its own
     per_agent_shm=1
