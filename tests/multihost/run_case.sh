@@ -96,7 +96,10 @@ case "$case" in
     agent_exe() { if [ $(($1 % 2)) -eq 1 ]; then echo "$other"; else echo "$exe"; fi; } ;;
   auto_ids)  # agents take free ids and the world's seed: nobody tells them either
     net=(--interface eth0) seed_args=(--seed 11) sim_seed=(--seed 11) agent_seed_free=1 ;;
-  late_viewer) net=(--interface eth0) ;;
+  late_viewer)  # a run long enough (12 episodes, ~10 s) that the world still runs when the viewer is discovered:
+    # a Fast DDS participant that misses the first announcements is seen at the next, 3 s later, and the
+    # history of a writer that has ended is gone with it
+    net=(--interface eth0) episodes=12 ;;
   loss_one_*|loss_all_*)  # every lost sample stalls the lockstep until a heartbeat repairs it: 150 ticks
     percent="${case##*_}" where=2
     [ "${case#loss_all}" != "$case" ] && where=all
@@ -151,11 +154,15 @@ wait_for() {  # wait_for SECONDS PID: 0 when PID ended in time (its status in $e
 if [ "$case" = late_viewer ]; then  # join once the first episode runs, expect the map all the same
   for _ in $(seq 1 300); do grep -q "episode 1 begins" "$work/world.err" && break; sleep 0.1; done
   grep -q "episode 1 begins" "$work/world.err" || { echo "the run did not begin" >&2; exit 1; }
+  joined_at=$(date +%s)
   viewer="${other:-$exe}"  # with --other: a reader of the other vendor joins a history it must still get
   set +e; view_out="$(timeout 60 "$cluster_sh" exec "$name" 4 "$viewer" view --once --timeout 30 "${net[@]}")"; set -e
   echo "late viewer on host 4 ($("$viewer" --version)): $view_out" | head -n 2
-  [ "$(echo "$view_out" | sed -n 1p)" = "map 80x80 scenario 'paper' obstacles 340" ] \
-    || { echo "the late viewer did not get the map" >&2; exit 1; }
+  if [ "$(echo "$view_out" | sed -n 1p)" != "map 80x80 scenario 'paper' obstacles 340" ]; then
+    kill -0 $world_pid 2>/dev/null && still="still running" || still="already ended"
+    echo "the late viewer did not get the map within 30 s (the world has $still)" >&2; exit 1
+  fi
+  echo "the late viewer got the map $(( $(date +%s) - joined_at )) s after the run began"
 fi
 wait_for 360 $world_pid || { echo "run_case.sh: the world did not end within 360 s" >&2; exit 1; }
 world_status=$ended
