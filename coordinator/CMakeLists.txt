@@ -8,6 +8,7 @@ add_library(pursuit_coordinator
   src/solvers.cpp
   src/tying_table.cpp
   src/agreement.cpp
+  src/agreement_inputs.cpp
 )
 add_library(pursuit::coordinator ALIAS pursuit_coordinator)
 target_include_directories(pursuit_coordinator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,33 +1,30 @@
+// The agreement of DESIGN §5 as an explicit state machine (the phases are listed in agreement.hpp).
+// Handlers only record what arrived and update a few counters; run() then applies the rules of the current
+// phase one step at a time until none fires, so no handler calls another and each step either moves the
+// phase forward or raises the round. The rules (tests/coordinator/agreement_test.cpp checks each one, and the
+// exhaustive exploration catches a mutation of each):
+//   R1 entering round r: advertise, with the last vote of the epoch; the deadline is now + timeout·2^min(r,5)
+//   R2 kAdvertised, an advert of r from every live pursuer: propose the coalition of the highest vote among
+//      the view's adverts when that vote's view lies inside this view, else the optimum of this view
+//   R3 kProposed, every member of the round's view proposed what this agent proposed (both digests): decide
+//   R4 kProposed, a member of the round's view proposed something else: round r+1
+//   R5 kAdvertised or kProposed at the deadline: round r+1
+//   R6 kProposed, a member of the round's view lost; kDecided, a member of the decided view lost: round r+1
+//   R7 not decided, an advert or proposal of a later round from a peer: that round (a decided agent
+//      ignores later rounds: it reopens only on losing a member of its decided view, R6)
+//   R8 not decided, a commit whose view is live and is the optimum of that view's adverts: adopt it;
+//      kDecided, such a commit with a larger view (then a lower coalition digest): adopt it (a healed partition)
+// Termination: once messages arrive and leases are accurate, every live agent reaches the highest round,
+// sees the same adverts there (the same view and votes), proposes the same coalition and decides (R2, R3).
 #include "pursuit/coordinator/agreement.hpp"
 
 #include <algorithm>
 #include <cassert>
-#include <cmath>
-#include <cstring>
 
 namespace pursuit::coordinator {
 namespace {
 
 constexpr std::size_t kMaxEarly = 4096;  // messages of a later epoch kept before start() reaches it
-
-class Fnv {
- public:
-  void add(std::uint64_t v) {
-    for (int b = 0; b < 8; ++b) {
-      h_ ^= (v >> (8 * b)) & 0xFF;
-      h_ *= 0x100000001b3ULL;
-    }
-  }
-  void add(double v) {
-    std::uint64_t bits;
-    std::memcpy(&bits, &v, sizeof bits);
-    add(bits);
-  }
-  std::uint64_t value() const { return h_; }
-
- private:
-  std::uint64_t h_ = 0xcbf29ce484222325ULL;
-};
 
 bool contains(const std::vector<std::uint32_t>& sorted, std::uint32_t id) {
   return std::binary_search(sorted.begin(), sorted.end(), id);
@@ -35,71 +32,34 @@ bool contains(const std::vector<std::uint32_t>& sorted, std::uint32_t id) {
 
 std::string who(std::uint32_t id) { return "agent " + std::to_string(id); }
 
+void merge(AgreementOutput& into, AgreementOutput&& from) {
+  if (from.advert) into.advert = std::move(from.advert);
+  if (from.proposal) into.proposal = std::move(from.proposal);
+  if (from.commit) into.commit = std::move(from.commit);
+  into.decided = into.decided || from.decided;
+  for (auto& why : from.rejected) into.rejected.push_back(std::move(why));
+}
+
 }  // namespace
+
+std::string_view phaseName(AgreementPhase phase) {
+  switch (phase) {
+    case AgreementPhase::kIdle: return "idle";
+    case AgreementPhase::kAdvertised: return "advertised";
+    case AgreementPhase::kProposed: return "proposed";
+    case AgreementPhase::kDecided: return "decided";
+  }
+  return "?";
+}
 
 Agreement::Agreement(std::uint32_t self, AgreementOptions options)
     : self_(self), options_(std::move(options)), solver_(makeCoalitionSolver(options_.solver)) {
   assert(solver_);
 }
 
-CoalitionProblem Agreement::problemOf(const EpochInputs& inputs, const std::vector<SkillAdvertMsg>& adverts) {
-  CoalitionProblem p;
-  p.width = inputs.width;
-  p.height = inputs.height;
-  p.weights = inputs.weights;
-  p.evaders = inputs.evaders;
-  std::vector<std::uint32_t> ids;
-  for (const auto& a : adverts) {
-    p.pursuers.push_back({a.agent_id, inputs.pursuers.at(a.agent_id), a.tasks_achieved, a.tasks_affected});
-    ids.push_back(a.agent_id);
-  }
-  std::sort(ids.begin(), ids.end());
-  // Tying: the union of what the members hold, for groups entirely inside the view; the larger value wins.
-  std::map<std::pair<std::uint32_t, std::vector<std::uint32_t>>, double> tying;
-  for (const auto& a : adverts)
-    for (const auto& t : a.tying) {
-      if (!std::all_of(t.pursuers.begin(), t.pursuers.end(), [&](std::uint32_t m) { return contains(ids, m); }))
-        continue;
-      if (std::none_of(p.evaders.begin(), p.evaders.end(),
-                       [&](const EvaderInput& e) { return e.id == t.evader && e.required == t.pursuers.size(); }))
-        continue;
-      double& v = tying[{t.evader, t.pursuers}];
-      v = std::max(v, t.value);
-    }
-  for (const auto& [key, v] : tying) p.tying.push_back({key.first, key.second, v});
-  return p;
-}
-
-std::uint64_t Agreement::viewDigest(std::uint32_t epoch, const std::vector<SkillAdvertMsg>& adverts) {
-  Fnv h;
-  h.add(static_cast<std::uint64_t>(epoch));
-  for (const auto& a : adverts) {
-    h.add(static_cast<std::uint64_t>(a.agent_id));
-    h.add(static_cast<std::uint64_t>(a.tasks_achieved));
-    h.add(static_cast<std::uint64_t>(a.tasks_affected));
-    for (const auto& t : a.tying) {
-      h.add(static_cast<std::uint64_t>(t.evader));
-      for (std::uint32_t m : t.pursuers) h.add(static_cast<std::uint64_t>(m));
-      h.add(t.value);
-    }
-  }
-  return h.value();
-}
-
-std::uint64_t Agreement::coalitionDigest(const Coalition& coalition) {
-  Fnv h;
-  for (const Group& g : coalition.groups) {
-    h.add(static_cast<std::uint64_t>(g.evader));
-    h.add(static_cast<std::uint64_t>(g.pursuers.size()));
-    for (std::uint32_t m : g.pursuers) h.add(static_cast<std::uint64_t>(m));
-  }
-  return h.value();
-}
-
 AgreementOutput Agreement::start(const EpochInputs& inputs, const OwnSkills& own,
                                  const std::set<std::uint32_t>& live, std::uint64_t now) {
   AgreementOutput out;
-  started_ = true;
   inputs_ = inputs;
   own_ = own;
   live_.clear();
@@ -107,10 +67,16 @@ AgreementOutput Agreement::start(const EpochInputs& inputs, const OwnSkills& own
     if (knownPursuer(id)) live_.insert(id);
   live_.insert(self_);
   rounds_.clear();
-  pending_.clear();
+  skills_of_.clear();
+  proposed_.reset();
+  vote_.reset();
   decision_.reset();
-  enterRound(0, now, out);
+  commits_.clear();
+  optima_.clear();
+  delivered_ = solves_ = 0;
+  enterRound(0, now, out);  // R1
   replay(now, out);
+  run(now, out);
   return out;
 }
 
@@ -120,14 +86,7 @@ void Agreement::replay(std::uint64_t now, AgreementOutput& out) {
     early.clear();
     for (const auto& m : current) {
       if (m.epoch > inputs_.epoch) early.push_back(m);
-      else if (m.epoch == inputs_.epoch) {
-        AgreementOutput o = (this->*handle)(m, now);
-        if (o.advert) out.advert = o.advert;
-        if (o.proposal) out.proposal = o.proposal;
-        if (o.commit) out.commit = o.commit;
-        out.decided = out.decided || o.decided;
-        out.rejected.insert(out.rejected.end(), o.rejected.begin(), o.rejected.end());
-      }
+      else if (m.epoch == inputs_.epoch) merge(out, (this->*handle)(m, now));
     }
   };
   take(early_adverts_, &Agreement::onAdvert);
@@ -135,35 +94,13 @@ void Agreement::replay(std::uint64_t now, AgreementOutput& out) {
   take(early_commits_, &Agreement::onCommit);
 }
 
-std::optional<std::string> Agreement::invalidAdvert(const SkillAdvertMsg& m) const {
-  if (!knownPursuer(m.agent_id)) return "unknown pursuer";
-  if (m.tasks_achieved > m.tasks_affected) return "tasks_achieved exceeds tasks_affected";
-  if (std::abs(m.omega - pursuerProcessingDegree(m.tasks_achieved, m.tasks_affected)) > 1e-9)
-    return "omega does not match its ts/ta";
-  const Cell at = inputs_.pursuers.at(m.agent_id);
-  if (m.distances.size() != inputs_.evaders.size()) return "Dist does not list every active evader";
-  for (const auto& e : inputs_.evaders) {
-    auto it = std::find_if(m.distances.begin(), m.distances.end(), [&](auto& d) { return d.evader == e.id; });
-    if (it == m.distances.end()) return "Dist misses evader " + std::to_string(e.id);
-    if (!(std::abs(it->distance - world::euclideanDistance(at, e.pos)) <= 1e-6))
-      return "Dist to evader " + std::to_string(e.id) + " does not match the positions";
-  }
-  for (const auto& t : m.tying) {
-    if (!(t.value >= 0.0 && t.value <= 1.0)) return "tying value outside [0, 1]";
-    if (!std::is_sorted(t.pursuers.begin(), t.pursuers.end()) ||
-        std::adjacent_find(t.pursuers.begin(), t.pursuers.end()) != t.pursuers.end())
-      return "tying group not a sorted set";
-    if (!contains(t.pursuers, m.agent_id)) return "tying entry of a group it was not in";
-    for (std::uint32_t id : t.pursuers)
-      if (!knownPursuer(id)) return "tying group names unknown pursuer " + std::to_string(id);
-  }
-  return std::nullopt;
-}
-
+// R1: a new round of this epoch (from any phase); a decision of an earlier round is reopened.
 void Agreement::enterRound(std::uint32_t round, std::uint64_t now, AgreementOutput& out) {
   round_ = round;
-  // The deadline doubles with every round (up to 32×), so that a network slower than the timeout still
-  // lets a round finish once it is stable.
+  phase_ = AgreementPhase::kAdvertised;
+  proposed_.reset();
+  decision_.reset();
+  view_lost_ = false;
   deadline_ = now + (options_.round_timeout_ms << std::min<std::uint32_t>(round, 5));
   SkillAdvertMsg a;
   a.epoch = inputs_.epoch;
@@ -175,65 +112,166 @@ void Agreement::enterRound(std::uint32_t round, std::uint64_t now, AgreementOutp
   const Cell at = inputs_.pursuers.at(self_);
   for (const auto& e : inputs_.evaders) a.distances.push_back({e.id, world::euclideanDistance(at, e.pos)});
   a.tying = own_.tying;
+  if (vote_ && round > 0) {
+    a.vote_round = static_cast<std::int32_t>(vote_->round);
+    a.vote_view_digest = vote_->view_digest;
+    a.vote_coalition_digest = vote_->coalition_digest;
+    a.vote_view = vote_->view;
+  }
   rounds_[round].adverts[self_] = a;
-  out.advert = a;
-  evaluate(now, out);
+  out.advert = std::move(a);
+  countAwaitedAdverts();
+  commits_dirty_ = !commits_.empty();
 }
 
-void Agreement::evaluate(std::uint64_t now, AgreementOutput& out) {
-  if (decision_) return;
-  Round& r = rounds_[round_];
-  if (!r.mine) {
-    for (std::uint32_t id : live_)
-      if (!r.adverts.count(id)) return;  // the view is not complete yet
-    std::vector<SkillAdvertMsg> view_adverts;
-    r.view.clear();
-    for (std::uint32_t id : live_) {
-      view_adverts.push_back(r.adverts.at(id));
-      r.view.push_back(id);
-    }
-    r.coalition = solver_->solve(problemOf(inputs_, view_adverts)).coalition;
-    RoleProposalMsg p;
-    p.epoch = inputs_.epoch;
-    p.round = round_;
-    p.agent_id = self_;
-    p.view_digest = viewDigest(inputs_.epoch, view_adverts);
-    p.coalition_digest = coalitionDigest(r.coalition);
-    for (const Group& g : r.coalition.groups)
-      if (contains(g.pursuers, self_)) {
-        p.evader = g.evader;
-        p.members = g.pursuers;
+void Agreement::run(std::uint64_t now, AgreementOutput& out) {
+  while (step(now, out)) {
+  }
+}
+
+bool Agreement::step(std::uint64_t now, AgreementOutput& out) {
+  switch (phase_) {
+    case AgreementPhase::kIdle: return false;
+    case AgreementPhase::kAdvertised:
+      if (adoptCommit(out)) return true;  // R8
+      if (auto later = laterRound()) {    // R7
+        enterRound(*later, now, out);
+        return true;
       }
-    r.mine = p;
-    r.proposals[self_] = p;
-    out.proposal = p;
+      if (awaited_adverts_ == 0) {  // R2
+        propose(out);
+        return true;
+      }
+      return false;
+    case AgreementPhase::kProposed:
+      if (adoptCommit(out)) return true;  // R8
+      if (auto later = laterRound()) {    // R7
+        enterRound(*later, now, out);
+        return true;
+      }
+      if (mismatch_ || view_lost_) {  // R4, R6
+        enterRound(round_ + 1, now, out);
+        return true;
+      }
+      if (awaited_proposals_ == 0) {  // R3
+        decide(out);
+        return true;
+      }
+      return false;
+    case AgreementPhase::kDecided:
+      if (view_lost_) {  // R6: the epoch reopens
+        enterRound(round_ + 1, now, out);
+        return true;
+      }
+      return adoptCommit(out);  // R8
   }
-  bool complete = true;
-  for (std::uint32_t id : r.view) {
-    auto it = r.proposals.find(id);
-    if (it == r.proposals.end()) {
-      complete = false;
-      continue;
-    }
-    if (it->second.view_digest != r.mine->view_digest || it->second.coalition_digest != r.mine->coalition_digest) {
-      nextRound(now, out);  // the digests differ: a new round with the live view
-      return;
-    }
-  }
-  if (complete) commit(r, round_, out);
+  return false;
 }
 
-void Agreement::commit(const Round& r, std::uint32_t round, AgreementOutput& out) {
+// The highest round above ours in which a peer spoke (only peers' messages are stored in later rounds).
+std::optional<std::uint32_t> Agreement::laterRound() const {
+  if (rounds_.empty() || rounds_.rbegin()->first <= round_) return std::nullopt;
+  return rounds_.rbegin()->first;
+}
+
+void Agreement::countAwaitedAdverts() {
+  const auto& adverts = rounds_[round_].adverts;
+  awaited_adverts_ = 0;
+  for (std::uint32_t id : live_) awaited_adverts_ += adverts.count(id) ? 0 : 1;
+}
+
+// R2. The view is every live pursuer; a vote of an earlier round whose view lies inside it is kept (as a
+// one-decree Paxos keeps the highest vote), so that a false suspicion cannot split live agents.
+void Agreement::propose(AgreementOutput& out) {
+  Round& r = rounds_[round_];
+  std::vector<std::uint32_t> round_view(live_.begin(), live_.end());
+  std::vector<SkillAdvertMsg> round_adverts;
+  for (std::uint32_t id : round_view) round_adverts.push_back(r.adverts.at(id));
+  Proposed p;
+  p.round_view = round_view;
+  p.view = round_view;
+  std::uint64_t view_digest = viewDigest(inputs_.epoch, round_adverts);
+  bool from_vote = false;
+  if (auto vote = chosenVote(round_adverts, round_view)) {
+    std::vector<SkillAdvertMsg> vote_adverts;
+    for (std::uint32_t id : vote->view) vote_adverts.push_back(r.adverts.at(id));
+    if (viewDigest(inputs_.epoch, vote_adverts) == vote->view_digest) {
+      const Coalition& c = optimumOf(vote->view_digest, vote_adverts);
+      if (coalitionDigest(c) == vote->coalition_digest) {
+        p.view = vote->view;
+        p.coalition = c;
+        view_digest = vote->view_digest;
+        from_vote = true;
+      }
+    }
+    if (!from_vote)
+      out.rejected.push_back("vote of round " + std::to_string(vote->round) + " in an advert of round " +
+                             std::to_string(round_) + " ignored: it is not the optimum of its view");
+  }
+  if (!from_vote) p.coalition = optimumOf(view_digest, round_adverts);
+  RoleProposalMsg& m = p.message;
+  m.epoch = inputs_.epoch;
+  m.round = round_;
+  m.agent_id = self_;
+  m.view_digest = view_digest;
+  m.coalition_digest = coalitionDigest(p.coalition);
+  for (const Group& g : p.coalition.groups)
+    if (contains(g.pursuers, self_)) {
+      m.evader = g.evader;
+      m.members = g.pursuers;
+    }
+  vote_ = Vote{round_, p.view, m.view_digest, m.coalition_digest};
+  r.proposals[self_] = m;
+  out.proposal = m;
+  proposed_ = std::move(p);
+  phase_ = AgreementPhase::kProposed;
+  view_lost_ = false;
+  awaited_proposals_ = 0;
+  mismatch_ = false;
+  for (std::uint32_t id : proposed_->round_view) {
+    auto it = r.proposals.find(id);
+    if (it == r.proposals.end()) ++awaited_proposals_;
+    else mismatch_ = mismatch_ || !sameProposal(it->second);
+  }
+}
+
+bool Agreement::sameProposal(const RoleProposalMsg& m) const {
+  return m.view_digest == proposed_->message.view_digest && m.coalition_digest == proposed_->message.coalition_digest;
+}
+
+// The vote of the highest round among the adverts (then the larger view, then the lower coalition digest),
+// when its view lies inside `view`.
+std::optional<Agreement::Vote> Agreement::chosenVote(const std::vector<SkillAdvertMsg>& adverts,
+                                                     const std::vector<std::uint32_t>& view) const {
+  const SkillAdvertMsg* best = nullptr;
+  for (const auto& a : adverts) {
+    if (a.vote_round < 0) continue;
+    if (!best || a.vote_round > best->vote_round ||
+        (a.vote_round == best->vote_round &&
+         (a.vote_view.size() > best->vote_view.size() ||
+          (a.vote_view.size() == best->vote_view.size() && a.vote_coalition_digest < best->vote_coalition_digest))))
+      best = &a;
+  }
+  if (!best || !std::includes(view.begin(), view.end(), best->vote_view.begin(), best->vote_view.end()))
+    return std::nullopt;
+  return Vote{static_cast<std::uint32_t>(best->vote_round), best->vote_view, best->vote_view_digest,
+              best->vote_coalition_digest};
+}
+
+// R3.
+void Agreement::decide(AgreementOutput& out) {
   AgreementDecision d;
   d.epoch = inputs_.epoch;
-  d.round = round;
-  d.view = r.view;
-  d.coalition = r.coalition;
-  d.coalition_digest = r.mine->coalition_digest;
-  d.evader = r.mine->evader;
-  d.members = r.mine->members;
-  view_digest_ = r.mine->view_digest;
+  d.round = round_;
+  d.view = proposed_->view;
+  d.coalition = proposed_->coalition;
+  d.coalition_digest = proposed_->message.coalition_digest;
+  d.evader = proposed_->message.evader;
+  d.members = proposed_->message.members;
+  decision_view_digest_ = proposed_->message.view_digest;
   decision_ = std::move(d);
+  phase_ = AgreementPhase::kDecided;
+  view_lost_ = false;
   out.commit = commitMessage();
   out.decided = true;
 }
@@ -243,48 +281,108 @@ RoleCommitMsg Agreement::commitMessage() const {
   c.epoch = decision_->epoch;
   c.round = decision_->round;
   c.agent_id = self_;
-  c.view_digest = view_digest_;
+  c.view_digest = decision_view_digest_;
   c.coalition_digest = decision_->coalition_digest;
   c.view = decision_->view;
   c.tsd = decision_->coalition.tsd;
+  c.deliveries = delivered_;
   return c;
 }
 
-std::optional<AgreementDecision> Agreement::verify(const RoleCommitMsg& m) const {
+// The optimum of a view's adverts, computed once per view (its digest names its inputs).
+const Coalition& Agreement::optimumOf(std::uint64_t view_digest, const std::vector<SkillAdvertMsg>& view_adverts) {
+  auto it = optima_.find(view_digest);
+  if (it == optima_.end()) {
+    ++solves_;
+    it = optima_.emplace(view_digest, solver_->solve(problemOf(inputs_, view_adverts)).coalition).first;
+  }
+  return it->second;
+}
+
+bool Agreement::viewIsLive(const std::vector<std::uint32_t>& view) const {
+  return std::all_of(view.begin(), view.end(), [&](std::uint32_t id) { return live_.count(id) > 0; });
+}
+
+// A commit's decision, when every advert of its view and round is here: its view digest and coalition
+// digest must be those of the adverts and of their optimum. kWait while adverts are missing.
+Agreement::Verdict Agreement::verify(const RoleCommitMsg& m, AgreementDecision& d) {
   auto round = rounds_.find(m.round);
-  if (round == rounds_.end()) return std::nullopt;
+  if (round == rounds_.end()) return Verdict::kWait;
   std::vector<SkillAdvertMsg> view_adverts;
   for (std::uint32_t id : m.view) {
     auto a = round->second.adverts.find(id);
-    if (a == round->second.adverts.end()) return std::nullopt;
+    if (a == round->second.adverts.end()) return Verdict::kWait;
     view_adverts.push_back(a->second);
   }
-  if (viewDigest(inputs_.epoch, view_adverts) != m.view_digest) return std::nullopt;
-  AgreementDecision d;
+  if (viewDigest(inputs_.epoch, view_adverts) != m.view_digest) return Verdict::kWrongView;
   d.epoch = m.epoch;
   d.round = m.round;
   d.view = m.view;
-  d.coalition = solver_->solve(problemOf(inputs_, view_adverts)).coalition;
+  d.coalition = optimumOf(m.view_digest, view_adverts);
   d.coalition_digest = coalitionDigest(d.coalition);
-  if (d.coalition_digest != m.coalition_digest) return std::nullopt;
+  if (d.coalition_digest != m.coalition_digest) return Verdict::kNotOptimum;
   for (const Group& g : d.coalition.groups)
     if (contains(g.pursuers, self_)) {
       d.evader = g.evader;
       d.members = g.pursuers;
     }
-  return d;
+  return Verdict::kValid;
 }
 
-void Agreement::adopt(AgreementDecision d, std::uint64_t view_digest, AgreementOutput& out) {
-  view_digest_ = view_digest;
-  decision_ = std::move(d);
+// R8: the best commit that can be adopted now (the larger view, then the lower coalition digest), when it
+// beats the decision held. Commits are kept (one per decision): one that loses now may be the one to adopt
+// after the epoch reopens.
+bool Agreement::adoptCommit(AgreementOutput& out) {
+  if (!commits_dirty_) return false;
+  commits_dirty_ = false;
+  auto beats = [](const AgreementDecision& d, const std::optional<AgreementDecision>& held) {
+    return !held || d.view.size() > held->view.size() ||
+           (d.view.size() == held->view.size() && d.coalition_digest < held->coalition_digest);
+  };
+  std::optional<AgreementDecision> best;
+  const RoleCommitMsg* best_commit = nullptr;
+  for (auto it = commits_.begin(); it != commits_.end();) {
+    const RoleCommitMsg& m = it->second;
+    const bool held = decision_ && decision_->coalition_digest == m.coalition_digest && decision_->view == m.view;
+    if (held || !viewIsLive(m.view)) {  // kept: a member may be suspected falsely
+      ++it;
+      continue;
+    }
+    AgreementDecision d;
+    const Verdict verdict = verify(m, d);
+    if (verdict == Verdict::kWait) {
+      ++it;
+      continue;
+    }
+    if (verdict != Verdict::kValid) {
+      out.rejected.push_back("commit from " + who(m.agent_id) + " refused: " +
+                             (verdict == Verdict::kWrongView ? "its view digest is not that of its view's adverts"
+                                                             : "it is not the optimum of its view"));
+      it = commits_.erase(it);
+      continue;
+    }
+    if (beats(d, best ? best : decision_)) {
+      best = std::move(d);
+      best_commit = &m;
+    }
+    ++it;
+  }
+  if (!best_commit) return false;
+  decision_view_digest_ = best_commit->view_digest;
+  vote_ = Vote{best_commit->round, best_commit->view, best_commit->view_digest, best_commit->coalition_digest};
+  round_ = std::max(round_, best_commit->round);
+  decision_ = std::move(best);
+  phase_ = AgreementPhase::kDecided;
+  proposed_.reset();
+  view_lost_ = false;
   out.commit = commitMessage();
   out.decided = true;
+  return true;
 }
 
 AgreementOutput Agreement::onAdvert(const SkillAdvertMsg& m, std::uint64_t now) {
   AgreementOutput out;
-  if (!started_ || m.epoch > inputs_.epoch) {
+  if (phase_ == AgreementPhase::kIdle || m.epoch > inputs_.epoch) {
     if (early_adverts_.size() < kMaxEarly) early_adverts_.push_back(m);
     return out;
   }
@@ -297,29 +395,23 @@ AgreementOutput Agreement::onAdvert(const SkillAdvertMsg& m, std::uint64_t now) 
     return out;
   }
   if (m.agent_id == self_) return out;
-  auto& adverts = rounds_[m.round].adverts;
-  auto known = adverts.find(m.agent_id);
-  if (known != adverts.end()) {
-    if (viewDigest(0, {known->second}) != viewDigest(0, {m}))
-      out.rejected.push_back("advert from " + who(m.agent_id) + " refused: it changed its skills within round " +
-                             std::to_string(m.round));
+  const std::uint64_t skills = skillsDigest(m);
+  if (auto [known, fresh] = skills_of_.emplace(m.agent_id, skills); !fresh && known->second != skills) {
+    out.rejected.push_back("advert from " + who(m.agent_id) + " refused: it changed its skills within epoch " +
+                           std::to_string(m.epoch));
     return out;
   }
-  adverts.emplace(m.agent_id, m);
-  if (decision_) {
-    if (m.round > decision_->round) out.commit = commitMessage();  // answer later rounds with the commit
-  } else if (m.round > round_) {
-    enterRound(m.round, now, out);  // a peer saw a failure: follow it to its round
-  } else if (m.round == round_) {
-    evaluate(now, out);
-  }
-  retryPending(out);
+  if (!rounds_[m.round].adverts.emplace(m.agent_id, m).second) return out;  // a duplicate
+  if (phase_ != AgreementPhase::kDecided) ++delivered_;
+  if (phase_ == AgreementPhase::kAdvertised && m.round == round_ && live_.count(m.agent_id)) --awaited_adverts_;
+  commits_dirty_ = commits_dirty_ || !commits_.empty();
+  run(now, out);
   return out;
 }
 
 AgreementOutput Agreement::onProposal(const RoleProposalMsg& m, std::uint64_t now) {
   AgreementOutput out;
-  if (!started_ || m.epoch > inputs_.epoch) {
+  if (phase_ == AgreementPhase::kIdle || m.epoch > inputs_.epoch) {
     if (early_proposals_.size() < kMaxEarly) early_proposals_.push_back(m);
     return out;
   }
@@ -328,29 +420,25 @@ AgreementOutput Agreement::onProposal(const RoleProposalMsg& m, std::uint64_t no
     out.rejected.push_back("proposal from " + who(m.agent_id) + " refused: unknown pursuer");
     return out;
   }
-  auto& proposals = rounds_[m.round].proposals;
-  auto known = proposals.find(m.agent_id);
-  if (known != proposals.end()) {
+  auto [known, fresh] = rounds_[m.round].proposals.emplace(m.agent_id, m);
+  if (!fresh) {
     if (known->second.view_digest != m.view_digest || known->second.coalition_digest != m.coalition_digest)
       out.rejected.push_back("proposal from " + who(m.agent_id) + " refused: a second, different one in round " +
                              std::to_string(m.round));
     return out;
   }
-  proposals.emplace(m.agent_id, m);
-  if (decision_) {
-    if (m.round > decision_->round) out.commit = commitMessage();
-  } else if (m.round > round_) {
-    enterRound(m.round, now, out);
-  } else if (m.round == round_) {
-    evaluate(now, out);
+  if (phase_ != AgreementPhase::kDecided) ++delivered_;
+  if (phase_ == AgreementPhase::kProposed && m.round == round_ && contains(proposed_->round_view, m.agent_id)) {
+    --awaited_proposals_;
+    mismatch_ = mismatch_ || !sameProposal(m);
   }
+  run(now, out);
   return out;
 }
 
 AgreementOutput Agreement::onCommit(const RoleCommitMsg& m, std::uint64_t now) {
-  (void)now;
   AgreementOutput out;
-  if (!started_ || m.epoch > inputs_.epoch) {
+  if (phase_ == AgreementPhase::kIdle || m.epoch > inputs_.epoch) {
     if (early_commits_.size() < kMaxEarly) early_commits_.push_back(m);
     return out;
   }
@@ -362,62 +450,43 @@ AgreementOutput Agreement::onCommit(const RoleCommitMsg& m, std::uint64_t now) {
     out.rejected.push_back("commit from " + who(m.agent_id) + " refused: its view is not a set of known pursuers");
     return out;
   }
-  pending_[m.agent_id] = m;
-  retryPending(out);
+  if (phase_ != AgreementPhase::kDecided) ++delivered_;
+  // Nothing to catch up on when it is a decision already known, or the decision held.
+  if (!commits_.emplace(CommitKey{m.round, m.view_digest, m.coalition_digest}, m).second) return out;
+  if (decision_ && decision_->coalition_digest == m.coalition_digest && decision_->view == m.view) return out;
+  commits_dirty_ = true;
+  run(now, out);
   return out;
-}
-
-void Agreement::retryPending(AgreementOutput& out) {
-  for (auto it = pending_.begin(); it != pending_.end();) {
-    const RoleCommitMsg& m = it->second;
-    if (decision_ && decision_->coalition_digest == m.coalition_digest) {
-      it = pending_.erase(it);
-      continue;
-    }
-    auto d = verify(m);
-    if (!d) {  // not verifiable yet (adverts missing) or never (does not match its view): keep or drop
-      if (hasAllAdverts(m)) {
-        out.rejected.push_back("commit from " + who(m.agent_id) + " refused: it is not the optimum of its view");
-        it = pending_.erase(it);
-      } else {
-        ++it;
-      }
-      continue;
-    }
-    // Adopt a verified commit; across a healed partition the larger view, then the lower digest, wins.
-    const bool wins = !decision_ || d->view.size() > decision_->view.size() ||
-                      (d->view.size() == decision_->view.size() && d->coalition_digest < decision_->coalition_digest);
-    if (wins) adopt(std::move(*d), m.view_digest, out);
-    it = pending_.erase(it);
-  }
-}
-
-bool Agreement::hasAllAdverts(const RoleCommitMsg& m) const {
-  auto round = rounds_.find(m.round);
-  if (round == rounds_.end()) return false;
-  return std::all_of(m.view.begin(), m.view.end(), [&](std::uint32_t id) { return round->second.adverts.count(id); });
 }
 
 AgreementOutput Agreement::onPeerLost(std::uint32_t id, std::uint64_t now) {
   AgreementOutput out;
-  if (id == self_ || !live_.erase(id) || !started_ || decision_) return out;
-  const Round& r = rounds_[round_];
-  if (r.mine && contains(r.view, id)) nextRound(now, out);  // a view member's lease ran out
-  else evaluate(now, out);
+  if (id == self_ || !live_.erase(id)) return out;
+  switch (phase_) {
+    case AgreementPhase::kIdle: return out;
+    case AgreementPhase::kAdvertised: countAwaitedAdverts(); break;
+    case AgreementPhase::kProposed: view_lost_ = view_lost_ || contains(proposed_->round_view, id); break;
+    case AgreementPhase::kDecided: view_lost_ = view_lost_ || contains(decision_->view, id); break;
+  }
+  run(now, out);
   return out;
 }
 
 AgreementOutput Agreement::onPeerAlive(std::uint32_t id, std::uint64_t now) {
   AgreementOutput out;
-  if (!knownPursuer(id) || !live_.insert(id).second || !started_ || decision_) return out;
-  evaluate(now, out);
+  if (!knownPursuer(id) || !live_.insert(id).second || phase_ == AgreementPhase::kIdle) return out;
+  if (phase_ == AgreementPhase::kAdvertised) countAwaitedAdverts();
+  commits_dirty_ = !commits_.empty();
+  run(now, out);
   return out;
 }
 
 AgreementOutput Agreement::onTimer(std::uint64_t now) {
   AgreementOutput out;
-  if (!started_ || decision_ || now < deadline_) return out;
-  nextRound(now, out);  // a proposal (or an advert) is missing at the round deadline
+  const bool waiting = phase_ == AgreementPhase::kAdvertised || phase_ == AgreementPhase::kProposed;
+  if (!waiting || now < deadline_) return out;
+  enterRound(round_ + 1, now, out);  // R5
+  run(now, out);
   return out;
 }
 

@@ -127,6 +127,11 @@ void toWire(const SkillAdvertMsg& m, SkillAdvertWire& w) {
     w.tying[k].value = m.tying[k].value;
   }
   point(w.sample.tying, w.tying, bounds::kTyingEntries);
+  w.sample.vote_round = m.vote_round;
+  w.sample.vote_view_digest = m.vote_view_digest;
+  w.sample.vote_coalition_digest = m.vote_coalition_digest;
+  w.vote_view = m.vote_view;
+  point(w.sample.vote_view, w.vote_view, bounds::kAgentIds);
 }
 
 Message fromWire(const pursuit_SkillAdvert& w) {
@@ -143,6 +148,10 @@ Message fromWire(const pursuit_SkillAdvert& w) {
     const auto& t = w.tying._buffer[i];
     m.tying.push_back({t.evader, copyOf(t.pursuers), t.value});
   }
+  m.vote_round = w.vote_round;
+  m.vote_view_digest = w.vote_view_digest;
+  m.vote_coalition_digest = w.vote_coalition_digest;
+  m.vote_view = copyOf(w.vote_view);
   return m;
 }
 
@@ -170,10 +179,11 @@ void toWire(const RoleCommitMsg& m, RoleCommitWire& w) {
   w.view = m.view;
   point(w.sample.view, w.view, bounds::kAgentIds);
   w.sample.tsd = m.tsd;
+  w.sample.deliveries = m.deliveries;
 }
 
 Message fromWire(const pursuit_RoleCommit& w) {
-  return RoleCommitMsg{w.epoch, w.round, w.agent_id, w.view_digest, w.digest, copyOf(w.view), w.tsd};
+  return RoleCommitMsg{w.epoch, w.round, w.agent_id, w.view_digest, w.digest, copyOf(w.view), w.tsd, w.deliveries};
 }
 
 void toWire(const AgentStatusMsg& m, AgentStatusWire& w) {

@@ -27,6 +27,7 @@ struct SkillAdvertWire {
   std::vector<pursuit_EvaderDistance> distances;
   std::vector<pursuit_TyingEntry> tying;
   std::vector<std::vector<std::uint32_t>> members;
+  std::vector<std::uint32_t> vote_view;
 };
 struct RoleProposalWire {
   pursuit_RoleProposal sample{};

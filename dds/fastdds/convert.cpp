@@ -115,6 +115,10 @@ MoveIntentMsg fromWire(const ::pursuit::MoveIntent& w) {
     e.value(t.value);
     w.tying().push_back(e);
   }
+  w.vote_round(m.vote_round);
+  w.vote_view_digest(m.vote_view_digest);
+  w.vote_coalition_digest(m.vote_coalition_digest);
+  w.vote_view(bounded(m.vote_view, bounds::kAgentIds));
   return w;
 }
 
@@ -128,6 +132,10 @@ SkillAdvertMsg fromWire(const ::pursuit::SkillAdvert& w) {
   m.omega = w.omega();
   for (const auto& d : w.distances()) m.distances.push_back({d.evader(), d.distance()});
   for (const auto& t : w.tying()) m.tying.push_back({t.evader(), t.pursuers(), t.value()});
+  m.vote_round = w.vote_round();
+  m.vote_view_digest = w.vote_view_digest();
+  m.vote_coalition_digest = w.vote_coalition_digest();
+  m.vote_view = w.vote_view();
   return m;
 }
 
@@ -156,11 +164,12 @@ RoleProposalMsg fromWire(const ::pursuit::RoleProposal& w) {
   w.digest(m.coalition_digest);
   w.view(bounded(m.view, bounds::kAgentIds));
   w.tsd(m.tsd);
+  w.deliveries(m.deliveries);
   return w;
 }
 
 RoleCommitMsg fromWire(const ::pursuit::RoleCommit& w) {
-  return {w.epoch(), w.round(), w.agent_id(), w.view_digest(), w.digest(), w.view(), w.tsd()};
+  return {w.epoch(), w.round(), w.agent_id(), w.view_digest(), w.digest(), w.view(), w.tsd(), w.deliveries()};
 }
 
 ::pursuit::AgentStatus toWire(const AgentStatusMsg& m) {

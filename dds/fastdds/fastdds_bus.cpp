@@ -181,6 +181,9 @@ class FastDdsBus final : public Bus {
   }
 
   std::optional<Message> receive(Clock::time_point deadline) override { return inbox_.pop(deadline); }
+  std::size_t receiveAll(Clock::time_point deadline, std::vector<Message>& out) override {
+    return inbox_.popAll(deadline, out);
+  }
   std::string vendor() const override { return ddsVendor(); }
   void flush(std::chrono::milliseconds timeout) override {
     const auto ms = timeout.count();

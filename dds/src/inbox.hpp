@@ -5,6 +5,7 @@
 #include <deque>
 #include <mutex>
 #include <optional>
+#include <vector>
 
 #include "pursuit/dds/bus.hpp"
 
@@ -29,6 +30,16 @@ class Inbox {
     Message m = std::move(queue_.front());
     queue_.pop_front();
     return m;
+  }
+  // From the owner's loop: everything queued, once the first message came or the deadline passed.
+  std::size_t popAll(Clock::time_point deadline, std::vector<Message>& out) {
+    std::unique_lock lock(mutex_);
+    if (queue_.empty() && deadline > Clock::now())
+      ready_.wait_until(lock, deadline, [&] { return !queue_.empty(); });
+    const std::size_t n = queue_.size();
+    for (Message& m : queue_) out.push_back(std::move(m));
+    queue_.clear();
+    return n;
   }
 
  private:

@@ -83,6 +83,16 @@ class MemoryBus final : public Bus {
     return m;
   }
 
+  std::size_t receiveAll(Clock::time_point deadline, std::vector<Message>& out) override {
+    std::unique_lock lock(shared_->mutex);
+    if (endpoint_.queue.empty() && deadline > Clock::now())
+      endpoint_.ready.wait_until(lock, deadline, [&] { return !endpoint_.queue.empty(); });
+    const std::size_t n = endpoint_.queue.size();
+    for (Message& m : endpoint_.queue) out.push_back(std::move(m));
+    endpoint_.queue.clear();
+    return n;
+  }
+
   std::string vendor() const override { return "memory"; }
 
  private:

@@ -133,6 +133,7 @@ class Schedule {
         case Event::kAlive: handle(e.agent, agent.onPeerAlive(ids_[e.peer], now_)); break;
       }
     }
+    if (!stable_seen) last_failure_round_ = maxRound();  // the schedule ran out before the network was stable
   }
 
   int crashed() const {
@@ -237,7 +238,9 @@ TEST(AgreementSchedules, FailureFreeCommitsInTheFirstRound) {
 
 TEST(AgreementSchedules, SafeValidAndTerminatingUnderFaults) {
   int with_crash = 0, later_round = 0;
+  const char* only = std::getenv("PURSUIT_AGREEMENT_SEED");  // replay one schedule (with the trace above)
   for (std::uint64_t seed = 1; seed <= 8000; ++seed) {
+    if (only && std::strtoull(only, nullptr, 10) != seed) continue;
     w::Rng pick(seed * 7919);
     const Faults faults{static_cast<int>(pick.below(3)), pick.below(2) == 1, 0.2, 0.3, 5 + pick.below(150)};
     Schedule s(seed + 100000, faults);
@@ -248,6 +251,7 @@ TEST(AgreementSchedules, SafeValidAndTerminatingUnderFaults) {
     later_round += s.decidedRound() > 0;
   }
   // The schedules really exercise the failure paths.
+  if (only) return;
   EXPECT_GT(with_crash, 3000);
   EXPECT_GT(later_round, 2000);
 }

@@ -230,16 +230,64 @@ TEST(Agreement, LateAgentAdoptsAVerifiedCommitAndRefusesAForgedOne) {
   EXPECT_EQ(late.decision()->coalition_digest, net.agents[1].decision()->coalition_digest);
 }
 
-TEST(Agreement, CommittedAgentAnswersALaterRoundWithItsCommit) {
+TEST(Agreement, FalselySuspectingADecidedMemberReopensUntilItIsLiveAgain) {
   Net net;
   net.startAll();
   net.pump();
-  c::SkillAdvertMsg later = honestAdvert(2, 0, 0);
-  later.round = 1;
-  const auto out = net.agents[0].onAdvert(later, 0);
-  ASSERT_TRUE(out.commit.has_value());
-  EXPECT_EQ(out.commit->round, 0u);
-  EXPECT_EQ(out.commit->coalition_digest, net.agents[0].decision()->coalition_digest);
+  const auto decided = *net.agents[0].decision();
+  // Agent 1 suspects 2: it reopens the epoch; its advert of round 1 carries its vote of round 0.
+  auto out = net.agents[0].onPeerLost(2, 10);
+  ASSERT_TRUE(out.advert.has_value());
+  EXPECT_EQ(out.advert->round, 1u);
+  EXPECT_EQ(out.advert->vote_round, 0);
+  EXPECT_EQ(out.advert->vote_view, decided.view);
+  EXPECT_EQ(out.advert->vote_coalition_digest, decided.coalition_digest);
+  EXPECT_EQ(net.agents[0].phase(), c::AgreementPhase::kAdvertised);
+  // The decided agents keep their decision: a later round does not reopen theirs.
+  net.take(0, out);
+  net.pump(10);
+  EXPECT_EQ(net.agents[1].phase(), c::AgreementPhase::kDecided);
+  EXPECT_EQ(net.agents[1].decision()->round, 0u);
+  EXPECT_FALSE(net.agents[0].decision().has_value());
+  // Agent 2 is live after all: agent 1 adopts the decision it had, verified from the commits it holds.
+  out = net.agents[0].onPeerAlive(2, 20);
+  EXPECT_TRUE(out.decided);
+  ASSERT_TRUE(net.agents[0].decision().has_value());
+  EXPECT_EQ(net.agents[0].decision()->coalition_digest, decided.coalition_digest);
+  EXPECT_EQ(net.agents[0].decision()->view, decided.view);
+}
+
+TEST(Agreement, DecidedAgentIgnoresALaterRound) {
+  Net net;
+  net.cut = {2};
+  net.startAll();
+  net.take(0, net.agents[0].onPeerLost(3, 10));
+  net.take(1, net.agents[1].onPeerLost(3, 10));
+  net.pump(10);
+  ASSERT_EQ(net.agents[0].phase(), c::AgreementPhase::kDecided);
+  c::SkillAdvertMsg later = honestAdvert(3, 2, 2);
+  later.round = 4;
+  const auto out = net.agents[0].onAdvert(later, 20);
+  EXPECT_FALSE(out.advert.has_value());
+  EXPECT_EQ(net.agents[0].phase(), c::AgreementPhase::kDecided);
+}
+
+TEST(Agreement, LostMemberOfTheDecidedViewReopensTheEpochWithoutIt) {
+  Net net;
+  net.startAll();
+  net.pump();
+  ASSERT_EQ(net.agents[0].decision()->view, (std::vector<std::uint32_t>{1, 2, 3}));
+  // Agent 3 leaves the grid mid-pursuit: 1 and 2 learn it from the world state.
+  net.cut = {2};
+  net.take(0, net.agents[0].onPeerLost(3, 50));
+  net.take(1, net.agents[1].onPeerLost(3, 50));
+  net.pump(50);
+  for (int i : {0, 1}) {
+    ASSERT_TRUE(net.agents[i].decision().has_value());
+    EXPECT_EQ(net.agents[i].decision()->round, 1u);
+    EXPECT_EQ(net.agents[i].decision()->view, (std::vector<std::uint32_t>{1, 2}));
+  }
+  EXPECT_EQ(net.agents[0].decision()->coalition_digest, net.agents[1].decision()->coalition_digest);
 }
 
 TEST(Agreement, HealedPartitionTakesTheLargerView) {
@@ -260,6 +308,7 @@ TEST(Agreement, HealedPartitionTakesTheLargerView) {
   std::vector<c::SkillAdvertMsg> adverts{honestAdvert(1, 3, 4), honestAdvert(2, 0, 0), honestAdvert(3, 2, 2)};
   c::RoleCommitMsg commit{1, 0, 3, c::Agreement::viewDigest(1, adverts), d->coalition_digest, {1, 2, 3}};
   (void)net.agents[0].onAdvert(honestAdvert(3, 2, 2), 20);  // the partition heals: 3's advert arrives
+  (void)net.agents[0].onPeerAlive(3, 20);                    // ... and renews its lease
   const auto out = net.agents[0].onCommit(commit, 20);
   EXPECT_TRUE(out.decided);
   EXPECT_EQ(net.agents[0].decision()->view.size(), 3u);

@@ -10,6 +10,8 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <string_view>
+#include <tuple>
 #include <vector>
 
 #include "pursuit/coordinator/coalition.hpp"
@@ -31,6 +33,11 @@ struct SkillAdvertMsg {
   double omega = 0.1;
   std::vector<EvaderDistance> distances;
   std::vector<TyingEntry> tying;
+  // The sender's last vote of the epoch (round 1 on): the proposal it made in vote_round, or -1.
+  std::int32_t vote_round = -1;
+  std::uint64_t vote_view_digest = 0;
+  std::uint64_t vote_coalition_digest = 0;
+  std::vector<std::uint32_t> vote_view;  // sorted
 };
 
 // RoleProposal{e, r, id, view digest, coalition digest, its own group}.
@@ -53,6 +60,7 @@ struct RoleCommitMsg {
   std::uint64_t coalition_digest = 0;
   std::vector<std::uint32_t> view;  // sorted pursuer ids
   double tsd = 0;                   // TSD of the committed coalition (informative; not trusted)
+  std::uint32_t deliveries = 0;     // coalition samples the sender read in this epoch until it decided
 };
 
 // What every agent reads from the epoch's first world state.
@@ -90,10 +98,23 @@ struct AgreementOutput {
 };
 
 struct AgreementOptions {
-  // A proposal missing this long after round 0 began: next round. Round r waits 2^min(r, 5) times as long.
+  // A round that has not decided this long after it began: the next round. Round r waits 2^min(r, 5) times
+  // as long, so that a network slower than the timeout still lets a round finish once it is stable.
   std::uint64_t round_timeout_ms = 500;
-  std::string solver = "exact";          // the optimum: exact (or enumerate, the same coalition)
+  std::string solver = "exact";  // the optimum: exact (or enumerate, the same coalition)
 };
+
+// Where an agent stands in its epoch (DESIGN §5). Every handler reads "in phase X, on event Y, do Z":
+//   kIdle       no epoch yet (start() not called)        → start: kAdvertised in round 0
+//   kAdvertised its advert of round r is out; it waits   → view complete: propose, kProposed
+//               for an advert from every live pursuer
+//   kProposed   its proposal of round r is out; it waits → every view member proposed the same: kDecided
+//               for the proposals of its view            → a different proposal, a view member lost: round r+1
+//   kDecided    it plays the decided coalition           → a member of the decided view lost: round r+1
+// From kAdvertised and kProposed: the round deadline, or an advert/proposal of a later round → that round;
+// a verified commit whose view is live → kDecided (catching up on a round it missed).
+enum class AgreementPhase { kIdle, kAdvertised, kProposed, kDecided };
+std::string_view phaseName(AgreementPhase phase);
 
 class Agreement {
  public:
@@ -106,55 +127,94 @@ class Agreement {
   AgreementOutput onAdvert(const SkillAdvertMsg& m, std::uint64_t now);
   AgreementOutput onProposal(const RoleProposalMsg& m, std::uint64_t now);
   AgreementOutput onCommit(const RoleCommitMsg& m, std::uint64_t now);
+  // A peer's lease ran out (during an agreement), or a decided member left the grid (after one).
   AgreementOutput onPeerLost(std::uint32_t id, std::uint64_t now);
   AgreementOutput onPeerAlive(std::uint32_t id, std::uint64_t now);
   AgreementOutput onTimer(std::uint64_t now);
 
+  AgreementPhase phase() const { return phase_; }
   std::uint32_t epoch() const { return inputs_.epoch; }
   std::uint32_t round() const { return round_; }
   const std::optional<AgreementDecision>& decision() const { return decision_; }
+  // When the round times out (meaningful in kAdvertised and kProposed).
   std::uint64_t deadline() const { return deadline_; }
+  bool isLive(std::uint32_t id) const { return live_.count(id) > 0; }
+  // Coalition samples of peers read in this epoch while not decided: the cost of the critical path.
+  std::uint32_t deliveries() const { return delivered_; }
+  std::uint32_t solves() const { return solves_; }  // optimum computations in this epoch
 
   // The coalition problem of a view: positions and evaders from the inputs, ts/ta and tying from adverts.
   static CoalitionProblem problemOf(const EpochInputs& inputs, const std::vector<SkillAdvertMsg>& view_adverts);
   static std::uint64_t viewDigest(std::uint32_t epoch, const std::vector<SkillAdvertMsg>& view_adverts);
   static std::uint64_t coalitionDigest(const Coalition& coalition);
+  // What an advert says of the sender's skills (not its round or vote): the same in every round of an epoch.
+  static std::uint64_t skillsDigest(const SkillAdvertMsg& m);
 
  private:
+  // A proposal this agent made: the coalition of `view` (the round's view, or an earlier vote's).
+  struct Vote {
+    std::uint32_t round = 0;
+    std::vector<std::uint32_t> view;
+    std::uint64_t view_digest = 0;
+    std::uint64_t coalition_digest = 0;
+  };
   struct Round {
     std::map<std::uint32_t, SkillAdvertMsg> adverts;
     std::map<std::uint32_t, RoleProposalMsg> proposals;
-    std::optional<RoleProposalMsg> mine;
-    std::vector<std::uint32_t> view;
+  };
+  struct Proposed {  // this agent's proposal in the current round
+    RoleProposalMsg message;
+    std::vector<std::uint32_t> round_view;  // whose proposals it waits for
+    std::vector<std::uint32_t> view;        // the proposed coalition's view
     Coalition coalition;
   };
 
+  enum class Verdict { kWait, kValid, kWrongView, kNotOptimum };
+
+  // The rules, each one step; run() applies them until none fires (no handler calls another).
+  void run(std::uint64_t now, AgreementOutput& out);
+  bool step(std::uint64_t now, AgreementOutput& out);
+  void enterRound(std::uint32_t round, std::uint64_t now, AgreementOutput& out);
+  void propose(AgreementOutput& out);
+  void decide(AgreementOutput& out);
+  bool adoptCommit(AgreementOutput& out);
+  std::optional<std::uint32_t> laterRound() const;
+
+  void countAwaitedAdverts();
+  bool sameProposal(const RoleProposalMsg& m) const;
+  std::optional<Vote> chosenVote(const std::vector<SkillAdvertMsg>& adverts, const std::vector<std::uint32_t>& view) const;
+  Verdict verify(const RoleCommitMsg& m, AgreementDecision& d);
   std::optional<std::string> invalidAdvert(const SkillAdvertMsg& m) const;
   bool knownPursuer(std::uint32_t id) const { return inputs_.pursuers.count(id) > 0; }
-  void enterRound(std::uint32_t round, std::uint64_t now, AgreementOutput& out);
-  void evaluate(std::uint64_t now, AgreementOutput& out);
-  void nextRound(std::uint64_t now, AgreementOutput& out) { enterRound(round_ + 1, now, out); }
-  void commit(const Round& r, std::uint32_t round, AgreementOutput& out);
-  std::optional<AgreementDecision> verify(const RoleCommitMsg& m) const;
-  bool hasAllAdverts(const RoleCommitMsg& m) const;
-  void retryPending(AgreementOutput& out);
-  void adopt(AgreementDecision d, std::uint64_t view_digest, AgreementOutput& out);
-  RoleCommitMsg commitMessage() const;
+  bool viewIsLive(const std::vector<std::uint32_t>& view) const;
   void replay(std::uint64_t now, AgreementOutput& out);
+  RoleCommitMsg commitMessage() const;
+  const Coalition& optimumOf(std::uint64_t view_digest, const std::vector<SkillAdvertMsg>& view_adverts);
 
   std::uint32_t self_;
   AgreementOptions options_;
   std::unique_ptr<CoalitionSolver> solver_;
-  bool started_ = false;
+  AgreementPhase phase_ = AgreementPhase::kIdle;
   EpochInputs inputs_;
   OwnSkills own_;
   std::set<std::uint32_t> live_;
   std::uint32_t round_ = 0;
   std::uint64_t deadline_ = 0;
   std::map<std::uint32_t, Round> rounds_;
+  std::map<std::uint32_t, std::uint64_t> skills_of_;  // each peer's skills digest in this epoch
+  std::optional<Proposed> proposed_;
+  std::size_t awaited_adverts_ = 0;    // kAdvertised: live pursuers whose advert of the round is missing
+  std::size_t awaited_proposals_ = 0;  // kProposed: members of the round's view whose proposal is missing
+  bool mismatch_ = false;              // kProposed: one of them proposed something else
+  bool view_lost_ = false;             // kProposed/kDecided: a member of the round's (decided) view is lost
+  bool commits_dirty_ = false;         // commits_ may hold one to adopt now
+  std::optional<Vote> vote_;  // the last proposal this agent made (or adopted) in this epoch
   std::optional<AgreementDecision> decision_;
-  std::uint64_t view_digest_ = 0;                   // of the decision
-  std::map<std::uint32_t, RoleCommitMsg> pending_;  // commits of peers not verified yet, by sender
+  std::uint64_t decision_view_digest_ = 0;
+  using CommitKey = std::tuple<std::uint32_t, std::uint64_t, std::uint64_t>;  // round, view and coalition digests
+  std::map<CommitKey, RoleCommitMsg> commits_;      // the first commit of each decision heard
+  std::map<std::uint64_t, Coalition> optima_;       // the optimum of each view met, by view digest
+  std::uint32_t delivered_ = 0, solves_ = 0;
   // Messages of a later epoch than ours, kept until start() reaches it (bounded).
   std::vector<SkillAdvertMsg> early_adverts_;
   std::vector<RoleProposalMsg> early_proposals_;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "pursuit/dds/messages.hpp"
 
@@ -31,6 +32,9 @@ class Bus {
   // The next message on a subscribed topic, in arrival order; waits until `deadline`, then nullopt. Own
   // messages are not delivered back. Called from the owner's loop only; vendor threads merely enqueue.
   virtual std::optional<Message> receive(Clock::time_point deadline) = 0;
+  // Every pending message, appended to `out` in arrival order: waits until `deadline` for the first one,
+  // then takes all that are queued, under one lock. Returns how many were appended. Same rules as receive().
+  virtual std::size_t receiveAll(Clock::time_point deadline, std::vector<Message>& out) = 0;
   // "memory", "fastdds 2.9.1", "cyclonedds 0.10.2", ...
   virtual std::string vendor() const = 0;
   // Waits (at most `timeout`) until the reliable samples written so far are acknowledged by the readers
