@@ -365,5 +365,9 @@ bool AgentNode::finished() const { return s_->done; }
 bool AgentNode::failed() const { return !s_->failure.empty(); }
 const std::string& AgentNode::failure() const { return s_->failure; }
 std::uint64_t AgentNode::rejectedMessages() const { return s_->rejected; }
+coordinator::AgreementPhase AgentNode::agreementPhase() const {
+  return s_->pursuer ? s_->agreement.phase() : coordinator::AgreementPhase::kIdle;
+}
+std::uint32_t AgentNode::agreementEpoch() const { return s_->agreement.epoch(); }
 
 }  // namespace pursuit::runtime

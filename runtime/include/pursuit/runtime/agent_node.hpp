@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "pursuit/coordinator/agreement.hpp"
 #include "pursuit/dds/bus.hpp"
 #include "pursuit/runtime/liveness.hpp"
 #include "pursuit/world/game.hpp"
@@ -54,6 +55,9 @@ class AgentNode {
   bool failed() const;                    // the map on the wire is not the scenario's, or the id is taken
   const std::string& failure() const;     // why, when failed()
   std::uint64_t rejectedMessages() const;
+  // Where this pursuer's agreement stands (kIdle for an evader), and for which task epoch.
+  coordinator::AgreementPhase agreementPhase() const;
+  std::uint32_t agreementEpoch() const;
 
  private:
   struct State;
