@@ -79,16 +79,24 @@ struct AgentNode::State {
   std::string failure;  // set once: the map is not the scenario's, another process plays this id
   std::map<std::uint64_t, int> rivals_heard;  // heartbeats of other processes heard under this id, by nonce
   std::uint64_t rejected = 0;
+  std::uint64_t heartbeats_sent = 0;
 
-  Clock::time_point next_heartbeat{};
+  // Liveness (DESIGN §5): any message of a peer renews its lease; the leases count only while the
+  // agreement is open (a new epoch, or a reopened one, grants every pursuer on the grid a fresh one); a
+  // decided pursuer learns of a loss from the world state. Heartbeats go out only after silence.
   Clock::time_point started_at = Clock::time_point::max();  // the first world state
-  std::set<std::uint32_t> never_heard_lost;  // pursuers given up on before any heartbeat
-  std::map<std::uint32_t, Clock::time_point> last_seen;  // peers' heartbeats
-  std::set<std::uint32_t> live_peers;                    // pursuers whose lease holds
+  Clock::time_point last_state{};                           // the last world state received
+  Clock::time_point last_peer_write{};  // the last sample the pursuers read (coalition topics, heartbeat)
+  Clock::time_point last_write{};       // the last sample of any kind (the world reads intents too)
+  bool on_grid = false;                 // in the last world state
+  std::map<std::uint32_t, Clock::time_point> last_seen;  // each peer's last message
+  std::set<std::uint32_t> live_peers;                    // pursuers heard within a lease
+  std::set<std::uint32_t> grid_pursuers;                 // pursuers on the grid in the last world state
+  bool agreement_open = false;                           // the agreement is not decided (leases count)
 
   const world::Game& gameOf(const dds::WorldStateMsg& m) { return games->gameOf(scenario, m); }
 
-  void publish(const coordinator::AgreementOutput& out) {
+  void publish(const coordinator::AgreementOutput& out, Clock::time_point now) {
     for (const auto& why : out.rejected) {
       ++rejected;
       spdlog::warn("agent {}: {}", id, why);
@@ -96,14 +104,36 @@ struct AgentNode::State {
     if (out.advert) bus.publish(*out.advert);
     if (out.proposal) bus.publish(*out.proposal);
     if (out.commit) bus.publish(*out.commit);
+    if (out.advert || out.proposal || out.commit) last_peer_write = last_write = now;
     if (out.decided) {
       const auto& d = *agreement.decision();
       spdlog::info("agent {}: committed epoch {} round {}: {}", id, d.epoch, d.round,
                    d.evader < 0 ? std::string("no role") : "pursue evader " + std::to_string(d.evader));
     }
+    const bool open = agreement.phase() == coordinator::AgreementPhase::kAdvertised ||
+                      agreement.phase() == coordinator::AgreementPhase::kProposed;
+    if (open && !agreement_open) grantLeases(now);  // the agreement (re)opens: one lease for everyone
+    agreement_open = open;
   }
 
-  void sendIntent(std::uint32_t tick, world::Action action, const WorldReport& report) {
+  // Every pursuer on the grid gets a lease from now: it was silent while the coalition held, as it should.
+  void grantLeases(Clock::time_point now) {
+    for (std::uint32_t p : grid_pursuers)
+      if (p != id) {
+        last_seen[p] = std::max(last_seen[p], now);
+        live_peers.insert(p);
+      }
+  }
+
+  // Any message of a pursuer proves it alive; one on the grid that the agreement had given up on is back.
+  void heard(std::uint32_t peer, Clock::time_point now) {
+    last_seen[peer] = now;
+    live_peers.insert(peer);
+    if (agreement_started && grid_pursuers.count(peer) && !agreement.isLive(peer))
+      publish(agreement.onPeerAlive(peer, ms(now)), now);
+  }
+
+  void sendIntent(std::uint32_t tick, world::Action action, const WorldReport& report, Clock::time_point now) {
     dds::MoveIntentMsg m;
     m.agent_id = id;
     m.episode = episode;
@@ -114,18 +144,7 @@ struct AgentNode::State {
     m.omega = report.omega;
     m.reward = report.reward;
     bus.publish(m);
-  }
-
-  // Pursuers whose lease holds; one not heard from yet counts as live during its first lease, so that the
-  // first epoch does not begin with a view that discovery has not completed.
-  std::set<std::uint32_t> livePursuers(Clock::time_point now) const {
-    std::set<std::uint32_t> live;
-    for (const auto& [aid, role] : roles) {
-      if (role != Role::kPursuer) continue;
-      const bool unheard = !last_seen.count(aid) && (now < started_at || now - started_at < options.lease);
-      if (!options.heartbeats || live_peers.count(aid) || aid == id || unheard) live.insert(aid);
-    }
-    return live;
+    last_write = now;
   }
 
   void startAgreement(const dds::WorldStateMsg& m, Clock::time_point now) {
@@ -143,7 +162,11 @@ struct AgentNode::State {
     for (const auto& t : tying.entries())
       if (std::binary_search(t.pursuers.begin(), t.pursuers.end(), id)) own.tying.push_back(t);
     agreement_started = true;
-    publish(agreement.start(in, own, livePursuers(now), ms(now)));
+    agreement_open = false;  // so that publish() grants the leases of the new epoch
+    std::set<std::uint32_t> live;  // the pursuers on the grid: the world hears them (DESIGN §5)
+    for (const auto& [pid, cell] : in.pursuers) live.insert(pid);
+    grid_pursuers = live;
+    publish(agreement.start(in, own, live, ms(now)), now);
   }
 
   static std::uint64_t ms(Clock::time_point t) {
@@ -196,32 +219,49 @@ struct AgentNode::State {
     }
     acted = false;
     last_tick = m.tick;
-    const bool on_grid = std::any_of(m.agents.begin(), m.agents.end(), [&](auto& a) { return a.agent_id == id; });
-    if (!on_grid) return;  // captured: nothing to answer until the next episode
+    last_state = now;
+    on_grid = std::any_of(m.agents.begin(), m.agents.end(), [&](auto& a) { return a.agent_id == id; });
+    if (!on_grid) return;  // captured, or lost by the world: nothing to answer until the next episode
     if (m.phase == dds::Phase::kEpisodeOver) {
       if (pursuer) pursuer->endRole();
-      sendIntent(m.tick, world::Action::kStay, report);
+      sendIntent(m.tick, world::Action::kStay, report, now);
       acted = true;
       return;
     }
     if (evader) {
-      sendIntent(m.tick, evader->decide(game, *distances), report);
+      sendIntent(m.tick, evader->decide(game, *distances), report, now);
       acted = true;
       return;
     }
     if (!agreement_started || agreement.epoch() != m.task_epoch) startAgreement(m, now);
+    else loseWhoLeftTheGrid(m, now);
     pending = m;
     pending_report = report;
-    tryAct();
+    tryAct(now);
+  }
+
+  // A pursuer of the epoch missing from the world state has been lost by the world (DESIGN §7): a decided
+  // member of it reopens the epoch, so that a spare pursuer can take its place.
+  void loseWhoLeftTheGrid(const dds::WorldStateMsg& m, Clock::time_point now) {
+    std::set<std::uint32_t> grid;
+    for (const auto& pose : m.agents)
+      if (auto r = roles.find(pose.agent_id); r != roles.end() && r->second == Role::kPursuer) grid.insert(pose.agent_id);
+    for (std::uint32_t p : grid_pursuers)
+      if (!grid.count(p)) {
+        spdlog::warn("agent {}: pursuer {} left the grid (lost by the world)", id, p);
+        live_peers.erase(p);
+        publish(agreement.onPeerLost(p, ms(now)), now);
+      }
+    grid_pursuers = std::move(grid);
   }
 
   // Answers the pending state once the coalition of its epoch is committed.
-  void tryAct() {
+  void tryAct(Clock::time_point now) {
     if (!pending || !agreement.decision() || agreement.epoch() != pending->task_epoch) return;
     const auto& d = *agreement.decision();
     pursuer->setRole(d.evader, d.members);
     const world::Game& game = gameOf(*pending);
-    sendIntent(pending->tick, pursuer->decide(game, *distances), pending_report);
+    sendIntent(pending->tick, pursuer->decide(game, *distances), pending_report, now);
     acted = true;
     pending.reset();
   }
@@ -260,12 +300,55 @@ struct AgentNode::State {
 
   void onStatus(const dds::AgentStatusMsg& m, Clock::time_point now) {
     if (m.agent_id == id && options.heartbeats) return onRival(m);
-    if (!roles.count(m.agent_id) || m.agent_id == id) return;
+    // Evaders' heartbeats are for the world; they stop here, before any coalition logic.
+    auto role = roles.find(m.agent_id);
+    if (role == roles.end() || role->second != Role::kPursuer || m.agent_id == id || !pursuer) return;
     // Only an agent that joined the run plays it; one still claiming an id or waiting for the world does not.
     if (m.stage != dds::AgentStage::kJoined) return;
-    last_seen[m.agent_id] = now;
-    if (roles.at(m.agent_id) == Role::kPursuer && live_peers.insert(m.agent_id).second && pursuer)
-      publish(agreement.onPeerAlive(m.agent_id, ms(now)));
+    heard(m.agent_id, now);
+  }
+
+  // Heartbeats only after silence (DESIGN §5): when this agent wrote nothing its readers read for a
+  // heartbeat period and no world state flows (before the run, while the world waits for others, or when
+  // it is off the grid and so sends no intents).
+  void heartbeat(Clock::time_point now) {
+    const bool state_flows = last_state != Clock::time_point{} && now - last_state < options.heartbeat;
+    const bool quiet_to_peers = now - last_peer_write >= options.heartbeat;
+    const bool quiet_to_world = now - last_write >= options.heartbeat;
+    const bool due = ((pursuer && quiet_to_peers) || quiet_to_world) && (!state_flows || !on_grid);
+    if (!due) return;
+    dds::AgentStatusMsg m;
+    m.agent_id = id;
+    m.role = static_cast<std::uint8_t>(pursuer ? Role::kPursuer : Role::kEvader);
+    m.episode = episode;
+    m.tick = static_cast<std::uint32_t>(std::max<std::int64_t>(0, last_tick));
+    m.epoch = agreement.epoch();
+    m.committed = agreement.decision().has_value();
+    m.vendor = bus.vendor().substr(0, 32);
+    m.peers = pursuer ? static_cast<std::uint32_t>(live_peers.size()) : 0;
+    m.nonce = options.nonce;
+    m.stage = dds::AgentStage::kJoined;
+    m.scenario_digest = options.scenario_digest;
+    m.seed = options.seed;
+    if (pursuer) m.heard.assign(live_peers.begin(), live_peers.end());
+    bus.publish(m);
+    ++heartbeats_sent;
+    last_peer_write = last_write = now;
+  }
+
+  // While the agreement is open, a pursuer silent for longer than the lease is lost to it.
+  void expireLeases(Clock::time_point now) {
+    for (auto it = live_peers.begin(); it != live_peers.end();) {
+      const std::uint32_t peer = *it;
+      if (now - last_seen[peer] <= options.lease) {
+        ++it;
+        continue;
+      }
+      it = live_peers.erase(it);
+      if (!agreement_open) continue;
+      spdlog::warn("agent {}: pursuer {} lost (silent for longer than the {} ms lease)", id, peer, options.lease.count());
+      publish(agreement.onPeerLost(peer, ms(now)), now);
+    }
   }
 };
 
@@ -302,63 +385,27 @@ void AgentNode::handle(const dds::Message& message, Clock::time_point now) {
     s.onStatus(*status, now);
   } else if (s.pursuer) {  // the coalition topics; the agreement keeps those of an epoch it has not begun
     const std::uint32_t sender = dds::keyOf(message);
-    if (!s.roles.count(sender) || s.roles.at(sender) != Role::kPursuer) {
+    if (auto r = s.roles.find(sender); r == s.roles.end() || r->second != Role::kPursuer) {
       ++s.rejected;
       spdlog::warn("agent {}: coalition message from {} ignored: not a pursuer of the scenario", s.id, sender);
       return;
     }
-    if (s.options.heartbeats && sender != s.id && !s.live_peers.count(sender)) {  // a message proves its sender alive (and joined)
-      dds::AgentStatusMsg alive;
-      alive.agent_id = sender;
-      s.onStatus(alive, now);
-    }
+    if (s.options.heartbeats && sender != s.id) s.heard(sender, now);  // any message renews the lease
     const auto t = State::ms(now);
-    if (auto* a = std::get_if<dds::SkillAdvertMsg>(&message)) s.publish(s.agreement.onAdvert(*a, t));
-    else if (auto* p = std::get_if<dds::RoleProposalMsg>(&message)) s.publish(s.agreement.onProposal(*p, t));
-    else if (auto* c = std::get_if<dds::RoleCommitMsg>(&message)) s.publish(s.agreement.onCommit(*c, t));
+    if (auto* a = std::get_if<dds::SkillAdvertMsg>(&message)) s.publish(s.agreement.onAdvert(*a, t), now);
+    else if (auto* p = std::get_if<dds::RoleProposalMsg>(&message)) s.publish(s.agreement.onProposal(*p, t), now);
+    else if (auto* c = std::get_if<dds::RoleCommitMsg>(&message)) s.publish(s.agreement.onCommit(*c, t), now);
   }
-  s.tryAct();
+  s.tryAct(now);
 }
 
 void AgentNode::tick(Clock::time_point now) {
   auto& s = *s_;
   if (!s.options.heartbeats) return;
-  if (now >= s.next_heartbeat) {
-    dds::AgentStatusMsg m;
-    m.agent_id = s.id;
-    m.role = static_cast<std::uint8_t>(s.pursuer ? Role::kPursuer : Role::kEvader);
-    m.episode = s.episode;
-    m.tick = static_cast<std::uint32_t>(std::max<std::int64_t>(0, s.last_tick));
-    m.epoch = s.agreement.epoch();
-    m.committed = s.agreement.decision().has_value();
-    m.vendor = s.bus.vendor().substr(0, 32);
-    m.peers = s.pursuer ? static_cast<std::uint32_t>(s.live_peers.size()) : 0;
-    m.nonce = s.options.nonce;
-    m.stage = dds::AgentStage::kJoined;
-    m.scenario_digest = s.options.scenario_digest;
-    m.seed = s.options.seed;
-    if (s.pursuer) m.heard.assign(s.live_peers.begin(), s.live_peers.end());
-    s.bus.publish(m);
-    s.next_heartbeat = now + s.options.heartbeat;
-  }
-  if (s.pursuer && s.started_at != Clock::time_point::max() && now - s.started_at > s.options.lease)
-    for (const auto& [aid, role] : s.roles)
-      if (role == Role::kPursuer && aid != s.id && !s.last_seen.count(aid) && s.never_heard_lost.insert(aid).second) {
-        spdlog::warn("agent {}: pursuer {} never heard from", s.id, aid);
-        s.publish(s.agreement.onPeerLost(aid, State::ms(now)));
-      }
-  for (auto it = s.live_peers.begin(); it != s.live_peers.end();) {
-    if (now - s.last_seen[*it] > s.options.lease) {
-      spdlog::warn("agent {}: peer {} lost (lease)", s.id, *it);
-      const std::uint32_t lost = *it;
-      it = s.live_peers.erase(it);
-      if (s.pursuer) s.publish(s.agreement.onPeerLost(lost, State::ms(now)));
-    } else {
-      ++it;
-    }
-  }
-  if (s.pursuer && s.agreement_started) s.publish(s.agreement.onTimer(State::ms(now)));
-  s.tryAct();
+  s.heartbeat(now);
+  s.expireLeases(now);
+  if (s.pursuer && s.agreement_started) s.publish(s.agreement.onTimer(State::ms(now)), now);
+  s.tryAct(now);
 }
 
 bool AgentNode::finished() const { return s_->done; }
@@ -369,5 +416,6 @@ coordinator::AgreementPhase AgentNode::agreementPhase() const {
   return s_->pursuer ? s_->agreement.phase() : coordinator::AgreementPhase::kIdle;
 }
 std::uint32_t AgentNode::agreementEpoch() const { return s_->agreement.epoch(); }
+std::uint64_t AgentNode::heartbeatsSent() const { return s_->heartbeats_sent; }
 
 }  // namespace pursuit::runtime

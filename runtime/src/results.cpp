@@ -56,18 +56,26 @@ nlohmann::json toJson(const RunResult& run) {
     episodes.push_back({{"episode", e.episode}, {"ticks", e.ticks}, {"capture_times", times},
                         {"captured", e.captured}, {"mean_omega", e.mean_omega}, {"mean_reward", e.mean_reward},
                         {"mean_evader_utility", e.mean_evader_utility}, {"refused_moves", e.refused_moves},
-                        {"digest", hex16(e.digest)}, {"wall_us", e.wall_us}});
+                        {"digest", hex16(e.digest)}, {"wall_us", e.wall_us}, {"absent", e.absent}});
   }
+  auto groupsJson = [](const std::vector<coordinator::Group>& groups) {
+    json out = json::array();
+    for (const auto& g : groups) out.push_back({{"evader", g.evader}, {"pursuers", g.pursuers}});
+    return out;
+  };
   json epochs = json::array();
-  for (const auto& ep : run.epochs) {
-    json groups = json::array();
-    for (const auto& g : ep.groups) groups.push_back({{"evader", g.evader}, {"pursuers", g.pursuers}});
+  for (const auto& ep : run.epochs)
     epochs.push_back({{"episode", ep.episode}, {"task_epoch", ep.task_epoch}, {"start_tick", ep.start_tick},
-                      {"rounds", ep.rounds}, {"agreement_us", ep.agreement_us}, {"tsd", ep.tsd}, {"groups", groups}});
-  }
+                      {"rounds", ep.rounds}, {"agreement_us", ep.agreement_us}, {"deliveries", ep.deliveries},
+                      {"tsd", ep.tsd}, {"view", ep.view}, {"groups", groupsJson(ep.groups)},
+                      {"initial_groups", groupsJson(ep.initial_groups)}});
+  json lost = json::array();
+  for (const auto& l : run.lost)
+    lost.push_back({{"agent", l.agent}, {"role", l.role}, {"episode", l.episode}, {"tick", l.tick},
+                    {"silent_ms", l.silent_ms}, {"reason", l.reason}});
   const Summary s = summarize(run);
   return {{"scenario", run.scenario}, {"seed", run.seed}, {"coalition", run.coalition}, {"planner", run.planner},
-          {"spawn", run.spawn}, {"max_ticks", run.max_ticks}, {"episodes", episodes}, {"epochs", epochs},
+          {"spawn", run.spawn}, {"max_ticks", run.max_ticks}, {"episodes", episodes}, {"epochs", epochs}, {"lost", lost},
           {"summary",
            {{"episodes", s.episodes}, {"mean_capture_time", s.mean_capture_time},
             {"median_capture_time", s.median_capture_time}, {"stddev_capture_time", s.stddev_capture_time},

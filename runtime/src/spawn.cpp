@@ -28,4 +28,12 @@ std::vector<world::Agent> spawnAgents(const world::Scenario& s, bool random, std
   return agents;
 }
 
+std::vector<world::Agent> spawnAgents(const world::Scenario& s, bool random, std::uint64_t seed, std::uint32_t episode,
+                                      const std::set<std::uint32_t>& absent) {
+  std::vector<world::Agent> agents = spawnAgents(s, random, seed, episode);
+  for (world::Agent& a : agents)
+    if (absent.count(a.id)) a.active = false;
+  return agents;
+}
+
 }  // namespace pursuit::runtime

@@ -9,6 +9,7 @@
 
 #include "pursuit/runtime/spawn.hpp"
 #include "pursuit/world/scenario_description.hpp"
+#include "world_presence.hpp"
 
 namespace pursuit::runtime {
 
@@ -16,26 +17,43 @@ using dds::Clock;
 using world::Agent;
 using world::Role;
 
+namespace {
+// While it waits for its agents the world repeats its map, so that agents that joined hear the world
+// (their --world-timeout-ms) before the first state.
+constexpr auto kMapRepeat = std::chrono::milliseconds(1000);
+
+std::map<std::uint32_t, Role> rolesOf(const world::Scenario& sc) {
+  std::map<std::uint32_t, Role> roles;
+  for (const auto& p : sc.pursuers) roles[p.id] = Role::kPursuer;
+  for (const auto& e : sc.evaders) roles[e.id] = Role::kEvader;
+  return roles;
+}
+
+std::uint64_t millisecondsOf(std::chrono::milliseconds d) { return static_cast<std::uint64_t>(std::max<std::int64_t>(0, d.count())); }
+}  // namespace
+
 struct WorldServer::State {
   State(const world::Scenario& sc, WorldOptions o, dds::Bus& b, std::ostream* t)
-      : scenario(sc), options(std::move(o)), bus(b), trace(t), scenario_digest(world::scenarioDigest(sc)) {
+      : scenario(sc), options(std::move(o)), bus(b), trace(t), roles(rolesOf(sc)),
+        scenario_digest(world::scenarioDigest(sc)), presence(roles, scenario_digest, options.lease) {
     run.scenario = sc.name;
     run.seed = options.seed;
     run.coalition = options.coalition;
     run.planner = sc.planner.kind;
     run.spawn = options.random_spawn ? "random" : "scenario";
     run.max_ticks = sc.episodes.max_ticks;
-    for (const auto& p : sc.pursuers) roles[p.id] = Role::kPursuer;
-    for (const auto& e : sc.evaders) roles[e.id] = Role::kEvader;
   }
 
   const world::Scenario& scenario;
   WorldOptions options;
   dds::Bus& bus;
   std::ostream* trace;
-  std::map<std::uint32_t, Role> roles;
+  const std::map<std::uint32_t, Role> roles;
 
-  std::uint64_t scenario_digest;
+  const std::uint64_t scenario_digest;
+  WorldPresence presence;  // who the world hears (with leases only)
+  dds::GridMapMsg map;     // as published, repeated while the world waits for its agents
+  Clock::time_point next_map{};
 
   enum class Stage { kWaitingForAgents, kRunning, kEpisodeOver, kRunOver, kRefused } stage = Stage::kWaitingForAgents;
   std::unique_ptr<world::Game> game;
@@ -47,21 +65,10 @@ struct WorldServer::State {
   std::map<std::uint32_t, std::int32_t> groups;         // last group each pursuer announced
   Clock::time_point deadline{};
   Clock::time_point startup_deadline{};
-  std::map<std::uint32_t, Clock::time_point> last_seen;  // agents that joined the run, by their heartbeats
-  // What each agent said of itself in its last heartbeat, joined or not: for the start and its report.
-  struct Presence {
-    std::uint64_t nonce = 0;
-    dds::AgentStage stage = dds::AgentStage::kWaitingForWorld;
-    std::uint64_t scenario_digest = 0;
-    std::vector<std::uint32_t> heard;  // pursuers it hears
-    Clock::time_point seen{};
-  };
-  std::map<std::uint32_t, Presence> presence;
-  std::map<std::uint32_t, Clock::time_point> duplicate_until;  // two processes heard under one id
-  std::set<std::uint32_t> duplicated_evaders;                  // ... and, for evaders, during the run
+  std::set<std::uint32_t> duplicated_evaders;                  // two processes played them during the run
   std::set<std::pair<std::uint32_t, std::uint64_t>> reported;  // (agent, what) already logged once
   std::string refusal;  // why the run was not started
-  std::set<std::uint32_t> lost;
+  bool evader_left = false;  // an evader on the grid was lost during this tick: a new task epoch
   std::uint64_t missing = 0, rejected = 0;
 
   // Metrics of the episode being played.
@@ -72,9 +79,21 @@ struct WorldServer::State {
   Clock::time_point epoch_began{};
   Clock::time_point episode_began{};
   bool epoch_groups_known = false;
+  struct CommitSeen {
+    std::uint32_t round = 0;
+    std::uint32_t deliveries = 0;
+  };
+  std::map<std::uint32_t, CommitSeen> epoch_commits;  // each pursuer's latest commit of the epoch
   RunResult run;
 
-  bool live(std::uint32_t id) const { return !options.use_leases || !lost.count(id); }
+  bool live(std::uint32_t id) const { return !options.use_leases || !presence.lost(id); }
+  std::string who(std::uint32_t id) const {
+    return (roles.at(id) == Role::kPursuer ? "pursuer " : "evader ") + std::to_string(id);
+  }
+  bool onGrid(std::uint32_t id) const {
+    const int k = game ? game->indexOf(id) : -1;
+    return k >= 0 && game->agents()[static_cast<std::size_t>(k)].active;
+  }
 
   void reject(const std::string& what) {
     ++rejected;
@@ -127,14 +146,24 @@ struct WorldServer::State {
     epoch_index = static_cast<int>(run.epochs.size()) - 1;
     epoch_began = now;
     epoch_groups_known = false;
+    epoch_commits.clear();
   }
 
   void beginEpisode(Clock::time_point now) {
+    std::set<std::uint32_t> absent;
+    if (options.use_leases) {
+      if (episode > 0) expireLeases(now);
+      absent = presence.beginEpisode(now);  // the lost that came back play again, the others miss it
+    }
     ++episode;
-    game = std::make_unique<world::Game>(scenario.grid, spawnAgents(scenario, options.random_spawn, options.seed, episode));
+    game = std::make_unique<world::Game>(scenario.grid,
+                                         spawnAgents(scenario, options.random_spawn, options.seed, episode, absent));
     record = EpisodeRecord{};
     episode_began = now;
     record.episode = episode;
+    record.absent.assign(absent.begin(), absent.end());
+    for (std::uint32_t id : absent)
+      spdlog::warn("world: episode {} begins without {}: lost, and not heard since", episode, who(id));
     for (const auto& e : scenario.evaders) record.capture_times[e.id] = std::nullopt;
     omega_sum = reward_sum = utility_sum = 0;
     omega_ticks = reward_count = utility_count = 0;
@@ -179,17 +208,25 @@ struct WorldServer::State {
     }
     line << "]}\n";
     *trace << line.str();
+    if (options.flush_trace) trace->flush();
   }
 
+  // The groups of a tick in which every live pursuer on the grid answered: the epoch's first such tick
+  // gives its initial groups, the last one the groups finally played (they differ after a re-coalition).
   void recordEpochGroups() {
-    if (epoch_groups_known || epoch_index < 0) return;
-    epoch_groups_known = true;
+    if (epoch_index < 0) return;
     std::map<std::uint32_t, std::vector<std::uint32_t>> members;
-    for (const auto& [id, in] : intents)
-      if (roles.at(id) == Role::kPursuer && in.group >= 0) members[static_cast<std::uint32_t>(in.group)].push_back(id);
+    for (const Agent& a : game->agents()) {
+      if (!a.active || a.role != Role::kPursuer || !live(a.id)) continue;
+      auto in = intents.find(a.id);
+      if (in == intents.end()) return;  // not a full tick
+      if (in->second.group >= 0) members[static_cast<std::uint32_t>(in->second.group)].push_back(a.id);
+    }
     auto& e = run.epochs[static_cast<std::size_t>(epoch_index)];
     e.groups.clear();
     for (auto& [evader, ids] : members) e.groups.push_back({evader, ids});
+    if (!epoch_groups_known) e.initial_groups = e.groups;
+    epoch_groups_known = true;
   }
 
   void advance(Clock::time_point now) {
@@ -230,7 +267,9 @@ struct WorldServer::State {
     }
     const bool expired = game->tick() - epoch_start_tick >= scenario.episodes.life;
     const bool over = game->activeEvaders() == 0 || game->tick() >= scenario.episodes.max_ticks;
-    if (!over && (!last_report.captured.empty() || expired)) beginEpoch(now);
+    // A lost evader's task is gone as a captured one's is: the pursuers re-form over the tasks left.
+    if (!over && (!last_report.captured.empty() || expired || evader_left)) beginEpoch(now);
+    evader_left = false;
     if (over) stage = Stage::kEpisodeOver;
     publishState(now);
   }
@@ -264,7 +303,9 @@ struct WorldServer::State {
   void onIntent(const dds::MoveIntentMsg& m, Clock::time_point now) {
     auto role = roles.find(m.agent_id);
     if (role == roles.end()) return reject("intent for unknown agent " + std::to_string(m.agent_id) + " refused");
+    signOfLife(m.agent_id, now);
     if (stage != Stage::kRunning && stage != Stage::kEpisodeOver) return;
+    if (!live(m.agent_id)) return;  // lost: it stays put until it leaves the grid at the end of the tick
     if (m.episode != episode || m.tick != game->tick()) {
       if (m.episode > episode || (m.episode == episode && m.tick > game->tick()))
         reject("intent from agent " + std::to_string(m.agent_id) + " for a future tick refused");
@@ -292,14 +333,65 @@ struct WorldServer::State {
   }
 
   void onCommit(const dds::RoleCommitMsg& m, Clock::time_point now) {
-    if (epoch_index < 0 || m.epoch != task_epoch) return;
     if (!roles.count(m.agent_id) || roles.at(m.agent_id) != Role::kPursuer)
       return reject("commit from unknown pursuer " + std::to_string(m.agent_id) + " ignored");
+    signOfLife(m.agent_id, now);
+    if (epoch_index < 0 || m.epoch != task_epoch) return;
     auto& e = run.epochs[static_cast<std::size_t>(epoch_index)];
+    auto [seen, fresh] = epoch_commits.try_emplace(m.agent_id, CommitSeen{m.round, m.deliveries});
+    if (!fresh && m.round >= seen->second.round) seen->second = {m.round, m.deliveries};
+    e.deliveries = 0;
+    for (const auto& [id, c] : epoch_commits) e.deliveries += c.deliveries;
     e.rounds = std::max(e.rounds, m.round + 1);
-    e.tsd = m.tsd;
+    if (m.round + 1 == e.rounds) {  // the highest round so far
+      e.tsd = m.tsd;
+      e.view = m.view;
+    }
     e.agreement_us = static_cast<std::uint64_t>(
         std::chrono::duration_cast<std::chrono::microseconds>(now - epoch_began).count());
+  }
+
+  // An advert or a proposal: the world reads them only as signs of life (DESIGN §7).
+  void onCoalitionMessage(std::uint32_t sender, Clock::time_point now) {
+    auto role = roles.find(sender);
+    if (role != roles.end() && role->second == Role::kPursuer) signOfLife(sender, now);
+  }
+
+  // Any message of an agent that joined renews its presence; a lost one is back for the next episode.
+  void signOfLife(std::uint32_t id, Clock::time_point now) {
+    if (!options.use_leases) return;
+    if (presence.renew(id, now)) announceBack(id);
+  }
+
+  void announceBack(std::uint32_t id) {
+    spdlog::warn("world: {} is heard again: it plays again from the start of the next episode", who(id));
+  }
+
+  // Declares `id` lost (DESIGN §7): it is no longer awaited, stays put and leaves the grid at the end of
+  // this tick; logged once and recorded in the results.
+  void declareLost(std::uint32_t id, std::chrono::milliseconds silent, const std::string& reason,
+                   std::uint64_t new_nonce = 0) {
+    const bool was_on_grid = onGrid(id);
+    presence.markLost(id, reason == "replaced");
+    intents.erase(id);
+    if (game) game->leave(id);
+    if (was_on_grid && roles.at(id) == Role::kEvader) evader_left = true;
+    const std::uint32_t tick = game ? game->tick() : 0;
+    run.lost.push_back({id, roles.at(id) == Role::kPursuer ? "pursuer" : "evader", episode, tick, millisecondsOf(silent), reason});
+    const std::string where = was_on_grid ? "it leaves the grid at the end of tick " + std::to_string(tick) + " of episode " +
+                                                std::to_string(episode)
+                                          : "it was off the grid (tick " + std::to_string(tick) + " of episode " +
+                                                std::to_string(episode) + ")";
+    if (reason == "replaced")
+      spdlog::warn("world: {} lost: another process (nonce {}) announces itself under its id, the one that played it "
+                   "was silent for {} ms; {}, and the new process plays from the start of the next episode",
+                   who(id), new_nonce, silent.count(), where);
+    else
+      spdlog::warn("world: {} lost: silent for {} ms (lease {} ms); {}", who(id), silent.count(), options.lease.count(), where);
+  }
+
+  void expireLeases(Clock::time_point now) {
+    for (const auto& [id, silent] : presence.overdue(now)) declareLost(id, silent, "lease");
   }
 
   // Logs `what` once per agent and kind (`kind` tells the kinds apart), as an error.
@@ -314,95 +406,43 @@ struct WorldServer::State {
     if (!dds::knownStage(static_cast<std::uint8_t>(m.stage)))
       return reject("heartbeat from agent " + std::to_string(m.agent_id) + " with unknown stage " +
                     std::to_string(static_cast<int>(m.stage)) + " refused");
-    const std::string who = (role->second == Role::kPursuer ? "pursuer " : "evader ") + std::to_string(m.agent_id);
-    if (m.nonce == 0 && options.use_leases) return reject("heartbeat from " + who + " without a nonce refused");
-    Presence& p = presence[m.agent_id];
-    if (p.nonce != 0 && p.nonce != m.nonce && now - p.seen < options.lease && m.stage != dds::AgentStage::kClaiming) {
-      duplicate_until[m.agent_id] = now + options.lease;
+    const std::string name = who(m.agent_id);
+    if (m.nonce == 0 && options.use_leases) return reject("heartbeat from " + name + " without a nonce refused");
+    const auto silent = presence.silentFor(m.agent_id, now);
+    const auto news = presence.onHeartbeat(m, now);
+    if (news.duplicate) {
       // Pursuers settle it themselves (the higher nonce stops); evaders do not read heartbeats, so a run
       // in which two of them played one id is reported as failed.
       if (role->second == Role::kEvader && stage != Stage::kWaitingForAgents) duplicated_evaders.insert(m.agent_id);
-      reportOnce(m.agent_id, m.nonce ^ p.nonce,
-                 "two processes play " + who + " (nonces " + std::to_string(p.nonce) + " and " + std::to_string(m.nonce) +
-                     "): agent ids must be unique; " +
+      reportOnce(m.agent_id, m.nonce,
+                 "two processes play " + name + " (nonce " + std::to_string(m.nonce) + " and another, heard in turn): "
+                     "agent ids must be unique; " +
                      (role->second == Role::kPursuer ? "the one with the higher nonce stops"
                                                      : "this run's results are not to be trusted"));
     }
-    p.nonce = m.nonce;
-    p.stage = m.stage;
-    p.scenario_digest = m.scenario_digest;
-    p.heard = m.heard;
-    p.seen = now;
+    if (options.use_leases && news.replaced && (stage == Stage::kRunning || stage == Stage::kEpisodeOver))
+      declareLost(m.agent_id, silent, "replaced", m.nonce);
+    else if (news.back)
+      announceBack(m.agent_id);
     if (m.stage == dds::AgentStage::kRefused)
-      return reportOnce(m.agent_id, 1, who + " refused to join: its scenario or flags differ from the world's (its log says how)");
+      return reportOnce(m.agent_id, 1, name + " refused to join: its scenario or flags differ from the world's (its log says how)");
     if (m.stage != dds::AgentStage::kJoined) return;
     if (m.scenario_digest != scenario_digest)
-      return reportOnce(m.agent_id, 2, who + " plays a different scenario (digest " + std::to_string(m.scenario_digest) +
+      return reportOnce(m.agent_id, 2, name + " plays a different scenario (digest " + std::to_string(m.scenario_digest) +
                                            ", the world's " + std::to_string(scenario_digest) + "): not counted");
     if (m.seed != options.seed)
-      reportOnce(m.agent_id, 3, who + " plays with seed " + std::to_string(m.seed) + ", not the run's " +
+      reportOnce(m.agent_id, 3, name + " plays with seed " + std::to_string(m.seed) + ", not the run's " +
                                     std::to_string(options.seed) + " (told so with --seed): this run will not "
                                     "reproduce `pursuit sim --seed " + std::to_string(options.seed) + "`");
-    last_seen[m.agent_id] = now;
-    if (lost.erase(m.agent_id)) spdlog::warn("world: agent {} is back", m.agent_id);
-    if (stage == Stage::kWaitingForAgents && problems(now).empty()) {
+    if (stage == Stage::kWaitingForAgents && presence.startProblems(now).empty()) {
       spdlog::info("world: all {} agents present, the pursuers hear each other", roles.size());
       beginEpisode(now);
     }
   }
 
-  // Why the run cannot start yet: one line per agent that the world does not hear, that does not hear the
-  // world, that refused or plays another scenario, that shares its id, and per pursuer that does not hear
-  // every other pursuer. Empty when every view of the first epoch will be full.
-  std::vector<std::string> problems(Clock::time_point now) const {
-    std::vector<std::string> lines;
-    std::vector<std::uint32_t> pursuers;
-    for (const auto& [id, role] : roles)
-      if (role == Role::kPursuer) pursuers.push_back(id);
-    for (const auto& [id, role] : roles) {
-      const std::string who = (role == Role::kPursuer ? "pursuer " : "evader ") + std::to_string(id);
-      auto p = presence.find(id);
-      if (p == presence.end()) {
-        lines.push_back(who + ": the world hears nothing from it (not started, or it cannot reach the world)");
-        continue;
-      }
-      if (now - p->second.seen > options.lease) {
-        lines.push_back(who + ": not heard for " +
-                        std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(now - p->second.seen).count()) +
-                        " ms (it stopped, or lost its way to the world)");
-        continue;
-      }
-      if (auto d = duplicate_until.find(id); d != duplicate_until.end() && now < d->second)
-        lines.push_back(who + ": two processes play it");
-      switch (p->second.stage) {
-        case dds::AgentStage::kClaiming:
-          lines.push_back(who + ": its heartbeat says it is still claiming an id");
-          continue;
-        case dds::AgentStage::kWaitingForWorld:
-          lines.push_back(who + ": it does not receive the world's map (the world hears it, it does not hear the world)");
-          continue;
-        case dds::AgentStage::kRefused:
-          lines.push_back(who + ": it refused to join (its scenario or flags differ from the world's)");
-          continue;
-        case dds::AgentStage::kJoined: break;
-      }
-      if (p->second.scenario_digest != scenario_digest) {
-        lines.push_back(who + ": it plays a different scenario");
-        continue;
-      }
-      if (role != Role::kPursuer) continue;
-      std::string unheard;
-      for (std::uint32_t other : pursuers)
-        if (other != id && !std::binary_search(p->second.heard.begin(), p->second.heard.end(), other))
-          unheard += (unheard.empty() ? "" : ", ") + std::to_string(other);
-      if (!unheard.empty()) lines.push_back(who + " does not hear pursuer(s) " + unheard);
-    }
-    return lines;
-  }
-
   // At the start-up deadline with problems left: the run is refused, and the agents are told so.
   void refuse(Clock::time_point now) {
-    const auto lines = problems(now);
+    const auto lines = presence.startProblems(now);
     refusal = "not every agent reached every other within " + std::to_string(options.startup.count()) + " ms:";
     for (const std::string& line : lines) refusal += "\n  " + line;
     spdlog::error("world: refusing to start the run: {}", refusal);
@@ -416,7 +456,7 @@ WorldServer::WorldServer(const world::Scenario& scenario, WorldOptions options, 
 WorldServer::~WorldServer() = default;
 
 void WorldServer::start(Clock::time_point now) {
-  dds::GridMapMsg map;
+  dds::GridMapMsg& map = s_->map;
   map.width = static_cast<std::uint16_t>(s_->scenario.grid.width());
   map.height = static_cast<std::uint16_t>(s_->scenario.grid.height());
   map.cells = s_->scenario.grid.cells();
@@ -427,6 +467,7 @@ void WorldServer::start(Clock::time_point now) {
   map.scenario_text = world::scenarioText(s_->scenario);
   map.scenario_digest = s_->scenario_digest;
   s_->bus.publish(map);
+  s_->next_map = now + kMapRepeat;
   s_->startup_deadline = now + s_->options.startup;
   if (!s_->options.use_leases) s_->beginEpisode(now);
 }
@@ -435,18 +476,23 @@ void WorldServer::handle(const dds::Message& message, Clock::time_point now) {
   if (auto* in = std::get_if<dds::MoveIntentMsg>(&message)) s_->onIntent(*in, now);
   else if (auto* c = std::get_if<dds::RoleCommitMsg>(&message)) s_->onCommit(*c, now);
   else if (auto* st = std::get_if<dds::AgentStatusMsg>(&message)) s_->onStatus(*st, now);
+  else if (std::holds_alternative<dds::SkillAdvertMsg>(message) || std::holds_alternative<dds::RoleProposalMsg>(message))
+    s_->onCoalitionMessage(dds::keyOf(message), now);
 }
 
 void WorldServer::tick(Clock::time_point now) {
   auto& s = *s_;
   if (s.stage == State::Stage::kWaitingForAgents) {
-    if (now >= s.startup_deadline) s.refuse(now);
+    if (now >= s.startup_deadline) return s.refuse(now);
+    if (now >= s.next_map) {
+      s.bus.publish(s.map);
+      s.next_map = now + kMapRepeat;
+    }
     return;
   }
   if (s.stage == State::Stage::kRefused) return;
-  if (s.options.use_leases)
-    for (const auto& [id, seen] : s.last_seen)
-      if (now - seen > s.options.lease && s.lost.insert(id).second) spdlog::warn("world: agent {} lost (lease)", id);
+  if (s.options.use_leases && (s.stage == State::Stage::kRunning || s.stage == State::Stage::kEpisodeOver))
+    s.expireLeases(now);
   if ((s.stage == State::Stage::kRunning || s.stage == State::Stage::kEpisodeOver) && now >= s.deadline) {
     spdlog::warn("world: tick {} of episode {}: intents missing after the deadline; they count as stay",
                  s.game->tick(), s.episode);

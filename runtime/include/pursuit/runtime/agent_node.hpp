@@ -1,6 +1,7 @@
 // One agent over a Bus (DESIGN §1, §5, §7): reads the map and the world state, answers every state with
 // its intent; a pursuer first agrees on the epoch's coalition with its peers (coordinator::Agreement) and
-// sends intents only once it has committed. Publishes AgentStatus heartbeats and keeps the peers' leases.
+// sends intents only once it has committed. Keeps the peers' leases while an agreement is open (any
+// message renews one) and heartbeats only after silence.
 // The same object runs in an agent process and, many at once, in `pursuit sim`. One thread drives it.
 #pragma once
 
@@ -58,6 +59,7 @@ class AgentNode {
   // Where this pursuer's agreement stands (kIdle for an evader), and for which task epoch.
   coordinator::AgreementPhase agreementPhase() const;
   std::uint32_t agreementEpoch() const;
+  std::uint64_t heartbeatsSent() const;  // AgentStatus samples written (only after silence, DESIGN §5)
 
  private:
   struct State;

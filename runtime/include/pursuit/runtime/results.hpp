@@ -17,10 +17,25 @@ struct EpochRecord {
   std::uint32_t episode = 0;
   std::uint32_t task_epoch = 0;
   std::uint32_t start_tick = 0;
-  std::uint32_t rounds = 1;          // agreement rounds used (1 when nothing failed)
+  std::uint32_t rounds = 1;          // agreement rounds used: highest committed round + 1 (1 when nothing failed)
   std::uint64_t agreement_us = 0;    // epoch start to the last commit, wall clock (0 in process)
-  double tsd = 0;
-  std::vector<coordinator::Group> groups;
+  double tsd = 0;                    // of the highest committed round
+  // Coalition samples the pursuers read in the epoch until they decided: the sum over pursuers of the
+  // count in each one's latest commit (a pursuer that committed again after a re-coalition counts once).
+  std::uint64_t deliveries = 0;
+  std::vector<std::uint32_t> view;   // the view of the highest committed round (empty in process)
+  std::vector<coordinator::Group> groups;          // the groups finally played (the epoch's last full tick)
+  std::vector<coordinator::Group> initial_groups;  // the groups of its first full tick (differ after a re-coalition)
+};
+
+// An agent the world stopped hearing (DESIGN §7): it left the grid at the end of `tick` of `episode`.
+struct LostRecord {
+  std::uint32_t agent = 0;
+  std::string role;  // pursuer or evader
+  std::uint32_t episode = 0;
+  std::uint32_t tick = 0;
+  std::uint64_t silent_ms = 0;  // since its last message, when it was declared lost
+  std::string reason;           // "lease": silent for longer than the lease; "replaced": a new process took its id
 };
 
 struct EpisodeRecord {
@@ -34,6 +49,7 @@ struct EpisodeRecord {
   std::uint32_t refused_moves = 0;
   std::uint64_t digest = 0;
   std::uint64_t wall_us = 0;  // first state to last report, wall clock (0 in process)
+  std::vector<std::uint32_t> absent;  // agents lost before the episode began and not heard since: not spawned
 };
 
 struct RunResult {
@@ -45,6 +61,7 @@ struct RunResult {
   std::uint32_t max_ticks = 0;
   std::vector<EpisodeRecord> episodes;
   std::vector<EpochRecord> epochs;
+  std::vector<LostRecord> lost;  // in the order the world declared them
 };
 
 struct Summary {

@@ -1,7 +1,10 @@
 // The world (DESIGN §1, §7): the environment and referee of the game over a Bus. It publishes the map and
 // the state of every tick, waits for the intent of every live agent (a missing one counts as `stay` after
 // intent_timeout), applies the moves in the order of DESIGN §3, numbers the task epochs, and keeps the
-// metrics of the run. It never decides who pursues whom. Driven by one thread (handle/tick).
+// metrics of the run. It never decides who pursues whom. With leases, every message of an agent that
+// joined is a sign of life; one silent for longer than the lease is lost: it leaves the grid at the end of
+// that tick, is recorded in RunResult::lost, and plays again from the next episode start at which it is
+// heard. Driven by one thread (handle/tick).
 #pragma once
 
 #include <chrono>
@@ -24,10 +27,11 @@ struct WorldOptions {
   bool random_spawn = false;
   std::string coalition = "yamam";  // recorded in the results; the agents choose it
   std::chrono::milliseconds intent_timeout{2000};
-  std::chrono::milliseconds lease = kDefaultLease;    // an agent whose heartbeat is older is lost
+  std::chrono::milliseconds lease = kDefaultLease;    // an agent silent for longer (any message counts) is lost
   std::chrono::milliseconds startup{30000}; // how long to wait for every agent of the scenario to appear
   bool use_leases = true;                    // false in process: every agent is live and present
   std::uint64_t run_id = 1;
+  bool flush_trace = false;  // flush the trace after every tick, for observers that read it while it grows
 };
 
 class WorldServer {
