@@ -246,13 +246,15 @@ struct AgentNode::State {
     std::set<std::uint32_t> grid;
     for (const auto& pose : m.agents)
       if (auto r = roles.find(pose.agent_id); r != roles.end() && r->second == Role::kPursuer) grid.insert(pose.agent_id);
+    std::vector<std::uint32_t> left;
     for (std::uint32_t p : grid_pursuers)
-      if (!grid.count(p)) {
-        spdlog::warn("agent {}: pursuer {} left the grid (lost by the world)", id, p);
-        live_peers.erase(p);
-        publish(agreement.onPeerLost(p, ms(now)), now);
-      }
+      if (!grid.count(p)) left.push_back(p);
     grid_pursuers = std::move(grid);
+    for (std::uint32_t p : left) {
+      spdlog::warn("agent {}: pursuer {} left the grid (lost by the world)", id, p);
+      live_peers.erase(p);
+      publish(agreement.onPeerLost(p, ms(now)), now);
+    }
   }
 
   // Answers the pending state once the coalition of its epoch is committed.
@@ -417,5 +419,7 @@ coordinator::AgreementPhase AgentNode::agreementPhase() const {
 }
 std::uint32_t AgentNode::agreementEpoch() const { return s_->agreement.epoch(); }
 std::uint64_t AgentNode::heartbeatsSent() const { return s_->heartbeats_sent; }
+std::uint32_t AgentNode::agreementRound() const { return s_->agreement.round(); }
+bool AgentNode::hears(std::uint32_t peer) const { return s_->live_peers.count(peer) > 0; }
 
 }  // namespace pursuit::runtime

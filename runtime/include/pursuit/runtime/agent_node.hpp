@@ -59,6 +59,8 @@ class AgentNode {
   // Where this pursuer's agreement stands (kIdle for an evader), and for which task epoch.
   coordinator::AgreementPhase agreementPhase() const;
   std::uint32_t agreementEpoch() const;
+  std::uint32_t agreementRound() const;
+  bool hears(std::uint32_t peer) const;  // a pursuer heard within its lease (or granted one by a new epoch)
   std::uint64_t heartbeatsSent() const;  // AgentStatus samples written (only after silence, DESIGN §5)
 
  private:
