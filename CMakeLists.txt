@@ -26,6 +26,10 @@ list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(PursuitIdl)
 
 option(PURSUIT_BUILD_TESTS "Build the GoogleTest suites" ON)
+# Fast DDS only: answer syscall(SYS_gettid) from a per-thread cache by defining `syscall` in the process
+# (dds/fastdds/tid_cache.cpp). A process-wide replacement of a C library symbol, so off unless asked for
+# (docs/decisions.md, "The gettid cache").
+option(PURSUIT_FASTDDS_TID_CACHE "Fast DDS build: replace libc's syscall() with a gettid cache" OFF)
 option(PURSUIT_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

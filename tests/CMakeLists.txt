@@ -30,12 +30,13 @@ pursuit_unit_test(runtime_tests
   runtime/untrusted_messages_test.cpp
   runtime/joining_test.cpp
   runtime/world_start_test.cpp
+  runtime/agent_liveness_test.cpp
 )
 pursuit_unit_test(cli_tests
   cli/solve_command_test.cpp
   cli/simulation_test.cpp
 )
-if(PURSUIT_DDS STREQUAL "fastdds")  # the Fast DDS backend's gettid cache
+if(PURSUIT_DDS STREQUAL "fastdds" AND PURSUIT_FASTDDS_TID_CACHE)  # the opt-in gettid cache of the Fast DDS build
   pursuit_unit_test(dds_tests dds/tid_cache_test.cpp)
   target_include_directories(dds_tests PRIVATE ${PROJECT_SOURCE_DIR}/dds/fastdds)
   target_link_libraries(dds_tests PRIVATE pursuit::dds)

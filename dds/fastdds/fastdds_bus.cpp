@@ -21,7 +21,9 @@
 
 #include "../src/inbox.hpp"
 #include "convert.hpp"
+#if PURSUIT_FASTDDS_TID_CACHE
 #include "tid_cache.hpp"
+#endif
 #include "pursuit/dds/dds_bus.hpp"
 
 namespace pursuit::dds {
@@ -133,7 +135,9 @@ class FastDdsBus final : public Bus {
   }
 
   std::optional<std::string> open(const DdsOptions& options) {
+#if PURSUIT_FASTDDS_TID_CACHE
     fastdds::installTidCache();
+#endif
     // The factory's default QoS: the default profile of FASTRTPS_DEFAULT_PROFILES_FILE when one is given.
     // The factory reads that file only in load_profiles() (or create_participant); asking for the default
     // QoS before would return the built-in one and silently drop the profile.

@@ -100,7 +100,6 @@ struct Cluster {
 
 const d::Clock::time_point t0 = d::Clock::time_point{} + 100h;
 
-bool from(const d::Message& m, std::uint32_t id) { return !std::holds_alternative<d::AgentStatusMsg>(m) && d::keyOf(m) == id; }
 
 }  // namespace
 
