@@ -10,6 +10,7 @@ SHM_SIZE="${NETNS_CLUSTER_SHM_SIZE:-256m}"
 LOSS_TABLE="netns_cluster_loss"     # bridge tables ${LOSS_TABLE}_hI in the switch netns
 MCAST_TABLE="netns_cluster_mcast"   # bridge tables ${MCAST_TABLE}_hI in the switch netns (ip table in
                                     # the host netns for drop-multicast --with-loopback)
+PART_TABLE="netns_cluster_partition"  # bridge table in the switch netns (partition/heal)
 
 usage() {
   cat <<EOF
@@ -61,6 +62,13 @@ commands:
                                with "all 30" every packet between two hosts is lost with 30 % (a ping
                                round trip with 1-0.7^2 = 51 %); with one host, the packets it sends
                                (each copy of a multicast packet draws on its own). PERCENT 0 removes it.
+  partition NAME A[,B...] C[,D...]
+                               cut the switch between two groups of hosts: every packet from a host of
+                               one group to a host of the other is dropped at the switch (table bridge
+                               $PART_TABLE in NAME-sw, each copy of a flooded packet judged at its
+                               output port); hosts in neither group still reach both. Replaces an
+                               earlier partition.
+  heal NAME                    remove the partition
 
 Typical test:
   c=pc\$\$; trap "scripts/$prog down \$c" EXIT
@@ -416,6 +424,23 @@ EOF
   done
 }
 
+do_partition() {
+  local name="$1" a="$2" b="$3" i ports_a="" ports_b=""
+  need_root "partition"; need_nft
+  for i in ${a//,/ }; do check_host "$name" "$i"; ports_a+="${ports_a:+, }\"v$i\""; done
+  for i in ${b//,/ }; do check_host "$name" "$i"; ports_b+="${ports_b:+, }\"v$i\""; done
+  [ -n "$ports_a" ] && [ -n "$ports_b" ] || bad_usage "partition: two non-empty groups of hosts, e.g. 2 3,4"
+  nft_replace "$name-sw" bridge "$PART_TABLE" <<EOF
+table bridge $PART_TABLE {
+  chain wire {
+    type filter hook forward priority -250; policy accept;
+    iifname { $ports_a } oifname { $ports_b } drop
+    iifname { $ports_b } oifname { $ports_a } drop
+  }
+}
+EOF
+}
+
 do_status() {
   local name="$1" k i pid
   k="$(cluster_k "$name")"
@@ -515,6 +540,14 @@ case "$cmd" in
   loss)
     [ $# -eq 3 ] || bad_usage "usage: $prog loss NAME I|all PERCENT"
     check_name "$1"; do_loss "$1" "$2" "$3"
+    ;;
+  partition)
+    [ $# -eq 3 ] || bad_usage "usage: $prog partition NAME A[,B...] C[,D...]"
+    check_name "$1"; do_partition "$1" "$2" "$3"
+    ;;
+  heal)
+    [ $# -eq 1 ] || bad_usage "usage: $prog heal NAME"
+    check_name "$1"; need_root "heal"; need_nft; nft_delete "$1-sw" bridge "$PART_TABLE"
     ;;
   *) bad_usage "unknown command '$cmd'" ;;
 esac

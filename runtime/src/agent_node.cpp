@@ -107,7 +107,7 @@ struct AgentNode::State {
     if (out.advert || out.proposal || out.commit) last_peer_write = last_write = now;
     if (out.decided) {
       const auto& d = *agreement.decision();
-      spdlog::info("agent {}: committed epoch {} round {}: {}", id, d.epoch, d.round,
+      spdlog::info("agent {}: committed epoch {} round {} (view of {}): {}", id, d.epoch, d.round, d.view.size(),
                    d.evader < 0 ? std::string("no role") : "pursue evader " + std::to_string(d.evader));
     }
     const bool open = agreement.phase() == coordinator::AgreementPhase::kAdvertised ||

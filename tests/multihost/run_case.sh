@@ -10,7 +10,9 @@
 #   without the UDP-only profile on Fast DDS: the world must refuse the run, naming who cannot hear whom),
 #   mixed (odd agents from OTHER), auto_ids (--id auto, the world's seed), late_viewer (a fourth host joins
 #   after the start and still gets the map; from OTHER when given: a reader of the other vendor),
-#   loss_one_P / loss_all_P (P % of the packets host 2 / every host sends dropped; one 150-tick episode).
+#   loss_one_P / loss_all_P (P % of the packets host 2 / every host sends dropped; one 150-tick episode),
+#   partition (pursuers 0-5 on host 2, 6-9 on host 3, the switch cut between them during episode 2: each
+#   side agrees on its own coalition; after the heal the one with the larger view wins and the run ends).
 # Exit 77 (ctest: skipped) when the cluster cannot be made here (not root, tools missing).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -54,7 +56,7 @@ on() { local h=$1; shift; "$cluster_sh" exec "$name" "$h" "$@"; }
 a1="$(addr 1)" a2="$(addr 2)" a3="$(addr 3)"
 
 # What each case changes: the network flags, the executable of each agent, the host of each agent.
-net=() world_net=() seed_args=() sim_seed=() agent_seed_free=0 per_agent_shm=0 expect_refusal=0
+net=() world_net=() world_net_extra=() seed_args=() sim_seed=() agent_seed_free=0 per_agent_shm=0 expect_refusal=0
 agent_host() { if [ "$1" -ge 100 ]; then echo $((2 + ($1 % 2))); else echo $((2 + ($1 % 2))); fi; }
 agent_exe() { echo "$exe"; }
 profile() { echo "$root/config/$vendor/$1.xml"; }
@@ -108,9 +110,16 @@ case "$case" in
     grep -q "max_ticks: 150" "$work/paper150.yaml" || { echo "run_case.sh: cannot shorten $scenario" >&2; exit 1; }
     scenario="$work/paper150.yaml" episodes=1
     net=(--interface eth0) ;;
+  partition)  # the world (and the evaders) on host 1 reach both sides; a paced world (25 ticks/s, 60-tick
+    # episodes) keeps the partition short (DDS's own participant leases stay whole) and leaves time to look
+    sed 's/max_ticks: 1000/max_ticks: 60/' "$scenario" > "$work/paper60.yaml"
+    grep -q "max_ticks: 60" "$work/paper60.yaml" || { echo "run_case.sh: cannot shorten $scenario" >&2; exit 1; }
+    scenario="$work/paper60.yaml" episodes=3
+    net=(--interface eth0) world_net_extra=(--min-tick-ms 40)
+    agent_host() { if [ "$1" -ge 100 ]; then echo 1; elif [ "$1" -le 5 ]; then echo 2; else echo 3; fi; } ;;
   *) echo "run_case.sh: unknown case '$case'" >&2; exit 2 ;;
 esac
-world_net=("${net[@]}")
+world_net=("${net[@]}" "${world_net_extra[@]}")
 
 "$exe" sim --scenario "$scenario" --episodes "$episodes" "${sim_seed[@]}" --out "$work/sim" > /dev/null
 
@@ -129,8 +138,8 @@ start_agent() {  # start_agent ROLE ID
     "$cluster_sh" exec-private-shm "$name" "$h" "$(agent_exe "$id")" agent --role "$role" --id "$idarg" \
       --scenario "$scenario" "${net[@]}" > /dev/null 2> "$work/agent-$role-$id.err" &
   else
-    on "$h" "$(agent_exe "$id")" agent --role "$role" --id "$idarg" --scenario "$scenario" "${net[@]}" \
-      > /dev/null 2> "$work/agent-$role-$id.err" &
+    on "$h" "$(agent_exe "$id")" --log-level info agent --role "$role" --id "$idarg" --scenario "$scenario" \
+      "${net[@]}" > /dev/null 2> "$work/agent-$role-$id.err" &
   fi
   pids+=($!)
 }
@@ -163,6 +172,34 @@ if [ "$case" = late_viewer ]; then  # join once the first episode runs, expect t
     echo "the late viewer did not get the map within 30 s (the world has $still)" >&2; exit 1
   fi
   echo "the late viewer got the map $(( $(date +%s) - joined_at )) s after the run began"
+fi
+if [ "$case" = partition ]; then
+  # commits EPOCH ID...: the view size of each pursuer's latest commit of EPOCH (from its log), "-" if none
+  commits() {
+    local e=$1 id; shift
+    for id in "$@"; do
+      sed -n "s/.*committed epoch $e round [0-9]* (view of \([0-9]*\)).*/\1/p" "$work/agent-pursuer-$id.err" | tail -n 1 | grep . || echo -
+    done | tr '\n' ' '
+  }
+  until_true() {  # until_true SECONDS WHAT CMD...: poll CMD every 0.1 s
+    local deadline=$(( $(date +%s) + $1 )) what=$2; shift 2
+    until "$@"; do
+      [ "$(date +%s)" -lt $deadline ] || { echo "run_case.sh: $what did not happen within the deadline" >&2; exit 1; }
+      sleep 0.1
+    done
+  }
+  until_true 60 "episode 1" grep -q "episode 1 begins" "$work/world.err"
+  "$cluster_sh" partition "$name" 2 3
+  echo "partition: hosts 2 (pursuers 0-5) and 3 (pursuers 6-9) cut apart during episode 1"
+  until_true 120 "episode 2" grep -q "episode 2 begins" "$work/world.err"
+  epoch="$(sed -n 's/.*episode 2 begins (task epoch \([0-9]*\)).*/\1/p' "$work/world.err" | head -n 1)"
+  sides_decided() { [ "$(commits "$epoch" 0 1 2 3 4 5)" = "6 6 6 6 6 6 " ] && [ "$(commits "$epoch" 6 7 8 9)" = "4 4 4 4 " ]; }
+  until_true 30 "each side's coalition of epoch $epoch" sides_decided
+  echo "epoch $epoch during the partition: views of host 2's pursuers $(commits "$epoch" 0 1 2 3 4 5)| host 3's $(commits "$epoch" 6 7 8 9)"
+  "$cluster_sh" heal "$name"
+  healed() { [ "$(commits "$epoch" 0 1 2 3 4 5 6 7 8 9)" = "6 6 6 6 6 6 6 6 6 6 " ]; }
+  until_true 30 "adoption of the larger view after the heal" healed
+  echo "after the heal: views $(commits "$epoch" 0 1 2 3 4 5 6 7 8 9)(host 3's pursuers adopted host 2's coalition)"
 fi
 wait_for 360 $world_pid || { echo "run_case.sh: the world did not end within 360 s" >&2; exit 1; }
 world_status=$ended
@@ -198,6 +235,9 @@ if [ $agent_seed_free -eq 1 ]; then
   echo "claimed: $ids"
   [ "$ids" = "evader 100 evader 101 pursuer 0 pursuer 1 pursuer 2 pursuer 3 pursuer 4 pursuer 5 pursuer 6 pursuer 7 pursuer 8 pursuer 9 " ] \
     || { echo "the agents did not claim every id exactly once" >&2; exit 1; }
+fi
+if [ "$case" = partition ]; then  # the partition changes the trajectory: no digest to compare
+  echo "run_case.sh: $case passed on $vendor in $wall s wall"; exit 0
 fi
 python3 - "$work/sim/results.json" "$work/dds/results.json" <<'PY'
 import json, sys
