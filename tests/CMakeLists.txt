@@ -19,6 +19,7 @@ pursuit_unit_test(coordinator_tests
   coordinator/skills_test.cpp
   coordinator/solvers_test.cpp
   coordinator/exact_vs_enumerate_test.cpp
+  coordinator/exact_tied_groups_test.cpp
   coordinator/agreement_test.cpp
   coordinator/agreement_schedules_test.cpp
 )
