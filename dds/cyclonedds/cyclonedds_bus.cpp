@@ -144,12 +144,14 @@ class CycloneDdsBus final : public Bus {
     auto* inbox = static_cast<detail::Inbox*>(arg);
     void* samples[16] = {nullptr};
     dds_sample_info_t infos[16];
+    std::vector<Message> batch;  // one lock and one wake-up of the agent's loop per take
     for (;;) {
       const dds_return_t n = dds_take(reader, samples, infos, 16, 16);
       if (n <= 0) break;
       for (dds_return_t i = 0; i < n; ++i)
-        if (infos[i].valid_data) inbox->push(cyclonedds::fromWire(*static_cast<const C*>(samples[i])));
+        if (infos[i].valid_data) batch.push_back(cyclonedds::fromWire(*static_cast<const C*>(samples[i])));
       dds_return_loan(reader, samples, n);
+      inbox->pushAll(batch);
     }
   }
 

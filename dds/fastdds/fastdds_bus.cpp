@@ -115,10 +115,15 @@ class Listener final : public f::DataReaderListener {
   void on_data_available(f::DataReader* reader) override {  // a Fast DDS thread: convert and enqueue only
     Wire sample;
     f::SampleInfo info;
+    std::vector<Message> batch;  // one lock and one wake-up of the agent's loop for all that is pending
+    // Fast DDS 2.9 cannot keep a participant's own samples from its readers (ignore_participant is not
+    // implemented and the ignore_local_endpoints property came in a later release), so they are taken
+    // and dropped here by the writer's GUID prefix; Cyclone's readers ignore them (IGNORELOCAL).
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data || info.sample_identity.writer_guid().guidPrefix == self_) continue;
-      inbox_.push(Message(fastdds::fromWire(sample)));
+      batch.push_back(Message(fastdds::fromWire(sample)));
     }
+    inbox_.pushAll(batch);
   }
 
  private:

@@ -21,6 +21,16 @@ class Inbox {
     }
     ready_.notify_one();
   }
+  // From any thread: several messages under one lock and one wake-up (a listener's whole take).
+  void pushAll(std::vector<Message>& batch) {
+    if (batch.empty()) return;
+    {
+      std::lock_guard lock(mutex_);
+      for (Message& m : batch) queue_.push_back(std::move(m));
+    }
+    batch.clear();
+    ready_.notify_one();
+  }
   // From the owner's loop.
   std::optional<Message> pop(Clock::time_point deadline) {
     std::unique_lock lock(mutex_);
