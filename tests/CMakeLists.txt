@@ -22,7 +22,57 @@ pursuit_unit_test(coordinator_tests
   coordinator/exact_tied_groups_test.cpp
   coordinator/agreement_test.cpp
   coordinator/agreement_schedules_test.cpp
+  coordinator/agreement_exhaustive_test.cpp
 )
+
+# The exhaustive exploration of the agreement, compiled once for coordinator_tests and the mutants below.
+add_library(agreement_explorer OBJECT coordinator/agreement_explorer.cpp)
+target_include_directories(agreement_explorer PUBLIC $<TARGET_PROPERTY:pursuit_coordinator,INTERFACE_INCLUDE_DIRECTORIES>)
+target_link_libraries(agreement_explorer PUBLIC pursuit::world)
+target_link_libraries(coordinator_tests PRIVATE agreement_explorer)
+
+# Seeded mutations of the agreement's rules (PURSUIT_AGREEMENT_MUTATION in coordinator/src/agreement.cpp). A
+# mutant is agreement.cpp compiled with the mutation, linked with every other object of pursuit::coordinator
+# (its own agreement.cpp object filtered out, so no symbol is defined twice and coordinator/CMakeLists.txt
+# stays as it is), the exploration and the rule-by-rule unit tests, all compiled once. Its test passes only
+# when the mutant is caught: by the exploration (AgreementMutant.IsCaught) or, where no honest schedule can
+# tell (a check against a dishonest peer, the vote an advert carries), by the UNIT_TEST named failing.
+add_library(agreement_mutant_suite OBJECT coordinator/agreement_exhaustive_test.cpp coordinator/agreement_test.cpp)
+target_compile_definitions(agreement_mutant_suite PRIVATE PURSUIT_AGREEMENT_MUTANT_SUITE)
+target_link_libraries(agreement_mutant_suite PUBLIC agreement_explorer GTest::gtest GTest::gtest_main)
+function(pursuit_agreement_mutant rule number)
+  cmake_parse_arguments(MUTANT "" "UNIT_TEST" "" ${ARGN})
+  set(test coordinator.agreement_mutant_${rule})
+  add_executable(agreement_mutant_${rule} ${PROJECT_SOURCE_DIR}/coordinator/src/agreement.cpp
+                 $<FILTER:$<TARGET_OBJECTS:pursuit_coordinator>,EXCLUDE,/agreement[.]cpp[.]o[bj]*$>)
+  target_compile_definitions(agreement_mutant_${rule} PRIVATE PURSUIT_AGREEMENT_MUTATION=${number})
+  target_link_libraries(agreement_mutant_${rule} PRIVATE agreement_mutant_suite agreement_explorer)
+  if(MUTANT_UNIT_TEST)
+    add_test(NAME ${test} COMMAND agreement_mutant_${rule} --gtest_filter=${MUTANT_UNIT_TEST})
+    set_tests_properties(${test} PROPERTIES WILL_FAIL TRUE)
+  else()
+    add_test(NAME ${test} COMMAND agreement_mutant_${rule} --gtest_filter=AgreementMutant.IsCaught)
+  endif()
+  set_tests_properties(${test} PROPERTIES LABELS unit TIMEOUT 120)
+endfunction()
+pursuit_agreement_mutant(R1 15)
+pursuit_agreement_mutant(R1_vote 1 UNIT_TEST Agreement.FalselySuspectingADecidedMemberReopensUntilItIsLiveAgain)
+# Mutation 2 (R2 ignores the votes) is caught by nothing: no vote it could follow was ever decided on.
+pursuit_agreement_mutant(R2 16)
+pursuit_agreement_mutant(R3 3)
+pursuit_agreement_mutant(R3_view_digest 5)
+pursuit_agreement_mutant(R4 4)
+pursuit_agreement_mutant(R5 6)
+pursuit_agreement_mutant(R6 7)
+pursuit_agreement_mutant(R6_proposed 8)
+pursuit_agreement_mutant(R7 9)
+pursuit_agreement_mutant(R8 10)
+pursuit_agreement_mutant(R8_view_digest 11
+                         UNIT_TEST Agreement.CommitWithTheRightCoalitionButAWrongViewDigestIsRefused)
+pursuit_agreement_mutant(R8_never_adopts 12)
+pursuit_agreement_mutant(start 13)
+pursuit_agreement_mutant(unknown_proposer 14 UNIT_TEST Agreement.ProposalFromAnIdThatIsNoPursuerIsRefused)
+
 pursuit_unit_test(agents_tests
   agents/capture_slots_test.cpp
   agents/planner_test.cpp
@@ -32,6 +82,8 @@ pursuit_unit_test(runtime_tests
   runtime/joining_test.cpp
   runtime/world_start_test.cpp
   runtime/agent_liveness_test.cpp
+  runtime/lost_agents_test.cpp
+  runtime/world_timing_test.cpp
 )
 pursuit_unit_test(cli_tests
   cli/solve_command_test.cpp
@@ -81,6 +133,14 @@ endif()
 add_executable(pursuit_inject integration/inject_main.cpp)
 target_link_libraries(pursuit_inject PRIVATE pursuit::dds)
 pursuit_dds_test(dds.hostile_messages --episodes 2 --inject $<TARGET_FILE:pursuit_inject>)
+
+# Faults (DESIGN §5, §7; integration/faults.sh): pursuers killed mid-run, one restarted, the world killed,
+# a pursuer that dies between its advert and its proposal.
+foreach(case crash_two_pursuers rejoin world_dies crash_in_agreement)
+  add_test(NAME dds.${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/faults.sh
+           --exe $<TARGET_FILE:pursuit> --case ${case})
+  set_tests_properties(dds.${case} PROPERTIES LABELS integration TIMEOUT 150 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endforeach()
 
 # Several hosts made of network namespaces (label `multihost`, scripts/netns-cluster.sh): the world on one
 # host, the agents on the others, digests against `pursuit sim`. The same names in both vendors' trees;

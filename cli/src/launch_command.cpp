@@ -101,6 +101,8 @@ int runLaunch(const LaunchArgs& args) {
                                      "--id", std::to_string(id), "--scenario", args.scenario, "--domain", domain};
     argv.insert(argv.end(), common_run.begin(), common_run.end());
     argv.insert(argv.end(), {"--heartbeat-ms", std::to_string(args.liveness.heartbeat_ms)});
+    if (args.world_timeout_ms != kDefaultWorldTimeoutMs)  // only when set: an --agent-exe may predate it
+      argv.insert(argv.end(), {"--world-timeout-ms", std::to_string(args.world_timeout_ms)});
     if (!args.coalition.empty()) argv.insert(argv.end(), {"--coalition", args.coalition});
     children.push_back({spawn(argv), std::string(role) + " " + std::to_string(id) + " (" + argv[0] + ")"});
   };

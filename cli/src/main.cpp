@@ -39,6 +39,15 @@ void addLivenessOptions(CLI::App* command, pursuit::cli::Liveness& l) {
   addLeaseOption(command, l);
 }
 
+// DESIGN §7: an agent that hears no world state for this long exits 3, for a supervisor to restart it.
+void addWorldTimeoutOption(CLI::App* command, std::uint32_t& ms) {
+  command->add_option("--world-timeout-ms", ms,
+                      "Exit with status 3 after this long without any world map or state (waiting for the map, or "
+                      "playing), so that a supervisor can restart the agent; 0: never. Keep it longer than the "
+                      "world's --intent-timeout-ms")
+      ->check(CLI::Range(0u, 3600000u));
+}
+
 // How this process reaches its peers (README, "Run across machines"); the built vendor's configuration.
 void addNetworkOptions(CLI::App* command, pursuit::dds::NetworkOptions& n) {
   command->add_option("--dds-profile", n.profile,
@@ -148,6 +157,10 @@ int main(int argc, char** argv) {
                         "How long to wait for every agent to join and every pursuer to hear every other; then the "
                         "run is refused (exit 1), naming who cannot reach whom")
       ->check(CLI::Range(100u, 3600000u));
+  world_cmd->add_option("--min-tick-ms", world.min_tick_ms,
+                        "Pace the run: publish each state no sooner than this after the previous one (to watch it "
+                        "live, or for tests); 0: as fast as the agents answer")
+      ->check(CLI::Range(0u, 60000u));
   addLeaseOption(world_cmd, world.liveness);
   addNetworkOptions(world_cmd, world.network);
 
@@ -165,7 +178,12 @@ int main(int argc, char** argv) {
                         "yamam or agr (default: the world's; a different one refuses to join)")
       ->check(CLI::IsMember({"yamam", "agr"}));
   addLivenessOptions(agent_cmd, agent.liveness);
+  addWorldTimeoutOption(agent_cmd, agent.world_timeout_ms);
   addNetworkOptions(agent_cmd, agent.network);
+  agent_cmd->footer(
+      "Exit status: 0 the run is over; 1 the world refused the run, another process plays this id, or DDS did "
+      "not start; 2 bad arguments, or the agent refused to join (its scenario or flags differ from the world's); "
+      "3 no world map or state for --world-timeout-ms (a supervisor may restart it); 130 stopped by SIGINT/SIGTERM.");
 
   pursuit::cli::LaunchArgs launch;
   CLI::App* launch_cmd = app.add_subcommand("launch", "Start the world and one process per agent, show progress, print Table 1");
@@ -181,6 +199,7 @@ int main(int argc, char** argv) {
                          "[odd=|even=|ID,ID=]PATH: run those agents (all without a selector) from another build");
   launch_cmd->add_option("--timeout", launch.timeout_s, "Stop everything and fail after this many seconds (0: never)");
   addLivenessOptions(launch_cmd, launch.liveness);
+  addWorldTimeoutOption(launch_cmd, launch.world_timeout_ms);
   addNetworkOptions(launch_cmd, launch.network);
 
   pursuit::cli::ViewArgs view;

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <csignal>
+#include <cstdlib>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -33,6 +34,35 @@ std::optional<world::Scenario> load(const std::string& path, const char* command
     return std::nullopt;
   }
   return std::move(s).value();
+}
+
+// "10 s", "2.5 s": a duration in milliseconds, as seconds.
+std::string secondsText(std::uint32_t ms) {
+  std::string text = std::to_string(ms / 1000);
+  if (ms % 1000 != 0) {
+    std::string fraction = std::to_string(1000 + ms % 1000).substr(1);
+    while (fraction.back() == '0') fraction.pop_back();
+    text += "." + fraction;
+  }
+  return text + " s";
+}
+
+bool fromWorld(const dds::Message& m) {
+  return std::holds_alternative<dds::WorldStateMsg>(m) || std::holds_alternative<dds::GridMapMsg>(m);
+}
+
+// Test-only fault injection (README, "Tests"): with PURSUIT_FAULT_CRASH_IN_AGREEMENT=E in its environment,
+// a pursuer kills itself with SIGKILL as soon as it has advertised for task epoch E and before it proposes:
+// the crash between advert and proposal of the agreement's failure model (DESIGN §5). Nullopt when unset.
+std::optional<std::uint32_t> crashInAgreementEpoch() {
+  const char* value = std::getenv("PURSUIT_FAULT_CRASH_IN_AGREEMENT");
+  if (value == nullptr || *value == '\0') return std::nullopt;
+  const std::string text(value);
+  if (text.size() > 9 || text.find_first_not_of("0123456789") != std::string::npos) {
+    spdlog::warn("agent: PURSUIT_FAULT_CRASH_IN_AGREEMENT='{}' is not a task epoch: ignored", text);
+    return std::nullopt;
+  }
+  return static_cast<std::uint32_t>(std::stoul(text));
 }
 
 // A random non-zero 64-bit number, different in every process: tells two processes of one id apart.
@@ -77,8 +107,10 @@ int runWorld(const WorldArgs& args) {
   options.coalition = args.coalition.empty() ? scenario->coalition.method : args.coalition;
   options.intent_timeout = std::chrono::milliseconds(args.intent_timeout_ms);
   options.startup = std::chrono::milliseconds(args.startup_ms);
+  options.min_tick = std::chrono::milliseconds(args.min_tick_ms);
   options.lease = std::chrono::milliseconds(args.liveness.lease_ms);
   options.run_id = static_cast<std::uint64_t>(dds::Clock::now().time_since_epoch().count());
+  options.flush_trace = true;  // DIR/trace.jsonl.tmp grows tick by tick, for whoever watches the run
   auto network = resolveNetworkOrSay(args.network, "world");
   if (!network) return kUsageError;
   OutputFiles files(args.out);
@@ -87,7 +119,10 @@ int runWorld(const WorldArgs& args) {
     return kUsageError;
   }
   dds::DdsOptions dds_options{args.domain, "pursuit world", {}, *network};
-  dds_options.topics.add(dds::Topic::kIntent).add(dds::Topic::kCommit).add(dds::Topic::kStatus);
+  // Adverts and proposals only as signs of life: during an agreement they are all a pursuer writes (DESIGN §7).
+  for (dds::Topic t : {dds::Topic::kIntent, dds::Topic::kAdvert, dds::Topic::kProposal, dds::Topic::kCommit,
+                       dds::Topic::kStatus})
+    dds_options.topics.add(t);
   auto bus = dds::makeDdsBus(dds_options);
   if (!bus) {
     std::cerr << "pursuit world: " << bus.error().message << "\n";
@@ -99,10 +134,13 @@ int runWorld(const WorldArgs& args) {
                bus.value()->vendor(), scenario->pursuers.size() + scenario->evaders.size());
   auto last_report = dds::Clock::now();
   std::uint32_t last_episode = 0, ticks_at_report = 0;
+  std::vector<dds::Message> batch;  // every sample pending at a wake-up, handled before one tick()
   while (!world.finished() && !stopRequested()) {
     const auto now = dds::Clock::now();
-    if (auto m = bus.value()->receive(std::min(now + kPoll, std::max(now, world.nextDeadline()))))
-      world.handle(*m, dds::Clock::now());
+    batch.clear();
+    bus.value()->receiveAll(std::min(now + kPoll, std::max(now, world.nextDeadline())), batch);
+    const auto arrived = dds::Clock::now();
+    for (const dds::Message& m : batch) world.handle(m, arrived);
     world.tick(dds::Clock::now());
     if (dds::Clock::now() - last_report > std::chrono::seconds(1) || world.episode() != last_episode) {
       const double seconds = std::chrono::duration<double>(dds::Clock::now() - last_report).count();
@@ -227,10 +265,14 @@ int runAgent(const AgentArgs& args) {
     claim_options.lease = std::chrono::milliseconds(args.liveness.lease_ms);
     claim_options.settle = 2 * claim_options.lease;
     runtime::IdClaim claim(*scenario, role, nonce, claim_options, dds::Clock::now());
+    std::vector<dds::Message> batch;
     while (!claim.id() && claim.error().empty() && !stopRequested()) {
-      if (auto m = bus.receive(dds::Clock::now() + kPoll)) {
-        if (auto* st = std::get_if<dds::AgentStatusMsg>(&*m)) claim.handle(*st, dds::Clock::now());
-        keep(std::move(*m));
+      batch.clear();
+      bus.receiveAll(dds::Clock::now() + kPoll, batch);
+      const auto now = dds::Clock::now();
+      for (dds::Message& m : batch) {
+        if (auto* st = std::get_if<dds::AgentStatusMsg>(&m)) claim.handle(*st, now);
+        keep(std::move(m));
       }
       if (auto announcement = claim.poll(dds::Clock::now())) bus.publish(*announcement);
     }
@@ -255,9 +297,26 @@ int runAgent(const AgentArgs& args) {
   const auto heartbeat = std::chrono::milliseconds(args.liveness.heartbeat_ms);
   const auto began = dds::Clock::now();
   auto next_heartbeat = began, next_note = began + std::chrono::seconds(10);
+  // DESIGN §7: no world state (map or state) for --world-timeout-ms, waiting for the map or playing: the
+  // agent exits 3, so that a supervisor restarts it.
+  const auto world_timeout = std::chrono::milliseconds(args.world_timeout_ms);
+  auto last_world = began;
+  const auto worldGone = [&](dds::Clock::time_point now) {
+    return world_timeout.count() > 0 && now - last_world > world_timeout;
+  };
+  std::vector<dds::Message> batch;  // every sample pending at a wake-up
   while (!map && !stopRequested()) {
-    if (auto m = bus.receive(dds::Clock::now() + kPoll)) keep(std::move(*m));
+    batch.clear();
+    bus.receiveAll(dds::Clock::now() + kPoll, batch);
+    for (dds::Message& m : batch) keep(std::move(m));
     const auto now = dds::Clock::now();
+    if (!map && worldGone(now)) {
+      std::cerr << "pursuit agent " << id << ": no world map for " << secondsText(args.world_timeout_ms)
+                << " on domain " << args.domain << " (no world runs there, or this host cannot reach it; see the "
+                << "README, 'Run across machines'): exiting with status " << kExitNoWorld
+                << " so that a supervisor can restart it\n";
+      return kExitNoWorld;
+    }
     if (now >= next_heartbeat) {
       bus.publish(waiting);
       next_heartbeat = now + heartbeat;
@@ -291,12 +350,40 @@ int runAgent(const AgentArgs& args) {
   options.nonce = nonce;
   options.scenario_digest = digest;
   runtime::AgentNode node(*scenario, id, options, bus);
-  node.handle(*map, dds::Clock::now());
-  for (const dds::Message& m : early) node.handle(m, dds::Clock::now());
+  const auto crash_epoch = pursuer ? crashInAgreementEpoch() : std::nullopt;
+  const auto crashIfDue = [&] {  // test-only fault injection, see crashInAgreementEpoch()
+    if (!crash_epoch || node.agreementPhase() != coordinator::AgreementPhase::kAdvertised ||
+        node.agreementEpoch() != *crash_epoch)
+      return;
+    std::cerr << "pursuit agent " << id << ": PURSUIT_FAULT_CRASH_IN_AGREEMENT=" << *crash_epoch
+              << ": advertised, killing itself before its proposal (test-only fault injection)" << std::endl;
+    bus.flush(std::chrono::milliseconds(500));  // the advert is out, the proposal never will be
+    std::raise(SIGKILL);
+  };
+  last_world = dds::Clock::now();
+  node.handle(*map, last_world);
+  for (const dds::Message& m : early) {
+    node.handle(m, dds::Clock::now());
+    crashIfDue();
+  }
   early.clear();
   while (!node.finished() && !node.failed() && !stopRequested()) {
-    if (auto m = bus.receive(dds::Clock::now() + kPoll)) node.handle(*m, dds::Clock::now());
+    batch.clear();
+    bus.receiveAll(dds::Clock::now() + kPoll, batch);
+    const auto now = dds::Clock::now();
+    for (const dds::Message& m : batch) {
+      if (fromWorld(m)) last_world = now;
+      node.handle(m, now);
+      crashIfDue();  // after each message: the next one might be the last advert the proposal waits for
+    }
     node.tick(dds::Clock::now());
+    crashIfDue();
+    if (!node.finished() && worldGone(dds::Clock::now())) {
+      std::cerr << "pursuit agent " << id << ": no world state for " << secondsText(args.world_timeout_ms)
+                << " (the world stopped, or this host lost its way to it): exiting with status " << kExitNoWorld
+                << " so that a supervisor can restart it\n";
+      return kExitNoWorld;
+    }
   }
   bus.flush(std::chrono::milliseconds(1000));
   if (node.failed()) {

@@ -81,6 +81,10 @@ void WorldPresence::markLost(std::uint32_t id, bool heard_since) {
   a.playing = 0;
 }
 
+bool WorldPresence::anyJoined() const {
+  return std::any_of(agents_.begin(), agents_.end(), [](const auto& a) { return a.second.joined; });
+}
+
 bool WorldPresence::lost(std::uint32_t id) const {
   auto it = agents_.find(id);
   return it != agents_.end() && it->second.lost;

@@ -41,6 +41,7 @@ class WorldPresence {
   // Declares `id` lost; `heard_since`: a message of it came after (a new process that replaced it).
   void markLost(std::uint32_t id, bool heard_since);
   bool lost(std::uint32_t id) const;
+  bool anyJoined() const;  // some agent joined the run (and now waits for its first state)
   // At an episode start: the agents left off the grid, those lost and not heard within the lease since.
   // Every other one is no longer lost and plays the episode with the process heard last under its id.
   std::set<std::uint32_t> beginEpisode(dds::Clock::time_point now);

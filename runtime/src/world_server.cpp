@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <optional>
 #include <ostream>
 #include <set>
 #include <sstream>
@@ -18,8 +19,9 @@ using world::Agent;
 using world::Role;
 
 namespace {
-// While it waits for its agents the world repeats its map, so that agents that joined hear the world
-// (their --world-timeout-ms) before the first state.
+// While it waits for its agents and some have joined, the world repeats its map, so that those hear the
+// world (their --world-timeout-ms) before the first state. Nobody joined: the map goes out once (late
+// observers get it from the transient-local history).
 constexpr auto kMapRepeat = std::chrono::milliseconds(1000);
 
 std::map<std::uint32_t, Role> rolesOf(const world::Scenario& sc) {
@@ -65,6 +67,8 @@ struct WorldServer::State {
   std::map<std::uint32_t, std::int32_t> groups;         // last group each pursuer announced
   Clock::time_point deadline{};
   Clock::time_point startup_deadline{};
+  Clock::time_point last_publish{};
+  std::optional<Clock::time_point> held_until;  // the next state, paced (min_tick), goes out then
   std::set<std::uint32_t> duplicated_evaders;                  // two processes played them during the run
   std::set<std::pair<std::uint32_t, std::uint64_t>> reported;  // (agent, what) already logged once
   std::string refusal;  // why the run was not started
@@ -132,6 +136,8 @@ struct WorldServer::State {
     bus.publish(m);
     intents.clear();
     deadline = now + options.intent_timeout;
+    last_publish = now;
+    held_until.reset();
   }
 
   void beginEpoch(Clock::time_point now) {
@@ -216,12 +222,15 @@ struct WorldServer::State {
   void recordEpochGroups() {
     if (epoch_index < 0) return;
     std::map<std::uint32_t, std::vector<std::uint32_t>> members;
+    bool any = false;
     for (const Agent& a : game->agents()) {
       if (!a.active || a.role != Role::kPursuer || !live(a.id)) continue;
       auto in = intents.find(a.id);
       if (in == intents.end()) return;  // not a full tick
       if (in->second.group >= 0) members[static_cast<std::uint32_t>(in->second.group)].push_back(a.id);
+      any = true;
     }
+    if (!any) return;  // no pursuer left on the grid: what was played stays recorded
     auto& e = run.epochs[static_cast<std::size_t>(epoch_index)];
     e.groups.clear();
     for (auto& [evader, ids] : members) e.groups.push_back({evader, ids});
@@ -271,7 +280,8 @@ struct WorldServer::State {
     if (!over && (!last_report.captured.empty() || expired || evader_left)) beginEpoch(now);
     evader_left = false;
     if (over) stage = Stage::kEpisodeOver;
-    publishState(now);
+    if (options.min_tick.count() > 0 && now < last_publish + options.min_tick) held_until = last_publish + options.min_tick;
+    else publishState(now);
   }
 
   void finishEpisode(Clock::time_point now) {
@@ -295,6 +305,7 @@ struct WorldServer::State {
 
   void maybeAdvance(Clock::time_point now) {
     if (stage != Stage::kRunning && stage != Stage::kEpisodeOver) return;
+    if (held_until) return;  // the next state is applied, waiting for its time
     for (std::uint32_t id : expected())
       if (!intents.count(id)) return;
     advance(now);
@@ -484,7 +495,7 @@ void WorldServer::tick(Clock::time_point now) {
   auto& s = *s_;
   if (s.stage == State::Stage::kWaitingForAgents) {
     if (now >= s.startup_deadline) return s.refuse(now);
-    if (now >= s.next_map) {
+    if (now >= s.next_map && s.presence.anyJoined()) {
       s.bus.publish(s.map);
       s.next_map = now + kMapRepeat;
     }
@@ -493,6 +504,10 @@ void WorldServer::tick(Clock::time_point now) {
   if (s.stage == State::Stage::kRefused) return;
   if (s.options.use_leases && (s.stage == State::Stage::kRunning || s.stage == State::Stage::kEpisodeOver))
     s.expireLeases(now);
+  if (s.held_until) {
+    if (now >= *s.held_until) s.publishState(now);
+    return;
+  }
   if ((s.stage == State::Stage::kRunning || s.stage == State::Stage::kEpisodeOver) && now >= s.deadline) {
     spdlog::warn("world: tick {} of episode {}: intents missing after the deadline; they count as stay",
                  s.game->tick(), s.episode);
@@ -515,6 +530,7 @@ std::uint32_t WorldServer::currentTick() const { return s_->game ? s_->game->tic
 std::uint64_t WorldServer::missingIntents() const { return s_->missing; }
 std::uint64_t WorldServer::rejectedMessages() const { return s_->rejected; }
 Clock::time_point WorldServer::nextDeadline() const {
+  if (s_->held_until) return *s_->held_until;
   return s_->stage == State::Stage::kWaitingForAgents ? s_->startup_deadline : s_->deadline;
 }
 

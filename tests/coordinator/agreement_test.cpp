@@ -316,3 +316,71 @@ TEST(Agreement, HealedPartitionTakesTheLargerView) {
   EXPECT_EQ(net.agents[0].decision()->coalition_digest, d->coalition_digest);
   EXPECT_EQ(net.agents[0].decision()->members, (std::vector<std::uint32_t>{1, 3}));
 }
+
+TEST(Agreement, SameCoalitionFromAnotherViewIsAMismatch) {
+  c::Agreement a(1, {100, "exact"});
+  (void)a.start(inputs(), skills(3, 4), {1, 2, 3}, 0);
+  (void)a.onAdvert(honestAdvert(2, 0, 0), 0);
+  const auto proposed = a.onAdvert(honestAdvert(3, 2, 2), 0).proposal;
+  ASSERT_TRUE(proposed.has_value());
+  c::RoleProposalMsg from2 = *proposed;
+  from2.agent_id = 2;
+  from2.evader = -1;
+  from2.members.clear();
+  // Agent 3 lost agent 2: from the view {1, 3} it finds the same coalition, {1, 3} pursue.
+  c::RoleProposalMsg from3 = *proposed;
+  from3.agent_id = 3;
+  from3.view_digest = c::Agreement::viewDigest(1, {honestAdvert(1, 3, 4), honestAdvert(3, 2, 2)});
+  ASSERT_NE(from3.view_digest, proposed->view_digest);
+
+  (void)a.onProposal(from2, 0);
+  const auto out = a.onProposal(from3, 0);
+
+  EXPECT_FALSE(a.decision().has_value());
+  ASSERT_TRUE(out.advert.has_value());
+  EXPECT_EQ(out.advert->round, 1u);
+  EXPECT_EQ(a.round(), 1u);
+}
+
+TEST(Agreement, CommitWithTheRightCoalitionButAWrongViewDigestIsRefused) {
+  Net net;
+  net.startAll();
+  net.pump();
+  const auto& decided = net.agents[2].decision();
+  ASSERT_TRUE(decided.has_value());
+  c::Agreement late(1, {});
+  (void)late.start(inputs(), skills(3, 4), {1, 2, 3}, 0);
+  (void)late.onAdvert(honestAdvert(2, 0, 0), 0);
+  (void)late.onAdvert(honestAdvert(3, 2, 2), 0);
+  const auto view_digest =
+      c::Agreement::viewDigest(1, {honestAdvert(1, 3, 4), honestAdvert(2, 0, 0), honestAdvert(3, 2, 2)});
+  const c::RoleCommitMsg commit{1, 0, 3, view_digest ^ 1, decided->coalition_digest, {1, 2, 3}};
+
+  const auto out = late.onCommit(commit, 0);
+
+  ASSERT_EQ(out.rejected.size(), 1u);
+  EXPECT_NE(out.rejected[0].find("agent 3"), std::string::npos) << out.rejected[0];
+  EXPECT_NE(out.rejected[0].find("view digest"), std::string::npos) << out.rejected[0];
+  EXPECT_FALSE(out.decided);
+  EXPECT_FALSE(late.decision().has_value());
+}
+
+TEST(Agreement, ProposalFromAnIdThatIsNoPursuerIsRefused) {
+  c::Agreement a(1, {100, "exact"});
+  (void)a.start(inputs(), skills(3, 4), {1, 2}, 0);
+  const auto proposed = a.onAdvert(honestAdvert(2, 0, 0), 0).proposal;
+  ASSERT_TRUE(proposed.has_value());
+  c::RoleProposalMsg stranger = *proposed;
+  stranger.agent_id = 9;
+
+  const auto out = a.onProposal(stranger, 0);
+
+  ASSERT_EQ(out.rejected.size(), 1u);
+  EXPECT_NE(out.rejected[0].find("agent 9"), std::string::npos) << out.rejected[0];
+  EXPECT_NE(out.rejected[0].find("unknown pursuer"), std::string::npos) << out.rejected[0];
+  EXPECT_FALSE(a.decision().has_value());
+  // The view's own member still decides it.
+  c::RoleProposalMsg from2 = *proposed;
+  from2.agent_id = 2;
+  EXPECT_TRUE(a.onProposal(from2, 0).decided);
+}

@@ -9,7 +9,8 @@ Game::Game(const Grid& grid, std::vector<Agent> agents)
     : grid_(&grid),
       agents_(std::move(agents)),
       occupant_(static_cast<std::size_t>(grid.cellCount()), -1),
-      captured_(agents_.size(), 0) {
+      captured_(agents_.size(), 0),
+      leaving_(agents_.size(), 0) {
   for (std::size_t i = 0; i < agents_.size(); ++i) {
     assert(i == 0 || agents_[i - 1].id < agents_[i].id);
     const Agent& a = agents_[i];
@@ -55,15 +56,20 @@ TickReport Game::applyTick(std::span<const Action> actions) {
   checkCaptures(report);
   applyMoves(Role::kEvader, actions, report);
   checkCaptures(report);
-  for (std::size_t i = 0; i < agents_.size(); ++i) {  // captured evaders leave at the end of the tick
-    if (!captured_[i]) continue;
+  for (std::size_t i = 0; i < agents_.size(); ++i) {  // captured evaders and lost agents leave at its end
+    if (!captured_[i] && !leaving_[i]) continue;
     occupant_[grid_->index(agents_[i].pos)] = -1;
     agents_[i].active = false;
-    captured_[i] = 0;
+    captured_[i] = leaving_[i] = 0;
   }
   ++tick_;
   hashState();
   return report;
+}
+
+void Game::leave(std::uint32_t id) {
+  const int k = indexOf(id);
+  if (k >= 0 && agents_[static_cast<std::size_t>(k)].active) leaving_[static_cast<std::size_t>(k)] = 1;
 }
 
 void Game::applyMoves(Role role, std::span<const Action> actions, TickReport& report) {

@@ -29,9 +29,15 @@ struct WorldArgs {
   std::string out;
   std::uint32_t intent_timeout_ms = 2000;
   std::uint32_t startup_ms = 30000;
+  std::uint32_t min_tick_ms = 0;  // pacing, 0: none
   Liveness liveness;  // the world uses the lease only
   dds::NetworkOptions network;
 };
+
+// `pursuit agent` exits with this status when it hears no world state for --world-timeout-ms (DESIGN §7),
+// so that a supervisor can restart it.
+inline constexpr int kExitNoWorld = 3;
+inline constexpr std::uint32_t kDefaultWorldTimeoutMs = 10000;
 
 struct AgentArgs {
   std::string role;
@@ -41,6 +47,7 @@ struct AgentArgs {
   std::optional<std::uint64_t> seed;  // default: the world's
   std::string coalition;              // default: the world's
   Liveness liveness;
+  std::uint32_t world_timeout_ms = kDefaultWorldTimeoutMs;  // no map or state for this long: exit 3 (0: never)
   dds::NetworkOptions network;
 };
 
@@ -57,6 +64,7 @@ struct LaunchArgs {
   std::uint32_t timeout_s = 0;          // 0: no limit
   std::string log_level = "warn";       // passed on to every child
   Liveness liveness;                    // passed on to every child
+  std::uint32_t world_timeout_ms = kDefaultWorldTimeoutMs;  // passed on to every agent
   dds::NetworkOptions network;          // passed on to every child
 };
 

@@ -139,9 +139,19 @@ class Agreement {
   // When the round times out (meaningful in kAdvertised and kProposed).
   std::uint64_t deadline() const { return deadline_; }
   bool isLive(std::uint32_t id) const { return live_.count(id) > 0; }
-  // Coalition samples of peers read in this epoch while not decided: the cost of the critical path.
+  // Adverts and proposals of peers read in this epoch while not decided: the critical path's deliveries
+  // (commits are not on it: a pursuer reads one only to catch up).
   std::uint32_t deliveries() const { return delivered_; }
   std::uint32_t solves() const { return solves_; }  // optimum computations in this epoch
+  // For model checking (tests/coordinator/agreement_explorer.cpp): a hash of what the handlers read, so that
+  // two agents with the same digest answer alike every event that honest peers can cause. Left out: the
+  // deadline (a checker fires the timer at deadline()); deliveries() and solves() (never read; deliveries()
+  // only fills the informative RoleCommitMsg::deliveries); the optima cached per view; what a phase does not
+  // read (the proposal and its counters outside kProposed); what is read only to refuse a message an honest
+  // peer never sends (the proposals of a round this agent has left or decided, the skills each peer
+  // advertised, the sender of a commit held); and the rounds in `forgotten_rounds` (bit r: round r < 64),
+  // which the caller knows no commit will ever name, so that their adverts are never read again.
+  std::uint64_t stateDigest(std::uint64_t forgotten_rounds = 0) const;
 
   // The coalition problem of a view: positions and evaders from the inputs, ts/ta and tying from adverts.
   static CoalitionProblem problemOf(const EpochInputs& inputs, const std::vector<SkillAdvertMsg>& view_adverts);

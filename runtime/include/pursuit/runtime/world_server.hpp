@@ -31,7 +31,10 @@ struct WorldOptions {
   std::chrono::milliseconds startup{30000}; // how long to wait for every agent of the scenario to appear
   bool use_leases = true;                    // false in process: every agent is live and present
   std::uint64_t run_id = 1;
-  bool flush_trace = false;  // flush the trace after every tick, for observers that read it while it grows
+  bool flush_trace = false;
+  // Pacing: a state goes out no sooner than this after the previous one (for watching a run live, and for
+  // tests that act on a given tick); 0: as soon as every intent is in.
+  std::chrono::milliseconds min_tick{0};  // flush the trace after every tick, for observers that read it while it grows
 };
 
 class WorldServer {

@@ -16,7 +16,7 @@ struct Agent {
   std::uint32_t id = 0;
   Role role = Role::kPursuer;
   Cell pos;
-  bool active = true;  // false once a captured evader has left the grid
+  bool active = true;  // false once a captured evader or a lost agent has left the grid
 };
 
 struct TickReport {
@@ -47,6 +47,9 @@ class Game {
   // One tick: pursuers in ascending id, captures, evaders in ascending id, captures (DESIGN §3).
   // `actions` holds one action per agent, in agents() order; inactive agents' actions are ignored.
   TickReport applyTick(std::span<const Action> actions);
+  // Agent `id` leaves the grid at the end of the next applyTick, as a captured evader does: a lost agent
+  // (DESIGN §7). Its cell blocks until then. No effect on an agent that is not on the grid.
+  void leave(std::uint32_t id);
   // 64-bit FNV-1a over every state so far (tick, then id, x, y, active of each agent).
   std::uint64_t digest() const { return digest_; }
 
@@ -59,6 +62,7 @@ class Game {
   std::vector<Agent> agents_;
   std::vector<std::int32_t> occupant_;  // agent index per cell, -1 when empty
   std::vector<std::uint8_t> captured_;  // per agent: captured this tick, leaves at its end
+  std::vector<std::uint8_t> leaving_;   // per agent: lost, leaves at the end of this tick
   std::uint32_t tick_ = 0;
   std::uint64_t digest_ = 0xcbf29ce484222325ULL;
 };
