@@ -66,6 +66,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <tuple>
 #include <unordered_map>
 #include <variant>
 
@@ -219,14 +220,13 @@ struct World {
   std::vector<Flight> flights;  // sorted
   std::vector<unsigned> lease;  // per agent: the peers (bits) whose lease it holds
   int crashed = -1;
-  unsigned lease_pending = 0;  // the agents at which the crashed agent's lease has yet to run out
-  int suspecter = -1, suspected = -1;
-  std::uint8_t suspicion = 0;  // 0 not yet, 1 under way, 2 over
+  unsigned lease_pending = 0;          // the agents at which the crashed agent's lease has yet to run out
+  int suspecter = -1, suspected = -1;  // while the suspicion is under way (forgotten after it)
+  std::uint8_t suspicion = 0;          // 0 not yet, 1 under way, 2 over
   bool loss_used = false, duplicate_used = false;
   std::uint64_t forgotten = 0;      // rounds (bits) that no commit will ever name: see forgottenRounds()
   bool failed = false;              // some failure event happened
   std::uint32_t failure_round = 0;  // r_f: the highest round of a live agent right after the last failure
-  // After the failure, the pair that it concerned no longer matters: suspecter and suspected are reset.
 };
 
 struct Event {
@@ -311,7 +311,6 @@ class Explorer {
       for (int i = 0; i < n_; ++i) start = next(start, Event{Event::kStart, i});
     const std::uint64_t k = key(start);
     visited_.visit(k, roundBound(start));
-    ++report_.states;
     if (!checkState(start)) return report_;
     stack_.push_back(Frame{start, k, enabled(start)});
     while (!stack_.empty() && !stop_) {
@@ -332,7 +331,7 @@ class Explorer {
       if (!rejected_.empty()) violation("an honest message was refused", rejected_.front(), to);
       if (!threw_.empty()) violation("a handler threw", threw_, to);
       if (!visited_.visit(to_key, underWay(to) ? 0 : roundBound(to))) continue;
-      if (++report_.states >= options_.max_states) {
+      if (visited_.size() >= options_.max_states) {
         report_.complete = false;
         break;
       }
@@ -362,8 +361,7 @@ class Explorer {
   bool started(const World& w, int agent) const { return local(w, agent).phase != AgreementPhase::kIdle; }
   bool live(const World& w, int agent) const { return agent != w.crashed; }
 
-  // ---- one agent
-  // -------------------------------------------------------------------------------------------
+  // One agent.
 
   const Sent* intern(const Message& m, int sender) {
     const std::uint64_t d = messageDigest(m);
@@ -481,7 +479,7 @@ class Explorer {
     return p && (p->round < l.round || (p->round == l.round && l.phase == AgreementPhase::kDecided));
   }
 
-  // ---- the world ------------------------------------------------------------------------------------------
+  // The world.
 
   bool underWay(const World& w) const { return w.lease_pending != 0 || w.suspicion == 1; }
   // An advert of a round the receiver has left (or decided) is read only to verify a commit of that round
@@ -751,7 +749,7 @@ class Explorer {
     return d.value();
   }
 
-  // ---- the properties -------------------------------------------------------------------------------------
+  // The properties.
 
   // The `exact` optimum of a view from the agents' true skills
   // (tests/coordinator/agreement_schedules_test.cpp).

@@ -64,9 +64,9 @@ ExplorationReport exploreAgreement(const ExplorationInstance& instance, const Fa
                                    const ExplorationOptions& options = {});
 
 // Pursuers 1, 2, 3 and one evader that needs two (tests/coordinator/agreement_test.cpp): the coalition
-// depends on the view ({1, 3} from the full view and from {1, 3}, {1, 2} and {2, 3} otherwise).
+// depends on the view (the full view and {1, 3} choose {1, 3}; {1, 2} and {2, 3} themselves; one alone none).
 ExplorationInstance viewDependentInstance();
-// The same with the tied group {1, 2} (held by both): the full view now chooses {1, 2}, {1, 3} still {1, 3}.
+// The same with the tied group {1, 2} (held by both): the full view and {1, 2} now choose {1, 2}.
 ExplorationInstance tiedGroupInstance();
 
 }  // namespace pursuit::coordinator::testing
