@@ -150,7 +150,7 @@ function(pursuit_multihost_test case)
            --exe $<TARGET_FILE:pursuit> --case ${case} ${ARGN})
   set_tests_properties(multihost.${case} PROPERTIES LABELS multihost TIMEOUT 480 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 endfunction()
-foreach(case multicast unicast discovery_server crowded container auto_ids late_viewer partition
+foreach(case multicast unicast discovery_server crowded container auto_ids auto_ids_split late_viewer partition
              loss_one_10 loss_one_30 loss_all_10 loss_all_30)
   pursuit_multihost_test(${case})
 endforeach()

@@ -257,140 +257,153 @@ int runAgent(const AgentArgs& args) {
   };
 
   std::uint32_t id = 0;
-  if (fixed_id) {
-    id = *fixed_id;
-  } else {
-    runtime::IdClaimOptions claim_options;
-    claim_options.heartbeat = std::chrono::milliseconds(args.liveness.heartbeat_ms);
-    claim_options.lease = std::chrono::milliseconds(args.liveness.lease_ms);
-    claim_options.settle = 2 * claim_options.lease;
-    runtime::IdClaim claim(*scenario, role, nonce, claim_options, dds::Clock::now());
-    std::vector<dds::Message> batch;
-    while (!claim.id() && claim.error().empty() && !stopRequested()) {
+  std::vector<std::uint32_t> yielded;  // `--id auto` ids this process gave up to the process that holds them
+  for (;;) {  // once, unless an `--id auto` id turns out to be held by another process before the run starts
+    if (fixed_id) {
+      id = *fixed_id;
+    } else {
+      runtime::IdClaimOptions claim_options;
+      claim_options.heartbeat = std::chrono::milliseconds(args.liveness.heartbeat_ms);
+      claim_options.lease = std::chrono::milliseconds(args.liveness.lease_ms);
+      claim_options.settle = 2 * claim_options.lease;
+      runtime::IdClaim claim(*scenario, role, nonce, claim_options, dds::Clock::now());
+      for (std::uint32_t given_up : yielded) claim.exclude(given_up);
+      std::vector<dds::Message> batch;
+      while (!claim.id() && claim.error().empty() && !stopRequested()) {
+        batch.clear();
+        bus.receiveAll(dds::Clock::now() + kPoll, batch);
+        const auto now = dds::Clock::now();
+        for (dds::Message& m : batch) {
+          if (auto* st = std::get_if<dds::AgentStatusMsg>(&m)) claim.handle(*st, now);
+          keep(std::move(m));
+        }
+        if (auto announcement = claim.poll(dds::Clock::now())) bus.publish(*announcement);
+      }
+      if (stopRequested()) return 130;
+      if (!claim.error().empty()) {
+        std::cerr << "pursuit agent: " << claim.error() << "\n";
+        return kUsageError;
+      }
+      id = *claim.id();
+      spdlog::info("agent: --id auto: took {} id {} (nonce {})", args.role, id, nonce);
+      std::cerr << "pursuit agent: --id auto: this process is " << args.role << " " << id << "\n";
+    }
+
+    // The world's map carries the run's configuration; until it comes, heartbeats say so to the world.
+    dds::AgentStatusMsg waiting;
+    waiting.agent_id = id;
+    waiting.role = static_cast<std::uint8_t>(role);
+    waiting.vendor = bus.vendor().substr(0, 32);
+    waiting.nonce = nonce;
+    waiting.stage = dds::AgentStage::kWaitingForWorld;
+    waiting.scenario_digest = digest;
+    const auto heartbeat = std::chrono::milliseconds(args.liveness.heartbeat_ms);
+    const auto began = dds::Clock::now();
+    auto next_heartbeat = began, next_note = began + std::chrono::seconds(10);
+    // DESIGN §7: no world state (map or state) for --world-timeout-ms, waiting for the map or playing: the
+    // agent exits 3, so that a supervisor restarts it.
+    const auto world_timeout = std::chrono::milliseconds(args.world_timeout_ms);
+    auto last_world = began;
+    const auto worldGone = [&](dds::Clock::time_point now) {
+      return world_timeout.count() > 0 && now - last_world > world_timeout;
+    };
+    std::vector<dds::Message> batch;  // every sample pending at a wake-up
+    while (!map && !stopRequested()) {
+      batch.clear();
+      bus.receiveAll(dds::Clock::now() + kPoll, batch);
+      for (dds::Message& m : batch) keep(std::move(m));
+      const auto now = dds::Clock::now();
+      if (!map && worldGone(now)) {
+        std::cerr << "pursuit agent " << id << ": no world map for " << secondsText(args.world_timeout_ms)
+                  << " on domain " << args.domain << " (no world runs there, or this host cannot reach it; see the "
+                  << "README, 'Run across machines'): exiting with status " << kExitNoWorld
+                  << " so that a supervisor can restart it\n";
+        return kExitNoWorld;
+      }
+      if (now >= next_heartbeat) {
+        bus.publish(waiting);
+        next_heartbeat = now + heartbeat;
+      }
+      if (now >= next_note) {
+        spdlog::warn("agent {}: no world heard on domain {} for {} s (is it started? can this host reach it? see the "
+                     "README, 'Run across machines')", id, args.domain,
+                     std::chrono::duration_cast<std::chrono::seconds>(now - began).count());
+        next_note = now + std::chrono::seconds(10);
+      }
+    }
+    if (stopRequested()) return 130;
+    auto settings = runtime::settingsFromWorld(*scenario, *map, args.seed, args.coalition);
+    if (!settings) {
+      std::cerr << "pursuit agent " << id << ": refusing to join the run: " << settings.error().message << "\n";
+      waiting.stage = dds::AgentStage::kRefused;  // so that the world's report names this agent and why
+      for (int i = 0; i < 5 && !stopRequested(); ++i) {  // best effort: five heartbeats, a heartbeat apart
+        bus.publish(waiting);
+        const auto next = dds::Clock::now() + heartbeat;
+        while (dds::Clock::now() < next) bus.receive(next);
+      }
+      return kUsageError;
+    }
+    for (const std::string& note : settings.value().notes) spdlog::warn("agent {}: {}", id, note);
+
+    runtime::AgentNodeOptions options;
+    options.heartbeat = heartbeat;
+    options.lease = std::chrono::milliseconds(args.liveness.lease_ms);
+    options.coalition = settings.value().coalition;
+    options.seed = settings.value().seed;
+    options.nonce = nonce;
+    options.scenario_digest = digest;
+    runtime::AgentNode node(*scenario, id, options, bus);
+    const auto crash_epoch = pursuer ? crashInAgreementEpoch() : std::nullopt;
+    const auto crashIfDue = [&] {  // test-only fault injection, see crashInAgreementEpoch()
+      if (!crash_epoch || node.agreementPhase() != coordinator::AgreementPhase::kAdvertised ||
+          node.agreementEpoch() != *crash_epoch)
+        return;
+      std::cerr << "pursuit agent " << id << ": PURSUIT_FAULT_CRASH_IN_AGREEMENT=" << *crash_epoch
+                << ": advertised, killing itself before its proposal (test-only fault injection)" << std::endl;
+      bus.flush(std::chrono::milliseconds(500));  // the advert is out, the proposal never will be
+      std::raise(SIGKILL);
+    };
+    last_world = dds::Clock::now();
+    node.handle(*map, last_world);
+    for (const dds::Message& m : early) {
+      node.handle(m, dds::Clock::now());
+      crashIfDue();
+    }
+    early.clear();
+    while (!node.finished() && !node.failed() && !stopRequested()) {
       batch.clear();
       bus.receiveAll(dds::Clock::now() + kPoll, batch);
       const auto now = dds::Clock::now();
-      for (dds::Message& m : batch) {
-        if (auto* st = std::get_if<dds::AgentStatusMsg>(&m)) claim.handle(*st, now);
-        keep(std::move(m));
+      for (const dds::Message& m : batch) {
+        if (fromWorld(m)) last_world = now;
+        node.handle(m, now);
+        crashIfDue();  // after each message: the next one might be the last advert the proposal waits for
       }
-      if (auto announcement = claim.poll(dds::Clock::now())) bus.publish(*announcement);
+      node.tick(dds::Clock::now());
+      crashIfDue();
+      if (!node.finished() && worldGone(dds::Clock::now())) {
+        std::cerr << "pursuit agent " << id << ": no world state for " << secondsText(args.world_timeout_ms)
+                  << " (the world stopped, or this host lost its way to it): exiting with status " << kExitNoWorld
+                  << " so that a supervisor can restart it\n";
+        return kExitNoWorld;
+      }
     }
-    if (stopRequested()) return 130;
-    if (!claim.error().empty()) {
-      std::cerr << "pursuit agent: " << claim.error() << "\n";
-      return kUsageError;
+    if (node.failed() && !fixed_id && node.yieldedIdBeforeStart()) {
+      // Two claimers that had not yet discovered each other took the same id; the lower nonce keeps it.
+      spdlog::warn("agent: --id auto: {} id {} is held by another process (a lower nonce): claiming another",
+                   args.role, id);
+      std::cerr << "pursuit agent: --id auto: " << args.role << " " << id
+                << " is held by another process (found after the claim): claiming another id\n";
+      yielded.push_back(id);
+      continue;
     }
-    id = *claim.id();
-    spdlog::info("agent: --id auto: took {} id {} (nonce {})", args.role, id, nonce);
-    std::cerr << "pursuit agent: --id auto: this process is " << args.role << " " << id << "\n";
+    bus.flush(std::chrono::milliseconds(1000));
+    if (node.failed()) {
+      std::cerr << "pursuit agent " << id << ": " << node.failure() << "\n";
+      return 1;
+    }
+    return stopRequested() ? 130 : 0;
   }
-
-  // The world's map carries the run's configuration; until it comes, heartbeats say so to the world.
-  dds::AgentStatusMsg waiting;
-  waiting.agent_id = id;
-  waiting.role = static_cast<std::uint8_t>(role);
-  waiting.vendor = bus.vendor().substr(0, 32);
-  waiting.nonce = nonce;
-  waiting.stage = dds::AgentStage::kWaitingForWorld;
-  waiting.scenario_digest = digest;
-  const auto heartbeat = std::chrono::milliseconds(args.liveness.heartbeat_ms);
-  const auto began = dds::Clock::now();
-  auto next_heartbeat = began, next_note = began + std::chrono::seconds(10);
-  // DESIGN §7: no world state (map or state) for --world-timeout-ms, waiting for the map or playing: the
-  // agent exits 3, so that a supervisor restarts it.
-  const auto world_timeout = std::chrono::milliseconds(args.world_timeout_ms);
-  auto last_world = began;
-  const auto worldGone = [&](dds::Clock::time_point now) {
-    return world_timeout.count() > 0 && now - last_world > world_timeout;
-  };
-  std::vector<dds::Message> batch;  // every sample pending at a wake-up
-  while (!map && !stopRequested()) {
-    batch.clear();
-    bus.receiveAll(dds::Clock::now() + kPoll, batch);
-    for (dds::Message& m : batch) keep(std::move(m));
-    const auto now = dds::Clock::now();
-    if (!map && worldGone(now)) {
-      std::cerr << "pursuit agent " << id << ": no world map for " << secondsText(args.world_timeout_ms)
-                << " on domain " << args.domain << " (no world runs there, or this host cannot reach it; see the "
-                << "README, 'Run across machines'): exiting with status " << kExitNoWorld
-                << " so that a supervisor can restart it\n";
-      return kExitNoWorld;
-    }
-    if (now >= next_heartbeat) {
-      bus.publish(waiting);
-      next_heartbeat = now + heartbeat;
-    }
-    if (now >= next_note) {
-      spdlog::warn("agent {}: no world heard on domain {} for {} s (is it started? can this host reach it? see the "
-                   "README, 'Run across machines')", id, args.domain,
-                   std::chrono::duration_cast<std::chrono::seconds>(now - began).count());
-      next_note = now + std::chrono::seconds(10);
-    }
-  }
-  if (stopRequested()) return 130;
-  auto settings = runtime::settingsFromWorld(*scenario, *map, args.seed, args.coalition);
-  if (!settings) {
-    std::cerr << "pursuit agent " << id << ": refusing to join the run: " << settings.error().message << "\n";
-    waiting.stage = dds::AgentStage::kRefused;  // so that the world's report names this agent and why
-    for (int i = 0; i < 5 && !stopRequested(); ++i) {  // best effort: five heartbeats, a heartbeat apart
-      bus.publish(waiting);
-      const auto next = dds::Clock::now() + heartbeat;
-      while (dds::Clock::now() < next) bus.receive(next);
-    }
-    return kUsageError;
-  }
-  for (const std::string& note : settings.value().notes) spdlog::warn("agent {}: {}", id, note);
-
-  runtime::AgentNodeOptions options;
-  options.heartbeat = heartbeat;
-  options.lease = std::chrono::milliseconds(args.liveness.lease_ms);
-  options.coalition = settings.value().coalition;
-  options.seed = settings.value().seed;
-  options.nonce = nonce;
-  options.scenario_digest = digest;
-  runtime::AgentNode node(*scenario, id, options, bus);
-  const auto crash_epoch = pursuer ? crashInAgreementEpoch() : std::nullopt;
-  const auto crashIfDue = [&] {  // test-only fault injection, see crashInAgreementEpoch()
-    if (!crash_epoch || node.agreementPhase() != coordinator::AgreementPhase::kAdvertised ||
-        node.agreementEpoch() != *crash_epoch)
-      return;
-    std::cerr << "pursuit agent " << id << ": PURSUIT_FAULT_CRASH_IN_AGREEMENT=" << *crash_epoch
-              << ": advertised, killing itself before its proposal (test-only fault injection)" << std::endl;
-    bus.flush(std::chrono::milliseconds(500));  // the advert is out, the proposal never will be
-    std::raise(SIGKILL);
-  };
-  last_world = dds::Clock::now();
-  node.handle(*map, last_world);
-  for (const dds::Message& m : early) {
-    node.handle(m, dds::Clock::now());
-    crashIfDue();
-  }
-  early.clear();
-  while (!node.finished() && !node.failed() && !stopRequested()) {
-    batch.clear();
-    bus.receiveAll(dds::Clock::now() + kPoll, batch);
-    const auto now = dds::Clock::now();
-    for (const dds::Message& m : batch) {
-      if (fromWorld(m)) last_world = now;
-      node.handle(m, now);
-      crashIfDue();  // after each message: the next one might be the last advert the proposal waits for
-    }
-    node.tick(dds::Clock::now());
-    crashIfDue();
-    if (!node.finished() && worldGone(dds::Clock::now())) {
-      std::cerr << "pursuit agent " << id << ": no world state for " << secondsText(args.world_timeout_ms)
-                << " (the world stopped, or this host lost its way to it): exiting with status " << kExitNoWorld
-                << " so that a supervisor can restart it\n";
-      return kExitNoWorld;
-    }
-  }
-  bus.flush(std::chrono::milliseconds(1000));
-  if (node.failed()) {
-    std::cerr << "pursuit agent " << id << ": " << node.failure() << "\n";
-    return 1;
-  }
-  return stopRequested() ? 130 : 0;
 }
 
 }  // namespace pursuit::cli

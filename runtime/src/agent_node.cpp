@@ -77,6 +77,7 @@ struct AgentNode::State {
   WorldReport pending_report;
   bool done = false;
   std::string failure;  // set once: the map is not the scenario's, another process plays this id
+  bool yielded_before_start = false;  // the id went to another process before any world state came
   std::map<std::uint64_t, int> rivals_heard;  // heartbeats of other processes heard under this id, by nonce
   std::uint64_t rejected = 0;
   std::uint64_t heartbeats_sent = 0;
@@ -290,9 +291,11 @@ struct AgentNode::State {
     }
     if (++rivals_heard[m.nonce] != kRivalHeartbeats) return;
     if (m.nonce < options.nonce) {
-      if (failure.empty())
+      if (failure.empty()) {
         failure = "another process plays agent " + std::to_string(id) + " (nonce " + std::to_string(m.nonce) +
                   " < this one's " + std::to_string(options.nonce) + "): agent ids must be unique, this one stops";
+        yielded_before_start = started_at == Clock::time_point::max();
+      }
       spdlog::error("agent {}: {}", id, failure);
     } else {
       spdlog::error("agent {}: another process also plays agent {} (nonce {} > this one's {}); it will stop", id, id,
@@ -413,6 +416,7 @@ void AgentNode::tick(Clock::time_point now) {
 bool AgentNode::finished() const { return s_->done; }
 bool AgentNode::failed() const { return !s_->failure.empty(); }
 const std::string& AgentNode::failure() const { return s_->failure; }
+bool AgentNode::yieldedIdBeforeStart() const { return s_->yielded_before_start; }
 std::uint64_t AgentNode::rejectedMessages() const { return s_->rejected; }
 coordinator::AgreementPhase AgentNode::agreementPhase() const {
   return s_->pursuer ? s_->agreement.phase() : coordinator::AgreementPhase::kIdle;

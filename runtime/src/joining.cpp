@@ -49,13 +49,15 @@ void IdClaim::handle(const dds::AgentStatusMsg& m, Clock::time_point now) {
   }
 }
 
+void IdClaim::exclude(std::uint32_t id) { excluded_.insert(id); }
+
 std::optional<dds::AgentStatusMsg> IdClaim::poll(Clock::time_point now) {
   if (id_ || !error_.empty()) return std::nullopt;
   if (now >= deadline_) {
     auto recent = [&](Clock::time_point seen) { return now - seen <= options_.lease; };
     std::vector<std::uint32_t> free;
     for (std::uint32_t id : ids_)
-      if (!taken_.count(id) || !recent(taken_.at(id))) free.push_back(id);
+      if (!excluded_.count(id) && (!taken_.count(id) || !recent(taken_.at(id)))) free.push_back(id);
     std::size_t rank = 0;  // claimers of the role with a lower nonce
     for (const auto& [nonce, seen] : rivals_) rank += nonce < nonce_ && recent(seen);
     if (rank < free.size()) {

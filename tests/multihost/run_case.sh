@@ -8,7 +8,8 @@
 #   Cyclone DDS the option must be refused), crowded (12 agents and a viewer behind one address, unicast),
 #   container (agents sharing one network namespace, each with its own /dev/shm), shm_pitfall (the same
 #   without the UDP-only profile on Fast DDS: the world must refuse the run, naming who cannot hear whom),
-#   mixed (odd agents from OTHER), auto_ids (--id auto, the world's seed), late_viewer (a fourth host joins
+#   mixed (odd agents from OTHER), auto_ids (--id auto, the world's seed), auto_ids_split (the same with
+#   hosts 2 and 3 cut apart while the agents claim, healed once they all hold one), late_viewer (a fourth host joins
 #   after the start and still gets the map; from OTHER when given: a reader of the other vendor),
 #   loss_one_P / loss_all_P (P % of the packets host 2 / every host sends dropped; one 150-tick episode),
 #   partition (pursuers 0-5 on host 2, 6-9 on host 3, the switch cut between them during episode 2: each
@@ -98,6 +99,10 @@ case "$case" in
     agent_exe() { if [ $(($1 % 2)) -eq 1 ]; then echo "$other"; else echo "$exe"; fi; } ;;
   auto_ids)  # agents take free ids and the world's seed: nobody tells them either
     net=(--interface eth0) seed_args=(--seed 11) sim_seed=(--seed 11) agent_seed_free=1 ;;
+  auto_ids_split)  # the same, hosts 2 and 3 cut apart while the agents claim: each side takes ids the other
+    # took too; after the heal the higher nonce of each pair gives its id up and claims another
+    net=(--interface eth0) seed_args=(--seed 11) sim_seed=(--seed 11) agent_seed_free=1
+    "$cluster_sh" partition "$name" 2 3 ;;
   late_viewer)  # a run long enough (12 episodes, ~10 s) that the world still runs when the viewer is discovered:
     # a Fast DDS participant that misses the first announcements is seen at the next, 3 s later, and the
     # history of a writer that has ended is gone with it
@@ -129,7 +134,7 @@ startup_ms=60000
 on 1 "$exe" --log-level info world --scenario "$scenario" --episodes "$episodes" "${seed_args[@]}" --out "$work/dds" \
   --startup-ms "$startup_ms" "${world_net[@]}" > "$work/world.out" 2> "$work/world.err" &
 world_pid=$!
-pids=()
+pids=() names=()  # names[i]: what pids[i] is, for the reports
 start_agent() {  # start_agent ROLE ID
   local role=$1 id=$2 h idarg=$2
   h="$(agent_host "$id")"
@@ -141,13 +146,22 @@ start_agent() {  # start_agent ROLE ID
     on "$h" "$(agent_exe "$id")" --log-level info agent --role "$role" --id "$idarg" --scenario "$scenario" \
       "${net[@]}" > /dev/null 2> "$work/agent-$role-$id.err" &
   fi
-  pids+=($!)
+  pids+=($!) names+=("$role $id (agent-$role-$id.err)")
 }
+if [ "$case" = crowded ]; then  # the thirteenth process behind host 2's address, started first: its discovery
+  # overlaps the agents' start-up, and a two-episode run is over in 2-3 s
+  on 2 "$exe" view --once --timeout 60 "${net[@]}" > "$work/crowded-view.out" 2>&1 &
+  pids+=($!) names+=("the viewer (crowded-view.out)")
+fi
 for id in 0 1 2 3 4 5 6 7 8 9; do start_agent pursuer "$id"; done
 for id in 100 101; do start_agent evader "$id"; done
-if [ "$case" = crowded ]; then  # the thirteenth process behind host 2's address
-  on 2 "$exe" view --once --timeout 60 "${net[@]}" > "$work/crowded-view.out" 2>&1 &
-  pids+=($!)
+if [ "$case" = auto_ids_split ]; then  # heal once every agent holds an id
+  claimed_all() { [ "$(cat "$work"/agent-*.err | grep -c "this process is")" -ge 12 ]; }
+  for _ in $(seq 1 600); do claimed_all && break; sleep 0.1; done
+  claimed_all || { echo "run_case.sh: the agents did not all claim an id within 60 s" >&2; exit 1; }
+  echo "claimed during the partition: $(cat "$work"/agent-*.err | sed -n 's/.*this process is \([a-z]* [0-9]*\)$/\1/p' \
+    | sort | uniq -c | awk '$1 > 1 {print $2, $3}' | tr '\n' ' ')twice"
+  "$cluster_sh" heal "$name"
 fi
 
 # The watchdog: every wait below has a deadline; ctest's TIMEOUT is the last resort.
@@ -158,6 +172,16 @@ wait_for() {  # wait_for SECONDS PID: 0 when PID ended in time (its status in $e
     sleep 0.2
   done
   set +e; wait "$pid"; ended=$?; set -e
+  return 0
+}
+stuck() {  # stuck I: say which process outlived its deadline and where its threads are
+  local pid=${pids[$1]} child
+  echo "run_case.sh: ${names[$1]} (pid $pid) is still running; its threads:" >&2
+  # the launcher's child runs in the host's namespace; its stack says where it waits
+  for child in $(pgrep -P "$pid" 2>/dev/null) $pid; do
+    timeout 20 gdb -batch -p "$child" -ex "thread apply all bt 8" 2>/dev/null | grep -E "^(Thread|#)" | head -n 60 >&2 || true
+  done
+  [ -s "$work/crowded-view.out" ] && { echo "--- crowded-view.out:" >&2; head -n 5 "$work/crowded-view.out" >&2; }
   return 0
 }
 if [ "$case" = late_viewer ]; then  # join once the first episode runs, expect the map all the same
@@ -215,24 +239,30 @@ if [ $expect_refusal -eq 1 ]; then
     echo "an agent never reached the world: not the case under test" >&2; exit 1
   fi
   agents_deadline=$(( $(date +%s) + 30 ))
-  for p in "${pids[@]}"; do wait_for $(( agents_deadline - $(date +%s) )) "$p" \
-      || { echo "an agent outlived the refused run by 30 s" >&2; exit 1; }
+  for i in "${!pids[@]}"; do wait_for $(( agents_deadline - $(date +%s) )) "${pids[$i]}" \
+      || { stuck "$i"; echo "${names[$i]} outlived the refused run by 30 s" >&2; exit 1; }
     [ "$ended" -ne 0 ] || { echo "an agent exited 0 from a refused run" >&2; exit 1; }; done
   echo "run_case.sh: $case passed: the world refused the run (exit $world_status) in $wall s"
   exit 0
 fi
 [ "$world_status" -eq 0 ] || { echo "run_case.sh: the world exited with $world_status" >&2; exit 1; }
 agents_deadline=$(( $(date +%s) + 30 ))  # one deadline for all: the whole case stays within ctest's TIMEOUT
-for p in "${pids[@]}"; do
-  wait_for $(( agents_deadline - $(date +%s) )) "$p" \
-    || { echo "run_case.sh: an agent did not end within 30 s of the world" >&2; exit 1; }
-  [ "$ended" -eq 0 ] || { echo "run_case.sh: an agent exited with $ended" >&2; exit 1; }
+for i in "${!pids[@]}"; do
+  wait_for $(( agents_deadline - $(date +%s) )) "${pids[$i]}" \
+    || { stuck "$i"; echo "run_case.sh: ${names[$i]} did not end within 30 s of the world" >&2; exit 1; }
+  [ "$ended" -eq 0 ] || { echo "run_case.sh: ${names[$i]} exited with $ended" >&2; exit 1; }
 done
 [ "$case" = crowded ] && { head -n 1 "$work/crowded-view.out"; grep -q "^map 80x80" "$work/crowded-view.out" \
   || { echo "the viewer behind the crowded address got no map" >&2; exit 1; }; }
 if [ $agent_seed_free -eq 1 ]; then
-  ids="$(cat "$work"/agent-*.err | sed -n 's/.*this process is \([a-z]* [0-9]*\)$/\1/p' | sort | tr '\n' ' ')"
+  # the last id each process took (one that gave its id up says so and claims another)
+  ids="$(for f in "$work"/agent-*.err; do sed -n 's/.*this process is \([a-z]* [0-9]*\)$/\1/p' "$f" | tail -n 1; done \
+    | sort | tr '\n' ' ')"
   echo "claimed: $ids"
+  echo "claimed again after giving an id up: $(cat "$work"/agent-*.err | grep -c "claiming another id") processes"
+  if [ "$case" = auto_ids_split ] && ! grep -q "claiming another id" "$work"/agent-*.err; then
+    echo "run_case.sh: no process gave an id up after the heal: the partition did not split the claims" >&2; exit 1
+  fi
   [ "$ids" = "evader 100 evader 101 pursuer 0 pursuer 1 pursuer 2 pursuer 3 pursuer 4 pursuer 5 pursuer 6 pursuer 7 pursuer 8 pursuer 9 " ] \
     || { echo "the agents did not claim every id exactly once" >&2; exit 1; }
 fi

@@ -1,6 +1,7 @@
 // AgentNode with its leases on (DESIGN §5, "Liveness of peers"): any message renews a peer's lease, a
 // pursuer never heard from is given up on after one lease, a pursuer that leaves the grid reopens a
 // decided epoch, coalition messages of non-pursuers are refused, and heartbeats go out only after silence.
+// Of two processes under one id, the lower nonce keeps it.
 // The ten pursuers of the paper scenario run with their leases on, over one in-memory hub; the test plays
 // the world and holds the clock.
 #include <gtest/gtest.h>
@@ -212,4 +213,32 @@ TEST(AgentLiveness, HeartbeatsOnlyAfterSilence) {
   }
   EXPECT_GE(cluster.leased().heartbeatsSent(), at_start + 9);
   EXPECT_LE(cluster.leased().heartbeatsSent(), at_start + 10);
+}
+
+// Another process heartbeats under a pursuer's id: the lower nonce keeps it. Given up before any world
+// state, the id can be claimed anew (`--id auto`); given up during the run, the process only stops.
+TEST(AgentLiveness, AnIdHeldByALowerNonceIsGivenUpAndSaysWhetherTheRunHadStarted) {
+  const auto rival = [](std::uint32_t id, std::uint64_t nonce) {
+    d::AgentStatusMsg m;
+    m.agent_id = id;
+    m.role = 0;
+    m.nonce = nonce;
+    m.stage = d::AgentStage::kWaitingForWorld;
+    return m;
+  };
+  Cluster before;
+  r::AgentNode& three = *before.nodes[3];  // pursuer 3, nonce 4
+  for (int k = 0; k < 3; ++k) three.handle(rival(3, 9), t0);  // a higher nonce: that one stops
+  EXPECT_FALSE(three.failed());
+  for (int k = 0; k < 3; ++k) three.handle(rival(3, 2), t0);
+  ASSERT_TRUE(three.failed());
+  EXPECT_NE(three.failure().find("another process plays agent 3 (nonce 2"), std::string::npos) << three.failure();
+  EXPECT_TRUE(three.yieldedIdBeforeStart());
+
+  Cluster during;
+  during.toAll(during.state(0), t0);
+  r::AgentNode& playing = *during.nodes[3];
+  for (int k = 0; k < 3; ++k) playing.handle(rival(3, 2), t0);
+  ASSERT_TRUE(playing.failed());
+  EXPECT_FALSE(playing.yieldedIdBeforeStart());
 }

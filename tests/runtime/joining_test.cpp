@@ -170,3 +170,22 @@ TEST(IdClaim, AClaimThatArrivesAfterItsSendersHeartbeatIsStale) {
   ASSERT_TRUE(claim.id());
   EXPECT_EQ(*claim.id(), 1u);  // not 2: nonce 10 counts once, as the holder of 0
 }
+
+// Two claimers that did not hear each other took one id; the one that gave it up claims again and, even
+// when the holder is not heard during the new claim, does not take that id a second time.
+TEST(IdClaim, AnExcludedIdIsNeverTakenAgain) {
+  const w::Scenario s = paper();
+  const r::Clock::time_point t0{};
+  r::IdClaim claim(s, w::Role::kEvader, 50, {}, t0);
+  claim.exclude(100);
+  claim.poll(t0 + milliseconds(2000));
+  ASSERT_TRUE(claim.id());
+  EXPECT_EQ(*claim.id(), 101u);
+
+  r::IdClaim none(s, w::Role::kEvader, 50, {}, t0);
+  none.exclude(100);
+  none.exclude(101);
+  none.poll(t0 + milliseconds(2000));
+  EXPECT_FALSE(none.id());
+  EXPECT_NE(none.error().find("no free evader id: the scenario has 2, 2 are taken"), std::string::npos) << none.error();
+}

@@ -55,6 +55,9 @@ class AgentNode {
   bool finished() const;                  // the world announced the end of the run
   bool failed() const;                    // the map on the wire is not the scenario's, or the id is taken
   const std::string& failure() const;     // why, when failed()
+  // failed() because another process holds this id (the lower nonce keeps it), before this agent saw any
+  // world state: an agent that took the id with `--id auto` claims another one.
+  bool yieldedIdBeforeStart() const;
   std::uint64_t rejectedMessages() const;
   // Where this pursuer's agreement stands (kIdle for an evader), and for which task epoch.
   coordinator::AgreementPhase agreementPhase() const;

@@ -45,13 +45,16 @@ struct IdClaimOptions {
 // from agents that already have one are taken; the claimers of the same role, sorted by nonce, take the
 // free ids in ascending order (the k-th lowest nonce the k-th free id). Every claimer that heard the same
 // announcements computes the same assignment; a collision left over (claimers that never heard each
-// other) is settled later by AgentNode: the lower nonce keeps the id, the other process stops.
+// other) is settled later by AgentNode: the lower nonce keeps the id; the other process, before the run
+// starts, claims again with that id excluded (exclude()), and stops once the run has started.
 class IdClaim {
  public:
   IdClaim(const world::Scenario& scenario, world::Role role, std::uint64_t nonce, IdClaimOptions options,
           Clock::time_point now);
 
   void handle(const dds::AgentStatusMsg& status, Clock::time_point now);
+  // `id` is not to be taken whatever is heard: this process gave it up to another one that holds it.
+  void exclude(std::uint32_t id);
   // The announcement to publish now, if one is due; decides once `settle` has passed.
   std::optional<dds::AgentStatusMsg> poll(Clock::time_point now);
   std::optional<std::uint32_t> id() const { return id_; }
@@ -66,6 +69,7 @@ class IdClaim {
   std::map<std::uint32_t, Clock::time_point> taken_;   // id → last heard
   std::map<std::uint64_t, Clock::time_point> rivals_;  // nonces of other claimers of the role → last heard
   std::set<std::uint64_t> settled_;                    // nonces heard under an id: no longer claimers
+  std::set<std::uint32_t> excluded_;                   // given up by this process: taken for good
   std::optional<std::uint32_t> id_;
   std::string error_;
 };
