@@ -84,7 +84,9 @@ case "$case" in
     # under test (with shared memory, one of 13 Fast DDS processes once heard none of its local peers while
     # the world heard it over UDP, and the world refused the run; docs/decisions.md).
     [ "$vendor" = fastdds ] && net+=(--dds-profile "$(profile udp-only)")
-    agent_host() { echo 2; } ;;
+    agent_host() { echo 2; }
+    episodes=4 ;;  # the viewer must be found while the world runs: a Fast DDS participant that misses the
+    # first announcements is found at the next, 3 s later (2 episodes take 2-3 s)
   container|shm_pitfall)  # the agents share host 2's network namespace, each with a /dev/shm of its own
     per_agent_shm=1
     agent_host() { echo 2; }
