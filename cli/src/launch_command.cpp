@@ -94,6 +94,8 @@ int runLaunch(const LaunchArgs& args) {
                                          "--domain",     domain,        "--out",        out,     "--spawn",
                                          args.spawn};
   world_argv.insert(world_argv.end(), common_run.begin(), common_run.end());
+  if (args.startup_ms != kDefaultStartupMs)
+    world_argv.insert(world_argv.end(), {"--startup-ms", std::to_string(args.startup_ms)});
   if (!args.coalition.empty()) world_argv.insert(world_argv.end(), {"--coalition", args.coalition});
   children.push_back({spawn(world_argv), "world"});
   auto agent = [&](std::uint32_t id, const char* role) {
@@ -103,6 +105,8 @@ int runLaunch(const LaunchArgs& args) {
     argv.insert(argv.end(), {"--heartbeat-ms", std::to_string(args.liveness.heartbeat_ms)});
     if (args.world_timeout_ms != kDefaultWorldTimeoutMs)  // only when set: an --agent-exe may predate it
       argv.insert(argv.end(), {"--world-timeout-ms", std::to_string(args.world_timeout_ms)});
+    if (args.startup_ms != kDefaultStartupMs)
+      argv.insert(argv.end(), {"--startup-ms", std::to_string(args.startup_ms)});
     if (!args.coalition.empty()) argv.insert(argv.end(), {"--coalition", args.coalition});
     children.push_back({spawn(argv), std::string(role) + " " + std::to_string(id) + " (" + argv[0] + ")"});
   };

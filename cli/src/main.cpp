@@ -39,12 +39,17 @@ void addLivenessOptions(CLI::App* command, pursuit::cli::Liveness& l) {
   addLeaseOption(command, l);
 }
 
-// DESIGN §7: an agent that hears no world state for this long exits 3, for a supervisor to restart it.
-void addWorldTimeoutOption(CLI::App* command, std::uint32_t& ms) {
-  command->add_option("--world-timeout-ms", ms,
-                      "Exit with status 3 after this long without any world map or state (waiting for the map, or "
-                      "playing), so that a supervisor can restart the agent; 0: never. Keep it longer than the "
-                      "world's --intent-timeout-ms")
+// DESIGN §7: an agent that gets no map within --startup-ms, or then hears no world state for
+// --world-timeout-ms, exits 3, for a supervisor to restart it.
+void addWorldTimeoutOptions(CLI::App* command, std::uint32_t& startup_ms, std::uint32_t& world_timeout_ms) {
+  command->add_option("--startup-ms", startup_ms,
+                      "Exit with status 3 when the world's map has not come after this long (no world on the "
+                      "domain, or this host cannot reach it); 0: wait for ever")
+      ->check(CLI::Range(0u, 3600000u));
+  command->add_option("--world-timeout-ms", world_timeout_ms,
+                      "Once the map has come, exit with status 3 after this long without any world state (the "
+                      "world stopped), so that a supervisor can restart the agent; 0: never. Keep it longer than "
+                      "the world's --intent-timeout-ms")
       ->check(CLI::Range(0u, 3600000u));
 }
 
@@ -178,12 +183,12 @@ int main(int argc, char** argv) {
                         "yamam or agr (default: the world's; a different one refuses to join)")
       ->check(CLI::IsMember({"yamam", "agr"}));
   addLivenessOptions(agent_cmd, agent.liveness);
-  addWorldTimeoutOption(agent_cmd, agent.world_timeout_ms);
+  addWorldTimeoutOptions(agent_cmd, agent.startup_ms, agent.world_timeout_ms);
   addNetworkOptions(agent_cmd, agent.network);
   agent_cmd->footer(
       "Exit status: 0 the run is over; 1 the world refused the run, another process plays this id, or DDS did "
       "not start; 2 bad arguments, or the agent refused to join (its scenario or flags differ from the world's); "
-      "3 no world map or state for --world-timeout-ms (a supervisor may restart it); 130 stopped by SIGINT/SIGTERM.");
+      "3 no world map within --startup-ms, or no world state for --world-timeout-ms (a supervisor may restart it); 130 stopped by SIGINT/SIGTERM.");
 
   pursuit::cli::LaunchArgs launch;
   CLI::App* launch_cmd = app.add_subcommand("launch", "Start the world and one process per agent, show progress, print Table 1");
@@ -199,7 +204,14 @@ int main(int argc, char** argv) {
                          "[odd=|even=|ID,ID=]PATH: run those agents (all without a selector) from another build");
   launch_cmd->add_option("--timeout", launch.timeout_s, "Stop everything and fail after this many seconds (0: never)");
   addLivenessOptions(launch_cmd, launch.liveness);
-  addWorldTimeoutOption(launch_cmd, launch.world_timeout_ms);
+  launch_cmd->add_option("--startup-ms", launch.startup_ms,
+                         "How long the world waits for every agent, and each agent for the world's map (passed on as "
+                         "their --startup-ms)")
+      ->check(CLI::Range(100u, 3600000u));
+  launch_cmd->add_option("--world-timeout-ms", launch.world_timeout_ms,
+                         "Passed on to every agent: once it has the map, it exits 3 after this long without any "
+                         "world state; 0: never")
+      ->check(CLI::Range(0u, 3600000u));
   addNetworkOptions(launch_cmd, launch.network);
 
   pursuit::cli::ViewArgs view;

@@ -300,9 +300,11 @@ int runAgent(const AgentArgs& args) {
     const auto heartbeat = std::chrono::milliseconds(args.liveness.heartbeat_ms);
     const auto began = dds::Clock::now();
     auto next_heartbeat = began, next_note = began + std::chrono::seconds(10);
-    // DESIGN §7: no world state (map or state) for --world-timeout-ms, waiting for the map or playing: the
-    // agent exits 3, so that a supervisor restarts it.
+    // DESIGN §7: no map within --startup-ms, or then no world state for --world-timeout-ms: the agent exits
+    // 3, so that a supervisor restarts it. The start-up allowance is the world's own: discovering 50 peers
+    // takes a 2-core host longer than the world's death is allowed to go unnoticed.
     const auto world_timeout = std::chrono::milliseconds(args.world_timeout_ms);
+    const auto startup = std::chrono::milliseconds(args.startup_ms);
     auto last_world = began;
     const auto worldGone = [&](dds::Clock::time_point now) {
       return world_timeout.count() > 0 && now - last_world > world_timeout;
@@ -313,8 +315,8 @@ int runAgent(const AgentArgs& args) {
       bus.receiveAll(dds::Clock::now() + kPoll, batch);
       for (dds::Message& m : batch) keep(std::move(m));
       const auto now = dds::Clock::now();
-      if (!map && worldGone(now)) {
-        std::cerr << "pursuit agent " << id << ": no world map for " << secondsText(args.world_timeout_ms)
+      if (!map && startup.count() > 0 && now - began > startup) {
+        std::cerr << "pursuit agent " << id << ": no world map for " << secondsText(args.startup_ms)
                   << " on domain " << args.domain << " (no world runs there, or this host cannot reach it; see the "
                   << "README, 'Run across machines'): exiting with status " << kExitNoWorld
                   << " so that a supervisor can restart it\n";

@@ -44,11 +44,13 @@ expect_exit(2 "--lease-ms 100 must be longer than --heartbeat-ms 100" ${PURSUIT}
 expect_exit(2 "--lease-ms 50 must be longer" ${PURSUIT} launch --scenario ${paper} --lease-ms 50)
 expect_exit(2 "--heartbeat-ms" ${PURSUIT} launch --scenario ${paper} --heartbeat-ms 0)
 expect_exit(2 "--lease-ms" ${PURSUIT} world --scenario ${paper} --lease-ms 5)
-# --world-timeout-ms (exit 3 without a world, DESIGN §7: run over DDS in tests/integration/faults.sh,
-# case world_dies) is checked before DDS starts, and --help tells its exit status.
+# --startup-ms and --world-timeout-ms (exit 3 without a world, DESIGN §7: run over DDS in
+# tests/integration/faults.sh, case world_dies) are checked before DDS starts, and --help tells the exit status.
 expect_exit(2 "--world-timeout-ms" ${PURSUIT} agent --role pursuer --id 0 --scenario ${paper} --world-timeout-ms soon)
 expect_exit(2 "--world-timeout-ms" ${PURSUIT} launch --scenario ${paper} --world-timeout-ms -5)
-expect_exit(0 "3 no world map or state for --world-timeout-ms" ${PURSUIT} agent --help)
+expect_exit(2 "--startup-ms" ${PURSUIT} agent --role pursuer --id 0 --scenario ${paper} --startup-ms later)
+expect_exit(2 "--startup-ms" ${PURSUIT} launch --scenario ${paper} --startup-ms 50)
+expect_exit(0 "3 no world map within --startup-ms, or no world state for --world-timeout-ms" ${PURSUIT} agent --help)
 expect_exit(2 "--min-tick-ms" ${PURSUIT} world --scenario ${paper} --min-tick-ms 70000)
 
 # Network options are checked before DDS starts (README, "Run across machines"); the other vendor's

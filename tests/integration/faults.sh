@@ -9,7 +9,7 @@
 #                       1, the running epoch reopened (rounds >= 2), every evader captured, the rest exit 0
 #   rejoin              kill -9 a pursuer in episode 1 (of 3), start it again once the world lost it: lost in
 #                       episode 1, on the grid from episode 2 on, every process exits 0
-#   world_dies          an agent without a world exits 3 after --world-timeout-ms; then kill -9 the world
+#   world_dies          an agent without a world exits 3 after --startup-ms; then kill -9 the world
 #                       mid-episode: every agent exits 3 within --world-timeout-ms + a margin, saying why
 #   crash_in_agreement  a pursuer started with PURSUIT_FAULT_CRASH_IN_AGREEMENT=2 dies between its advert and
 #                       its proposal of task epoch 2: lost, the others decide without it, the run ends 0
@@ -278,9 +278,9 @@ PY
     ;;
 
   world_dies)
-    # No world at all: waiting for the map, the agent gives up after --world-timeout-ms.
+    # No world at all: waiting for the map, the agent gives up after --startup-ms.
     started=$(now_ms)
-    start_agent pursuer 0 -- --world-timeout-ms 2000
+    start_agent pursuer 0 -- --startup-ms 2000
     expect_exit 3 8 0
     waited=$(( $(now_ms) - started ))
     grep -q "no world map for 2 s" "$work/agent-0.err" || fail "agent 0 did not say why it exited: $(cat "$work/agent-0.err")"

@@ -19,6 +19,10 @@ struct Liveness {
 // Nullopt when usable, else what is wrong (a lease no longer than the heartbeat loses every peer).
 std::optional<std::string> checkLiveness(const Liveness& l);
 
+// How long the world waits for its agents, and an agent for the world's map (DESIGN §7): one start-up
+// allowance on both sides. 50 processes on a 2-core host take 10-20 s to discover each other.
+inline constexpr std::uint32_t kDefaultStartupMs = 60000;
+
 struct WorldArgs {
   std::string scenario;
   std::uint32_t episodes = 1;
@@ -28,14 +32,14 @@ struct WorldArgs {
   int domain = 0;
   std::string out;
   std::uint32_t intent_timeout_ms = 2000;
-  std::uint32_t startup_ms = 30000;
+  std::uint32_t startup_ms = kDefaultStartupMs;
   std::uint32_t min_tick_ms = 0;  // pacing, 0: none
   Liveness liveness;  // the world uses the lease only
   dds::NetworkOptions network;
 };
 
-// `pursuit agent` exits with this status when it hears no world state for --world-timeout-ms (DESIGN §7),
-// so that a supervisor can restart it.
+// `pursuit agent` exits with this status when it gets no world map within --startup-ms, or hears no world
+// state for --world-timeout-ms once it has the map (DESIGN §7), so that a supervisor can restart it.
 inline constexpr int kExitNoWorld = 3;
 inline constexpr std::uint32_t kDefaultWorldTimeoutMs = 10000;
 
@@ -47,7 +51,8 @@ struct AgentArgs {
   std::optional<std::uint64_t> seed;  // default: the world's
   std::string coalition;              // default: the world's
   Liveness liveness;
-  std::uint32_t world_timeout_ms = kDefaultWorldTimeoutMs;  // no map or state for this long: exit 3 (0: never)
+  std::uint32_t startup_ms = kDefaultStartupMs;          // no map for this long: exit 3 (0: never)
+  std::uint32_t world_timeout_ms = kDefaultWorldTimeoutMs;  // then no state for this long: exit 3 (0: never)
   dds::NetworkOptions network;
 };
 
@@ -65,6 +70,7 @@ struct LaunchArgs {
   std::string log_level = "warn";       // passed on to every child
   Liveness liveness;                    // passed on to every child
   std::uint32_t world_timeout_ms = kDefaultWorldTimeoutMs;  // passed on to every agent
+  std::uint32_t startup_ms = kDefaultStartupMs;             // passed on to the world and every agent
   dds::NetworkOptions network;          // passed on to every child
 };
 

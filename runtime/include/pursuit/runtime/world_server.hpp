@@ -28,7 +28,7 @@ struct WorldOptions {
   std::string coalition = "yamam";  // recorded in the results; the agents choose it
   std::chrono::milliseconds intent_timeout{2000};
   std::chrono::milliseconds lease = kDefaultLease;    // an agent silent for longer (any message counts) is lost
-  std::chrono::milliseconds startup{30000}; // how long to wait for every agent of the scenario to appear
+  std::chrono::milliseconds startup{60000}; // how long to wait for every agent of the scenario to appear
   bool use_leases = true;                    // false in process: every agent is live and present
   std::uint64_t run_id = 1;
   bool flush_trace = false;
