@@ -97,6 +97,9 @@ int runLaunch(const LaunchArgs& args) {
   if (args.startup_ms != kDefaultStartupMs)
     world_argv.insert(world_argv.end(), {"--startup-ms", std::to_string(args.startup_ms)});
   if (!args.coalition.empty()) world_argv.insert(world_argv.end(), {"--coalition", args.coalition});
+  const std::string method = args.coalition.empty() ? scenario.coalition.method : args.coalition;
+  world_argv.insert(world_argv.end(),
+                    {"--planner", plannerFor(method, scenario.planner.kind, args.planner, args.agr_planner)});
   children.push_back({spawn(world_argv), "world"});
   auto agent = [&](std::uint32_t id, const char* role) {
     std::vector<std::string> argv = {exeFor(id, args), "--log-level", args.log_level, "agent", "--role", role,

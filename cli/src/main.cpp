@@ -22,7 +22,8 @@ struct SimArgs {
   std::string scenario;
   std::uint32_t episodes = 1;
   std::vector<std::string> coalitions;
-  std::string planner;
+  std::string planner;      // every method's (default: YAMAM the scenario's, AGR `agr_planner`)
+  std::string agr_planner;  // AGR's (default: shortest, the paper's MDP planner; or `planner` when given)
   std::optional<std::uint64_t> seed;
   std::string spawn = "scenario";
   std::string out;
@@ -74,12 +75,13 @@ int runSim(const SimArgs& args) {
     std::cerr << "pursuit sim: " << loaded.error().message << "\n";
     return kUsageError;
   }
-  pursuit::world::Scenario scenario = std::move(loaded).value();
-  if (!args.planner.empty()) scenario.planner.kind = args.planner;
+  const pursuit::world::Scenario base = std::move(loaded).value();
   std::vector<std::string> methods = args.coalitions;
-  if (methods.empty()) methods.push_back(scenario.coalition.method);
+  if (methods.empty()) methods.push_back(base.coalition.method);
   std::vector<pursuit::cli::RunResult> runs;
   for (const std::string& method : methods) {
+    pursuit::world::Scenario scenario = base;
+    scenario.planner.kind = pursuit::cli::plannerFor(method, base.planner.kind, args.planner, args.agr_planner);
     pursuit::cli::SimOptions options;
     options.coalition = method;
     options.episodes = args.episodes;
@@ -100,14 +102,9 @@ int runSim(const SimArgs& args) {
       return 1;
     }
   }
-  std::cout << "Table 1 (" << scenario.name << ", " << scenario.planner.kind << ", spawn " << args.spawn << ", "
-            << args.episodes << " episodes)\n"
+  std::cout << "Table 1 (" << base.name << ", spawn " << args.spawn << ", " << args.episodes << " episodes, seed "
+            << args.seed.value_or(base.seed) << ")\n"
             << pursuit::cli::formatTable1(runs);
-  if (runs.size() == 2) {
-    const double a = pursuit::cli::summarize(runs[0]).mean_capture_time;
-    const double b = pursuit::cli::summarize(runs[1]).mean_capture_time;
-    if (b > 0) std::cout << "capture-time ratio " << runs[0].coalition << "/" << runs[1].coalition << ": " << a / b << "\n";
-  }
   return 0;
 }
 
@@ -130,7 +127,12 @@ int main(int argc, char** argv) {
                       "yamam or agr (default: the scenario's); 'yamam,agr' runs both with the same seeds")
       ->delimiter(',')
       ->check(CLI::IsMember({"yamam", "agr"}));
-  sim_cmd->add_option("--planner", sim.planner, "qlearning, shortest or greedy (default: the scenario's)")
+  sim_cmd->add_option("--planner", sim.planner,
+                      "qlearning, shortest or greedy, for every method (default: YAMAM the scenario's, AGR "
+                      "--agr-planner's)")
+      ->check(CLI::IsMember({"qlearning", "shortest", "greedy"}));
+  sim_cmd->add_option("--agr-planner", sim.agr_planner,
+                      "AGR's planner (default: shortest, the paper's MDP planner for AGR, unless --planner is given)")
       ->check(CLI::IsMember({"qlearning", "shortest", "greedy"}));
   sim_cmd->add_option("--seed", sim.seed, "Run seed (default: the scenario's)");
   sim_cmd->add_option("--spawn", sim.spawn, "scenario: the fixed start cells; random: seeded random cells per episode")
@@ -154,6 +156,10 @@ int main(int argc, char** argv) {
   world_cmd->add_option("--spawn", world.spawn, "scenario or random")->check(CLI::IsMember({"scenario", "random"}));
   world_cmd->add_option("--coalition", world.coalition, "yamam or agr, as the agents run it (recorded in results.json)")
       ->check(CLI::IsMember({"yamam", "agr"}));
+  world_cmd->add_option("--planner", world.planner,
+                        "qlearning, shortest or greedy (default: the scenario's); announced with the map, the "
+                        "agents take it")
+      ->check(CLI::IsMember({"qlearning", "shortest", "greedy"}));
   world_cmd->add_option("--domain", world.domain, "DDS domain id (0..231)")->check(CLI::Range(0, 231));
   world_cmd->add_option("--out", world.out, "Folder for results.json and trace.jsonl");
   world_cmd->add_option("--intent-timeout-ms", world.intent_timeout_ms, "A missing intent counts as stay after this")
@@ -182,6 +188,9 @@ int main(int argc, char** argv) {
   agent_cmd->add_option("--coalition", agent.coalition,
                         "yamam or agr (default: the world's; a different one refuses to join)")
       ->check(CLI::IsMember({"yamam", "agr"}));
+  agent_cmd->add_option("--planner", agent.planner,
+                        "qlearning, shortest or greedy (default: the world's; a different one refuses to join)")
+      ->check(CLI::IsMember({"qlearning", "shortest", "greedy"}));
   addLivenessOptions(agent_cmd, agent.liveness);
   addWorldTimeoutOptions(agent_cmd, agent.startup_ms, agent.world_timeout_ms);
   addNetworkOptions(agent_cmd, agent.network);
@@ -197,6 +206,13 @@ int main(int argc, char** argv) {
   launch_cmd->add_option("--seed", launch.seed, "Run seed (default: the scenario's)");
   launch_cmd->add_option("--coalition", launch.coalition, "yamam or agr (default: the scenario's)")
       ->check(CLI::IsMember({"yamam", "agr"}));
+  launch_cmd->add_option("--planner", launch.planner,
+                         "qlearning, shortest or greedy (default: YAMAM the scenario's, AGR --agr-planner's)")
+      ->check(CLI::IsMember({"qlearning", "shortest", "greedy"}));
+  launch_cmd->add_option("--agr-planner", launch.agr_planner,
+                         "AGR's planner (default: shortest, the paper's MDP planner for AGR, unless --planner is "
+                         "given)")
+      ->check(CLI::IsMember({"qlearning", "shortest", "greedy"}));
   launch_cmd->add_option("--spawn", launch.spawn, "scenario or random")->check(CLI::IsMember({"scenario", "random"}));
   launch_cmd->add_option("--domain", launch.domain, "DDS domain id (0..231)")->check(CLI::Range(0, 231));
   launch_cmd->add_option("--out", launch.out, "Folder for results.json and trace.jsonl (default out/launch)");

@@ -92,6 +92,13 @@ std::optional<std::string> checkLiveness(const Liveness& l) {
 }
 
 bool stopRequested() { return g_stop != 0; }
+std::string plannerFor(const std::string& method, const std::string& scenario_planner, const std::string& planner,
+                       const std::string& agr_planner) {
+  if (!planner.empty()) return planner;
+  if (method == "agr") return agr_planner.empty() ? "shortest" : agr_planner;
+  return scenario_planner;
+}
+
 void installStopHandlers() {
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
@@ -100,6 +107,7 @@ void installStopHandlers() {
 int runWorld(const WorldArgs& args) {
   auto scenario = load(args.scenario, "world");
   if (!scenario) return kUsageError;
+  if (!args.planner.empty()) scenario->planner.kind = args.planner;  // announced with the map
   runtime::WorldOptions options;
   options.episodes = args.episodes;
   options.seed = args.seed.value_or(scenario->seed);
@@ -334,7 +342,7 @@ int runAgent(const AgentArgs& args) {
       }
     }
     if (stopRequested()) return 130;
-    auto settings = runtime::settingsFromWorld(*scenario, *map, args.seed, args.coalition);
+    auto settings = runtime::settingsFromWorld(*scenario, *map, args.seed, args.coalition, args.planner);
     if (!settings) {
       std::cerr << "pursuit agent " << id << ": refusing to join the run: " << settings.error().message << "\n";
       waiting.stage = dds::AgentStage::kRefused;  // so that the world's report names this agent and why
@@ -346,6 +354,7 @@ int runAgent(const AgentArgs& args) {
       return kUsageError;
     }
     for (const std::string& note : settings.value().notes) spdlog::warn("agent {}: {}", id, note);
+    scenario->planner.kind = settings.value().planner;
 
     runtime::AgentNodeOptions options;
     options.heartbeat = heartbeat;

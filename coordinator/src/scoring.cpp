@@ -12,6 +12,25 @@ double maxDistance(const CoalitionProblem& p) {
   return std::hypot(static_cast<double>(p.width - 1), static_cast<double>(p.height - 1));
 }
 
+// The integer score is TSD (eq. 5) split into what each member adds and what the group's Tying adds:
+// Ω (eq. 1) and Dist (eq. 2) are means over the Ψ_j members and eq. (5) is linear in both, so
+//   TSD(G, j) = Σ_{i ∈ G} TSD(Ω = ω_i, DistScore_ij, Tying = 0) / Ψ_j + TSD(Ω = 0, DistScore = 0, Tying).
+// Both parts are computed with the functions of the equations, so there is one copy of each formula
+// (and of the D_max = 0 guard of a 1 × 1 grid); tests/coordinator/skills_test.cpp holds the sum to
+// coalitionTaskSkillDegree on random instances.
+double memberShare(const PursuerInput& q, const EvaderInput& e, double dmax, const SkillWeights& w) {
+  const double omega = pursuerProcessingDegree(q.tasks_achieved, q.tasks_affected);
+  const Cell cells[] = {q.pos};
+  const double degrees[] = {omega};
+  return taskSkillDegree(taskProcessingDegree(degrees), goalDistanceScore(averageGoalDistance(cells, e.pos), dmax),
+                         0.0, w) /
+         static_cast<double>(e.required);
+}
+
+double tyingShare(double tying, const SkillWeights& w) {
+  return taskSkillDegree(0.0, 0.0, tying, w);  // η2 · 0: the distance share is the members'
+}
+
 template <typename T>
 std::vector<T> sortedById(std::vector<T> items) {
   std::sort(items.begin(), items.end(), [](const T& a, const T& b) { return a.id < b.id; });
@@ -94,22 +113,16 @@ ScoredProblem prepare(const CoalitionProblem& problem) {
   const SkillWeights& w = problem.weights;
   const double dmax = maxDistance(problem);
   s.pair.assign(s.evaders.size(), std::vector<std::int64_t>(s.pursuers.size()));
-  for (std::size_t j = 0; j < s.evaders.size(); ++j) {
-    const double share = 1.0 / (static_cast<double>(s.evaders[j].required) * w.sum());
-    for (std::size_t i = 0; i < s.pursuers.size(); ++i) {
-      const auto& q = s.pursuers[i];
-      const double omega = pursuerProcessingDegree(q.tasks_achieved, q.tasks_affected);
-      const double closeness = 1.0 - world::euclideanDistance(q.pos, s.evaders[j].pos) / dmax;
-      s.pair[j][i] = toScoreUnits((w.omega * omega + w.dist * closeness) * share);
-    }
-  }
+  for (std::size_t j = 0; j < s.evaders.size(); ++j)
+    for (std::size_t i = 0; i < s.pursuers.size(); ++i)
+      s.pair[j][i] = toScoreUnits(memberShare(s.pursuers[i], s.evaders[j], dmax, w));
   std::map<std::uint32_t, int> pursuer_index, evader_index;
   for (std::size_t i = 0; i < s.pursuers.size(); ++i) pursuer_index[s.pursuers[i].id] = static_cast<int>(i);
   for (std::size_t j = 0; j < s.evaders.size(); ++j) evader_index[s.evaders[j].id] = static_cast<int>(j);
   for (const TyingEntry& t : problem.tying) {
     auto e = evader_index.find(t.evader);
     if (e == evader_index.end() || t.pursuers.size() != s.evaders[e->second].required) continue;
-    TiedGroup g{e->second, {}, toScoreUnits(w.tying * t.value / w.sum())};
+    TiedGroup g{e->second, {}, toScoreUnits(tyingShare(t.value, w))};
     for (std::uint32_t id : t.pursuers) {
       auto p = pursuer_index.find(id);
       if (p == pursuer_index.end()) break;

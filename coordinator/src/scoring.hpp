@@ -12,13 +12,13 @@ namespace pursuit::coordinator::detail {
 struct TiedGroup {
   int evader = 0;             // index into ScoredProblem::evaders
   std::vector<int> members;   // indices into ScoredProblem::pursuers, ascending
-  std::int64_t bonus = 0;     // round(1e9 · η3 · Tying / Σ η)
+  std::int64_t bonus = 0;     // round(1e9 · TSD(0, 0, Tying)) = round(1e9 · η3 · Tying / Σ η)
 };
 
 struct ScoredProblem {
   std::vector<PursuerInput> pursuers;  // ascending id
   std::vector<EvaderInput> evaders;    // the selected ones, ascending id
-  // pair[j][i]: round(1e9 · (η1·ω_i + η2·(1 − d_ij / D_max)) / (Ψ_j · Σ η)), the member's share of TSD(G, j).
+  // pair[j][i]: round(1e9 · TSD(Ω = ω_i, DistScore_ij, Tying = 0) / Ψ_j), the member's share of TSD(G, j).
   std::vector<std::vector<std::int64_t>> pair;
   std::vector<TiedGroup> tied;  // bonus > 0 only, one per (evader, member set)
 

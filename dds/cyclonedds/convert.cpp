@@ -44,6 +44,7 @@ void toWire(const GridMapMsg& m, GridMapWire& w) {
   w.sample.run_id = m.run_id;
   w.sample.seed = m.seed;
   copyString(w.sample.coalition, m.coalition);
+  copyString(w.sample.planner, m.planner);
   w.sample.scenario_digest = m.scenario_digest;
   w.scenario_text.assign(m.scenario_text.begin(), m.scenario_text.end());
   point(w.sample.scenario_text, w.scenario_text, bounds::kScenarioText);
@@ -58,6 +59,7 @@ Message fromWire(const pursuit_GridMap& w) {
   m.run_id = w.run_id;
   m.seed = w.seed;
   m.coalition = stringOf(w.coalition);
+  m.planner = stringOf(w.planner);
   m.scenario_digest = w.scenario_digest;
   const auto text = copyOf(w.scenario_text);
   m.scenario_text.assign(text.begin(), text.end());

@@ -20,6 +20,7 @@ std::vector<T> bounded(const std::vector<T>& v, std::size_t bound) {
   w.run_id(m.run_id);
   w.seed(m.seed);
   w.coalition(m.coalition.substr(0, 16));
+  w.planner(m.planner.substr(0, 16));
   w.scenario_digest(m.scenario_digest);
   w.scenario_text(bounded(std::vector<std::uint8_t>(m.scenario_text.begin(), m.scenario_text.end()), bounds::kScenarioText));
   return w;
@@ -34,6 +35,7 @@ GridMapMsg fromWire(const ::pursuit::GridMap& w) {
   m.run_id = w.run_id();
   m.seed = w.seed();
   m.coalition = w.coalition().to_string();
+  m.planner = w.planner().to_string();
   m.scenario_digest = w.scenario_digest();
   m.scenario_text.assign(w.scenario_text().begin(), w.scenario_text().end());
   return m;

@@ -7,7 +7,8 @@
 namespace pursuit::runtime {
 
 Result<RunSettings> settingsFromWorld(const world::Scenario& ours, const dds::GridMapMsg& map,
-                                      std::optional<std::uint64_t> seed, const std::string& coalition) {
+                                      std::optional<std::uint64_t> seed, const std::string& coalition,
+                                      const std::string& planner) {
   if (map.scenario_digest != world::scenarioDigest(ours)) {
     std::string why = "its scenario (" + ours.source + ") differs from the world's ('" + map.scenario + "'):";
     for (const std::string& line : world::scenarioDifferences(ours, map.scenario_text, "the world's"))
@@ -19,6 +20,10 @@ Result<RunSettings> settingsFromWorld(const world::Scenario& ours, const dds::Gr
   if (!coalition.empty() && coalition != s.coalition)
     return Error{"--coalition " + coalition + " here, but the world runs " + s.coalition +
                  " (leave --coalition out to take the world's)"};
+  s.planner = map.planner.empty() ? ours.planner.kind : map.planner;
+  if (!planner.empty() && planner != s.planner)
+    return Error{"--planner " + planner + " here, but the world runs " + s.planner +
+                 " (leave --planner out to take the world's)"};
   s.seed = seed.value_or(map.seed);
   if (seed && *seed != map.seed)
     s.notes.push_back("--seed " + std::to_string(*seed) + " here, the world's run has seed " + std::to_string(map.seed) +

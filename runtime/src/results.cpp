@@ -86,19 +86,41 @@ nlohmann::json toJson(const RunResult& run) {
 std::string formatTable1(const std::vector<RunResult>& runs) {
   std::ostringstream out;
   char line[256];
-  std::snprintf(line, sizeof line, "%-8s %8s %22s %8s %9s %10s %14s\n", "method", "episodes",
+  std::snprintf(line, sizeof line, "%-26s %8s %22s %8s %9s %10s %14s\n", "method + planner", "episodes",
                 "capture time mean±sd", "median", "captured", "mean Ω", "evader utility");
   out << line;
   for (const RunResult& r : runs) {
     const Summary s = summarize(r);
     char cell[64];
     std::snprintf(cell, sizeof cell, "%.1f ± %.1f", s.mean_capture_time, s.stddev_capture_time);
-    std::snprintf(line, sizeof line, "%-8s %8u %22s %8.1f %8.1f%% %9.3f %13.2f%%\n", r.coalition.c_str(),
-                  s.episodes, cell, s.median_capture_time, 100.0 * s.capture_rate, s.mean_omega,
-                  100.0 * s.mean_evader_utility);
+    const std::string method = r.coalition + " + " + r.planner;
+    std::snprintf(line, sizeof line, "%-26s %8u %22s %8.1f %8.1f%% %9.3f %13.2f%%\n", method.c_str(), s.episodes,
+                  cell, s.median_capture_time, 100.0 * s.capture_rate, s.mean_omega, 100.0 * s.mean_evader_utility);
+    out << line;
+  }
+  for (const PaperRow& p : paperTable1()) {
+    std::snprintf(line, sizeof line, "%-26s %8s %22.3f %8s %9s %10.2f %13.2f%%\n", p.label, "", p.capture_time, "",
+                  "", p.omega, p.evader_utility_percent);
+    out << line;
+  }
+  const auto mean_of = [&](const char* method) -> std::optional<double> {
+    for (const RunResult& r : runs)
+      if (r.coalition == method) return summarize(r).mean_capture_time;
+    return std::nullopt;
+  };
+  const auto yamam = mean_of("yamam"), agr = mean_of("agr");
+  if (yamam && agr && *agr > 0) {
+    std::snprintf(line, sizeof line, "capture-time ratio yamam/agr: %.3f (the paper's: %.3f)\n", *yamam / *agr,
+                  paperTable1()[1].capture_time / paperTable1()[0].capture_time);
     out << line;
   }
   return out.str();
+}
+
+const std::array<PaperRow, 2>& paperTable1() {
+  static const std::array<PaperRow, 2> rows{{{"paper: AGR (MDP)", 111.925, 0.44, 67.09},
+                                             {"paper: YAMAM (Q-learning)", 74.0, 0.52, 65.81}}};
+  return rows;
 }
 
 }  // namespace pursuit::runtime

@@ -475,6 +475,7 @@ void WorldServer::start(Clock::time_point now) {
   map.run_id = s_->options.run_id;
   map.seed = s_->options.seed;
   map.coalition = s_->options.coalition;
+  map.planner = s_->scenario.planner.kind;
   map.scenario_text = world::scenarioText(s_->scenario);
   map.scenario_digest = s_->scenario_digest;
   s_->bus.publish(map);

@@ -83,3 +83,14 @@ foreach(f results.json trace.jsonl)
     message(FATAL_ERROR "sim did not write ${f}")
   endif()
 endforeach()
+
+# The paper's pairing (Table 1): YAMAM with the scenario's planner, AGR with `shortest`, in one table beside
+# the paper's values; --agr-planner and --planner override it.
+expect_exit(0 "yamam \\+ qlearning .*agr \\+ shortest .*paper: AGR \\(MDP\\) .*paper: YAMAM \\(Q-learning\\) .*capture-time ratio yamam/agr: [0-9.]+ \\(the paper's: 0.661\\)"
+            ${PURSUIT} sim --scenario ${paper} --episodes 1 --coalition yamam,agr)
+expect_exit(0 "yamam \\+ qlearning .*agr \\+ qlearning" ${PURSUIT} sim --scenario ${paper} --episodes 1 --coalition yamam,agr --agr-planner qlearning)
+expect_exit(0 "yamam \\+ greedy .*agr \\+ greedy" ${PURSUIT} sim --scenario ${paper} --episodes 1 --coalition yamam,agr --planner greedy)
+expect_exit(0 "agr \\+ shortest" ${PURSUIT} sim --scenario ${paper} --episodes 1 --coalition agr)
+expect_exit(2 "--agr-planner" ${PURSUIT} sim --scenario ${paper} --agr-planner fast)
+expect_exit(2 "--planner" ${PURSUIT} world --scenario ${paper} --planner fast)
+expect_exit(2 "--planner" ${PURSUIT} agent --role pursuer --id 0 --scenario ${paper} --planner fast)

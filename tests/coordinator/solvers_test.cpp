@@ -4,6 +4,10 @@
 #include "pursuit/coordinator/coalition.hpp"
 #include "print.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <random>
+
 namespace c = pursuit::coordinator;
 
 namespace {
@@ -137,4 +141,59 @@ TEST(Validation, NamesTheBadField) {
   expectError(p, "weights");
   p.weights = {-1, 1, 1};
   expectError(p, "weights.omega");
+}
+
+// The integer score that chooses the coalition and the TSD of eq. (5) are one formula (DESIGN §4): on random
+// instances, with and without Tying, every coalition's score is the sum of its groups' TSD in units of
+// 1e-9, up to the rounding of each of its terms (one per member and one per tied group).
+TEST(Score, IsTheSumOfTheGroupsTaskSkillDegree) {
+  std::mt19937_64 rng(20261214);
+  auto uniform = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  for (int instance = 0; instance < 2000; ++instance) {
+    c::CoalitionProblem p;
+    p.width = uniform(1, 90);
+    p.height = uniform(1, 90);
+    p.weights = {uniform(0, 4) * 0.5, uniform(0, 4) * 0.5, uniform(1, 4) * 0.5};
+    const int pursuers = uniform(2, 9);
+    for (int i = 0; i < pursuers; ++i) {
+      const auto affected = static_cast<std::uint32_t>(uniform(0, 6));
+      p.pursuers.push_back({static_cast<std::uint32_t>(i * 3),
+                            {uniform(0, p.width - 1), uniform(0, p.height - 1)},
+                            static_cast<std::uint32_t>(uniform(0, static_cast<int>(affected))), affected});
+    }
+    const auto psi = static_cast<std::uint32_t>(uniform(1, pursuers / 2));
+    p.evaders = {{5, {uniform(0, p.width - 1), uniform(0, p.height - 1)}, psi},
+                 {9, {uniform(0, p.width - 1), uniform(0, p.height - 1)}, psi}};
+    if (instance % 3 == 0) p.pursuers[0].pos = p.evaders[0].pos;  // a pursuer on the evader's cell
+    std::vector<std::uint32_t> ids;
+    for (const auto& q : p.pursuers) ids.push_back(q.id);
+    std::shuffle(ids.begin(), ids.end(), rng);
+    std::vector<c::Group> g = {{5, {ids.begin(), ids.begin() + psi}}, {9, {ids.begin() + psi, ids.begin() + 2 * psi}}};
+    for (auto& group : g) std::sort(group.pursuers.begin(), group.pursuers.end());
+    if (instance % 2 == 0) p.tying.push_back({9, g[1].pursuers, uniform(0, 10) / 10.0});
+    ASSERT_FALSE(c::validateProblem(p)) << *c::validateProblem(p);
+    const double tsd_sum = c::coalitionTaskSkillDegree(p, g) * static_cast<double>(g.size());
+    ASSERT_TRUE(std::isfinite(tsd_sum)) << "grid " << p.width << "x" << p.height;
+    const double terms = 2.0 * psi + 1;
+    EXPECT_NEAR(static_cast<double>(c::coalitionScore(p, g)) * 1e-9, tsd_sum, (terms * 0.5 + 1) * 1e-9)
+        << "instance " << instance << ", grid " << p.width << "x" << p.height;
+  }
+}
+
+// A 1 × 1 grid (D_max = 0) has every pursuer on the evader's cell: DistScore is 1, not 0/0, in the score
+// and in the TSD alike, and the solvers agree.
+TEST(Score, OneByOneGridHasNoZeroOverZero) {
+  c::CoalitionProblem p;
+  p.width = p.height = 1;
+  p.pursuers = {{0, {0, 0}, 1, 2}, {1, {0, 0}, 0, 0}};
+  p.evaders = {{7, {0, 0}, 2}};
+  ASSERT_FALSE(c::validateProblem(p));
+  for (const char* name : {"exact", "enumerate"}) {
+    const auto s = c::makeCoalitionSolver(name)->solve(p);
+    ASSERT_EQ(s.coalition.groups.size(), 1u) << name;
+    // TSD = (η1 · (0.5 + 0.1) / 2 + η2 · 1 + η3 · 0) / 3
+    EXPECT_NEAR(s.coalition.tsd, (0.3 + 1.0) / 3.0, 1e-12) << name;
+    EXPECT_EQ(s.coalition.score, c::coalitionScore(p, s.coalition.groups)) << name;
+    EXPECT_NEAR(static_cast<double>(s.coalition.score) * 1e-9, s.coalition.tsd, 2e-9) << name;
+  }
 }

@@ -76,6 +76,24 @@ TEST(SettingsFromWorld, ADifferentMethodRefuses) {
   EXPECT_TRUE(r::settingsFromWorld(s, mapOf(s, 7, "yamam"), std::nullopt, "yamam").ok());
 }
 
+// The planner is the world's, like the method (the paper's pairing runs one scenario file with two
+// planners): an agent takes it, and one told another planner refuses, naming both.
+TEST(SettingsFromWorld, TakesTheWorldsPlannerAndRefusesAnother) {
+  const w::Scenario s = paper();  // qlearning
+  d::GridMapMsg map = mapOf(s, 7, "agr");
+  map.planner = "shortest";
+  auto got = r::settingsFromWorld(s, map, std::nullopt, "");
+  ASSERT_TRUE(got.ok()) << got.error().message;
+  EXPECT_EQ(got.value().planner, "shortest");
+  EXPECT_TRUE(r::settingsFromWorld(s, map, std::nullopt, "", "shortest").ok());
+  auto refused = r::settingsFromWorld(s, map, std::nullopt, "", "qlearning");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("--planner qlearning here, but the world runs shortest"), std::string::npos)
+      << refused.error().message;
+  map.planner.clear();  // a map without one: the scenario's
+  EXPECT_EQ(r::settingsFromWorld(s, map, std::nullopt, "").value().planner, s.planner.kind);
+}
+
 TEST(SettingsFromWorld, ADifferentScenarioRefusesNamingTheDifference) {
   const w::Scenario ours = paper();
   w::Scenario theirs = ours;

@@ -17,12 +17,13 @@ w::Scenario paper() { return pursuit::testing::paperScenario(); }
 
 }  // namespace
 
-TEST(ScenarioDescription, NameSeedAndMethodAreNotPartOfIt) {
+TEST(ScenarioDescription, NameSeedMethodAndPlannerAreNotPartOfIt) {
   const w::Scenario a = paper();
   w::Scenario b = a;
   b.name = "copy";
   b.seed = 99;
   b.coalition.method = "agr";
+  b.planner.kind = "shortest";  // announced by the world with the map, like the method
   b.source = "elsewhere.yaml";
   EXPECT_EQ(w::scenarioDigest(a), w::scenarioDigest(b));
   EXPECT_TRUE(w::scenarioDifferences(a, w::scenarioText(b), "the world's").empty());
@@ -38,7 +39,6 @@ TEST(ScenarioDescription, EveryGameSettingChangesTheDigest) {
   const w::Scenario a = paper();
   std::vector<std::function<void(w::Scenario&)>> edits = {
       [](w::Scenario& s) { s.planner.alpha = 0.2; },
-      [](w::Scenario& s) { s.planner.kind = "shortest"; },
       [](w::Scenario& s) { s.pursuers[3].start.x -= 1; },
       [](w::Scenario& s) { s.evaders[0].required = 3; },
       [](w::Scenario& s) { s.evaders[1].policy.flee_probability = 0.7; },

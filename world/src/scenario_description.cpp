@@ -66,7 +66,6 @@ std::vector<std::string> describeScenario(const Scenario& s) {
   out.push_back("coalition.weights: " + exact(c.weight_omega) + "," + exact(c.weight_dist) + "," + exact(c.weight_tying));
   out.push_back("coalition.tying: " + exact(c.tying_step) + "," + exact(c.tying_first));
   const auto& p = s.planner;
-  out.push_back("planner.kind: " + p.kind);
   out.push_back("planner.alpha: " + exact(p.alpha));
   out.push_back("planner.gamma: " + exact(p.gamma));
   out.push_back("planner.epsilon: " + exact(p.epsilon_start) + "," + exact(p.epsilon_end) + "," + exact(p.epsilon_decay));

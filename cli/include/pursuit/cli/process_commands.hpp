@@ -23,12 +23,19 @@ std::optional<std::string> checkLiveness(const Liveness& l);
 // allowance on both sides. 50 processes on a 2-core host take 10-20 s to discover each other.
 inline constexpr std::uint32_t kDefaultStartupMs = 60000;
 
+// The planner a run of `method` uses (the paper's pairing, Table 1): `planner` when given, else AGR's
+// `agr_planner` (default shortest, the paper's MDP planner for AGR) for AGR and `scenario_planner` for
+// YAMAM.
+std::string plannerFor(const std::string& method, const std::string& scenario_planner, const std::string& planner,
+                       const std::string& agr_planner);
+
 struct WorldArgs {
   std::string scenario;
   std::uint32_t episodes = 1;
   std::optional<std::uint64_t> seed;
   std::string spawn = "scenario";
   std::string coalition;  // recorded in results.json; the agents choose it
+  std::string planner;    // default: the scenario's; announced with the map, the agents take it
   int domain = 0;
   std::string out;
   std::uint32_t intent_timeout_ms = 2000;
@@ -50,6 +57,7 @@ struct AgentArgs {
   int domain = 0;
   std::optional<std::uint64_t> seed;  // default: the world's
   std::string coalition;              // default: the world's
+  std::string planner;                // default: the world's
   Liveness liveness;
   std::uint32_t startup_ms = kDefaultStartupMs;          // no map for this long: exit 3 (0: never)
   std::uint32_t world_timeout_ms = kDefaultWorldTimeoutMs;  // then no state for this long: exit 3 (0: never)
@@ -61,6 +69,8 @@ struct LaunchArgs {
   std::uint32_t episodes = 1;
   std::optional<std::uint64_t> seed;
   std::string coalition;
+  std::string planner;      // passed on to the world (see plannerFor), whose map announces it to the agents
+  std::string agr_planner;  // AGR's, when `planner` is not given (default shortest)
   std::string spawn = "scenario";
   int domain = 0;
   std::string out;

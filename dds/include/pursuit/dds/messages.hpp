@@ -37,6 +37,7 @@ struct GridMapMsg {
   // The run's configuration (DESIGN §7: one run, one configuration).
   std::uint64_t seed = 0;
   std::string coalition;             // yamam or agr
+  std::string planner;               // qlearning, shortest or greedy
   std::uint64_t scenario_digest = 0;  // world::scenarioDigest of scenario_text
   std::string scenario_text;          // world::describeScenario, one "key: value" line per setting
 };

@@ -25,14 +25,16 @@ using Clock = std::chrono::steady_clock;
 struct RunSettings {
   std::uint64_t seed = 0;
   std::string coalition;
+  std::string planner;
   std::vector<std::string> notes;
 };
 
 // The run's settings from the world's map: the world's seed unless `seed` is given, the world's coalition
-// method (a `coalition` flag that differs is an error), or an error that names every difference between
-// `ours` and the world's scenario.
+// method and planner (a `coalition` or `planner` flag that differs is an error), or an error that names
+// every difference between `ours` and the world's scenario.
 Result<RunSettings> settingsFromWorld(const world::Scenario& ours, const dds::GridMapMsg& map,
-                                      std::optional<std::uint64_t> seed, const std::string& coalition);
+                                      std::optional<std::uint64_t> seed, const std::string& coalition,
+                                      const std::string& planner = {});
 
 struct IdClaimOptions {
   std::chrono::milliseconds settle{2000};     // how long claimers listen before they take an id

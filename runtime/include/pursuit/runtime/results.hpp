@@ -1,6 +1,7 @@
 // The results of a run (DESIGN §3 metrics, `results.json`), the same for `sim` and the DDS world.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -79,6 +80,17 @@ struct Summary {
 Summary summarize(const RunResult& run);
 nlohmann::json toJson(const RunResult& run);
 // Rows shaped like the paper's Table 1, one per run.
+// One row per run ("yamam + qlearning", ...), then the paper's two rows, then the ratio of the mean capture
+// times of YAMAM and AGR beside the paper's (when both methods ran).
 std::string formatTable1(const std::vector<RunResult>& runs);
+
+// Table 1 of the paper: AGR (its pursuers plan with an MDP) and YAMAM (Q-learning), 40 episodes.
+struct PaperRow {
+  const char* label;
+  double capture_time;  // mean capture time, ticks
+  double omega;         // mean task processing degree
+  double evader_utility_percent;
+};
+const std::array<PaperRow, 2>& paperTable1();  // AGR, then YAMAM
 
 }  // namespace pursuit::runtime

@@ -1,8 +1,9 @@
 // The canonical description of a scenario (DESIGN §7, one run, one configuration): one "key: value" line
 // per setting that changes the game, in a fixed order, so that processes started on several machines with
 // their own copies of a scenario can tell whether they play the same one and, when not, name the
-// difference. The name, the source file, the seed and the coalition method are not part of it: the world
-// announces the run's seed and method on their own. Pure functions; any thread.
+// difference. The name, the source file, the seed, the coalition method and the planner are not part of
+// it: the world announces the run's seed, method and planner on their own (so that one scenario file
+// serves the paper's pairing, YAMAM with Q-learning against AGR with `shortest`). Pure functions; any thread.
 #pragma once
 
 #include <cstdint>
