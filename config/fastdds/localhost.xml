@@ -29,4 +29,16 @@
       </builtin>
     </rtps>
   </participant>
+  <!-- Reliable writers heartbeat every 200 ms instead of the backend's 50 ms (kept for lossy networks and
+       late joiners across hosts): with 50 pursuers on a 2-core host, every writer's heartbeat to each of
+       50 readers (and their acknowledgements) starved the agents, leases ran out and the agreement
+       collapsed (29 rounds at 50 ms, 13 at 100 ms; 1 round in 4 of 5 epochs at 200 ms; docs/benchmarks.md). -->
+  <data_writer profile_name="pursuit_localhost_writer" is_default_profile="true">
+    <times>
+      <heartbeatPeriod>
+        <sec>0</sec>
+        <nanosec>200000000</nanosec>
+      </heartbeatPeriod>
+    </times>
+  </data_writer>
 </profiles>

@@ -32,7 +32,8 @@ namespace {
 namespace f = eprosima::fastdds::dds;
 
 // DESIGN §7: every topic reliable except the heartbeat; transient-local for map, state and the coalition
-// topics; keep-last 1 (per key). Writers heartbeat every 50 ms so that late readers get the history at once.
+// topics; keep-last 1 (per key). Writers heartbeat every 50 ms so that late readers get the history at once
+// and a lost sample is repaired soon, unless the profile's default data_writer sets its own period.
 constexpr int kReaderDepth = 16;
 
 void applyQos(Topic t, f::DataWriterQos& w, f::DataReaderQos& r) {
@@ -47,7 +48,9 @@ void applyQos(Topic t, f::DataWriterQos& w, f::DataReaderQos& r) {
   // Readers keep a few samples per key, so that a second writer of the same key (a stale or a hostile
   // one) cannot push an agent's own sample out before the listener takes it.
   r.history().depth = kReaderDepth;
-  w.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50'000'000);
+  // Unless a profile set another period (config/fastdds/localhost.xml does: many processes on one host).
+  if (w.reliable_writer_qos().times.heartbeatPeriod == f::DATAWRITER_QOS_DEFAULT.reliable_writer_qos().times.heartbeatPeriod)
+    w.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50'000'000);
   // No heartbeat piggybacked on every sample: each one makes every reader schedule an acknowledgement, a
   // wake-up of its event thread; the periodic heartbeat above acknowledges in batches.
   w.reliable_writer_qos().disable_heartbeat_piggyback = true;
@@ -212,8 +215,9 @@ class FastDdsBus final : public Bus {
     const std::string name(topicName(t));
     topics_[i] = participant_->create_topic(name, type.get_type_name(), f::TOPIC_QOS_DEFAULT);
     if (!topics_[i]) return "Fast DDS refused to create topic " + name;
-    f::DataWriterQos wq = f::DATAWRITER_QOS_DEFAULT;
-    f::DataReaderQos rq = f::DATAREADER_QOS_DEFAULT;
+    // From the profile's default data_writer (a <times> it sets is kept), else Fast DDS's defaults.
+    f::DataWriterQos wq = publisher_->get_default_datawriter_qos();
+    f::DataReaderQos rq = subscriber_->get_default_datareader_qos();
     applyQos(t, wq, rq);
     writers_[i] = publisher_->create_datawriter(topics_[i], wq);
     if (!writers_[i]) return "Fast DDS refused to create a writer on " + name;

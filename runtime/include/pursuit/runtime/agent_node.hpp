@@ -36,7 +36,10 @@ struct AgentNodeOptions {
   bool heartbeats = true;  // false in process: every pursuer is live, nobody sends AgentStatus
   std::chrono::milliseconds heartbeat = kDefaultHeartbeat;
   std::chrono::milliseconds lease = kDefaultLease;
-  std::chrono::milliseconds round_timeout{500};
+  // Round 0's deadline (then doubled per round, DESIGN §5). Leases find the lost; DDS repairs what is lost on the
+  // wire: the deadline only ends a round stuck for another reason, and must outlast a slow but healthy one (50
+  // pursuers on 2 cores: 0.2-0.8 s, the first epoch after start-up up to 3 s).
+  std::chrono::milliseconds round_timeout{2000};
   std::size_t distance_fields = 64;            // cache bound of the agent's own distance fields
   std::uint64_t nonce = 0;            // this process's, in every heartbeat (tells two processes of one id apart)
   std::uint64_t scenario_digest = 0;  // world::scenarioDigest of the scenario, in every heartbeat
