@@ -14,8 +14,9 @@ JOBS=$(nproc 2>/dev/null || echo 2)
 usage() {
   cat <<'TXT'
 usage: ./run.sh COMMAND
-  demo    the paper experiment over DDS: the world and 12 agent processes, 40 fixed-start episodes with
-          YAMAM, then 40 with AGR (Q-learning), Table 1 of each
+  demo    the paper experiment over DDS: the world and 12 agent processes, 40 fixed-start episodes of
+          YAMAM with Q-learning, then 40 of AGR with shortest (the paper's pairing), one Table 1 beside the
+          paper's values, and the figures (pursuit report) in out/demo
   test    build both vendors (build/fastdds, build/cyclonedds) and run the whole ctest in each
   build   configure and build both vendors only
   bench   build and run the micro-benchmarks (Fast DDS tree)
@@ -64,12 +65,12 @@ case "${1:-}" in
     build
     export FASTRTPS_DEFAULT_PROFILES_FILE="$PWD/config/fastdds/localhost.xml"
     export CYCLONEDDS_URI="file://$PWD/config/cyclonedds/localhost.xml"
-    for method in yamam agr; do
+    for method in yamam agr; do  # launch runs AGR with shortest, as the paper did
       echo "== $method: world + 12 agent processes over $(build/fastdds/cli/pursuit --version)"
       on_private_network build/fastdds/cli/pursuit launch --scenario scenarios/paper.yaml --episodes 40 \
-        --coalition "$method" --domain 11 --out "out/demo/$method" --timeout 600
+        --coalition "$method" --domain 11 --out "out/demo/$method" --timeout 600 > /dev/null
     done
-    echo "results: out/demo/yamam/results.json, out/demo/agr/results.json"
+    build/fastdds/cli/pursuit report --run out/demo --scenario scenarios/paper.yaml
     ;;
   test)
     build

@@ -5,6 +5,8 @@ add_library(pursuit_app
   src/process_commands.cpp
   src/launch_command.cpp
   src/view_command.cpp
+  src/progress.cpp
+  src/report_command.cpp
 )
 add_library(pursuit::app ALIAS pursuit_app)
 target_include_directories(pursuit_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -88,6 +88,7 @@ pursuit_unit_test(runtime_tests
 pursuit_unit_test(cli_tests
   cli/solve_command_test.cpp
   cli/simulation_test.cpp
+  cli/progress_test.cpp
 )
 if(PURSUIT_DDS STREQUAL "fastdds" AND PURSUIT_FASTDDS_TID_CACHE)  # the opt-in gettid cache of the Fast DDS build
   pursuit_unit_test(dds_tests dds/tid_cache_test.cpp)
@@ -100,6 +101,11 @@ add_test(NAME cli.exit_codes COMMAND ${CMAKE_COMMAND}
          -DPURSUIT=$<TARGET_FILE:pursuit> -DVENDOR=${PURSUIT_DDS} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/exit_codes
          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/exit_codes.cmake)
 set_tests_properties(cli.exit_codes PROPERTIES LABELS unit TIMEOUT 120)
+# `pursuit report`: PNG files from gnuplot and Table 1 from a small run and from two seeds.
+add_test(NAME cli.report COMMAND ${CMAKE_COMMAND}
+         -DPURSUIT=$<TARGET_FILE:pursuit> -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/report
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/report.cmake)
+set_tests_properties(cli.report PROPERTIES LABELS unit TIMEOUT 300)
 
 # Real DDS processes (label `integration`): the same names in both vendors' build trees. Each test runs in
 # its own network namespace with a watchdog (run_dds.sh); exit 77 means the machine cannot host one.

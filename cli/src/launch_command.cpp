@@ -97,6 +97,7 @@ int runLaunch(const LaunchArgs& args) {
   if (args.startup_ms != kDefaultStartupMs)
     world_argv.insert(world_argv.end(), {"--startup-ms", std::to_string(args.startup_ms)});
   if (!args.coalition.empty()) world_argv.insert(world_argv.end(), {"--coalition", args.coalition});
+  if (args.quiet) world_argv.push_back("--quiet");
   const std::string method = args.coalition.empty() ? scenario.coalition.method : args.coalition;
   world_argv.insert(world_argv.end(),
                     {"--planner", plannerFor(method, scenario.planner.kind, args.planner, args.agr_planner)});
@@ -115,7 +116,8 @@ int runLaunch(const LaunchArgs& args) {
   };
   for (const auto& p : scenario.pursuers) agent(p.id, "pursuer");
   for (const auto& e : scenario.evaders) agent(e.id, "evader");
-  std::cerr << "launch: world and " << children.size() - 1 << " agents started on domain " << args.domain << "\n";
+  if (!args.quiet)
+    std::cerr << "launch: world and " << children.size() - 1 << " agents started on domain " << args.domain << "\n";
 
   const auto start = std::chrono::steady_clock::now();
   std::size_t running = children.size();

@@ -9,8 +9,10 @@
 
 #include "pursuit/cli/files.hpp"
 #include "pursuit/cli/process_commands.hpp"
+#include "pursuit/cli/progress.hpp"
 #include "pursuit/cli/simulation.hpp"
 #include "pursuit/dds/dds_bus.hpp"
+#include "pursuit/cli/report_command.hpp"
 #include "pursuit/cli/solve_command.hpp"
 #include "pursuit/world/scenario.hpp"
 
@@ -27,6 +29,7 @@ struct SimArgs {
   std::optional<std::uint64_t> seed;
   std::string spawn = "scenario";
   std::string out;
+  bool quiet = false;
 };
 
 void addLeaseOption(CLI::App* command, pursuit::cli::Liveness& l) {
@@ -96,7 +99,17 @@ int runSim(const SimArgs& args) {
     }
     spdlog::info("sim: {} episodes of '{}' with {} / {}, seed {}, spawn {}", options.episodes, scenario.name, method,
                  scenario.planner.kind, options.seed, args.spawn);
-    runs.push_back(pursuit::cli::runSimulation(scenario, options, files.trace()));
+    pursuit::cli::Simulator simulator(scenario, options, files.trace());
+    pursuit::cli::Progress progress("sim " + method + " + " + scenario.planner.kind, options.episodes, std::cerr,
+                                    {args.quiet, pursuit::cli::stderrIsTerminal()}, std::chrono::steady_clock::now());
+    std::uint64_t ticks = 0;
+    for (std::uint32_t e = 1; e <= options.episodes; ++e) {
+      const auto& played = simulator.playEpisode();
+      ticks += played.ticks;
+      progress.update(e, e, played.ticks, ticks, std::chrono::steady_clock::now());
+    }
+    progress.finish(options.episodes, ticks, std::chrono::steady_clock::now());
+    runs.push_back(simulator.result());
     if (auto error = files.finish(pursuit::cli::toJson(runs.back()))) {
       std::cerr << "pursuit sim: " << *error << "\n";
       return 1;
@@ -138,6 +151,29 @@ int main(int argc, char** argv) {
   sim_cmd->add_option("--spawn", sim.spawn, "scenario: the fixed start cells; random: seeded random cells per episode")
       ->check(CLI::IsMember({"scenario", "random"}));
   sim_cmd->add_option("--out", sim.out, "Folder for results.json and trace.jsonl (one subfolder per method when several)");
+  sim_cmd->add_flag("--quiet", sim.quiet,
+                    "No progress on stderr (otherwise a line redrawn in place on a terminal, a line every 10 s "
+                    "when stderr is a file or a pipe)");
+
+  pursuit::cli::ReportOptions report;
+  CLI::App* report_cmd = app.add_subcommand(
+      "report", "Table 1 (table1.md) and PNG plots (Figures 4-7, the grid with one episode's trajectories) of runs");
+  report_cmd->add_option("--run", report.runs,
+                         "A run's folder (results.json, trace.jsonl), or one whose subfolders are runs (sim --coalition "
+                         "yamam,agr --out DIR); repeat it for several seeds: the curves are then their mean with a "
+                         "95 % band")
+      ->check(CLI::ExistingDirectory);
+  report_cmd->add_option("--out", report.out, "Folder for table1.md and the PNG files (default: the first --run)");
+  report_cmd->add_option("--scenario", report.scenario,
+                         "Scenario YAML file: the obstacles of the grid picture, and the scenario --seeds plays")
+      ->check(CLI::ExistingFile);
+  report_cmd->add_option("--seeds", report.seeds,
+                         "A-B or A,B,...: first play the paper's pairing (yamam with the scenario's planner, agr with "
+                         "shortest) with `sim` for each seed, into OUT/runs/seed-S/, then report on them");
+  report_cmd->add_option("--episodes", report.episodes, "Episodes per run, with --seeds")->check(CLI::Range(1u, 100000u));
+  report_cmd->add_option("--episode", report.episode, "The episode drawn on the grid (of the first run)")
+      ->check(CLI::Range(1u, 1000000u));
+  report_cmd->add_flag("--quiet", report.quiet, "Only table1.md on stdout, nothing on stderr unless it fails");
 
   pursuit::cli::SolveOptions solve;
   CLI::App* solve_cmd = app.add_subcommand("solve", "Solve one coalition instance: JSON in, JSON out");
@@ -172,6 +208,9 @@ int main(int argc, char** argv) {
                         "Pace the run: publish each state no sooner than this after the previous one (to watch it "
                         "live, or for tests); 0: as fast as the agents answer")
       ->check(CLI::Range(0u, 60000u));
+  world_cmd->add_flag("--quiet", world.quiet,
+                      "No progress on stderr (otherwise a line redrawn in place on a terminal, a line every 10 s "
+                      "when stderr is a file or a pipe)");
   addLeaseOption(world_cmd, world.liveness);
   addNetworkOptions(world_cmd, world.network);
 
@@ -219,6 +258,7 @@ int main(int argc, char** argv) {
   launch_cmd->add_option("--agent-exe", launch.agent_exes,
                          "[odd=|even=|ID,ID=]PATH: run those agents (all without a selector) from another build");
   launch_cmd->add_option("--timeout", launch.timeout_s, "Stop everything and fail after this many seconds (0: never)");
+  launch_cmd->add_flag("--quiet", launch.quiet, "No progress on stderr (the world's is passed --quiet)");
   addLivenessOptions(launch_cmd, launch.liveness);
   launch_cmd->add_option("--startup-ms", launch.startup_ms,
                          "How long the world waits for every agent, and each agent for the world's map (passed on as "
@@ -249,6 +289,7 @@ int main(int argc, char** argv) {
   spdlog::set_pattern("[%H:%M:%S.%e] [%l] %v");
   if (*sim_cmd) return runSim(sim);
   if (*solve_cmd) return pursuit::cli::runSolveCommand(solve);
+  if (*report_cmd) return pursuit::cli::runReportCommand(report);
   pursuit::cli::installStopHandlers();
   if (*world_cmd) return pursuit::cli::runWorld(world);
   if (*agent_cmd) return pursuit::cli::runAgent(agent);

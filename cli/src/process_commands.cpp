@@ -13,6 +13,7 @@
 #include "pursuit/cli/files.hpp"
 #include "pursuit/dds/dds_bus.hpp"
 #include "pursuit/runtime/agent_node.hpp"
+#include "pursuit/cli/progress.hpp"
 #include "pursuit/runtime/joining.hpp"
 #include "pursuit/runtime/world_server.hpp"
 #include "pursuit/world/scenario.hpp"
@@ -140,8 +141,13 @@ int runWorld(const WorldArgs& args) {
   world.start(dds::Clock::now());
   spdlog::info("world: scenario '{}' on domain {} ({}), waiting for {} agents", scenario->name, args.domain,
                bus.value()->vendor(), scenario->pursuers.size() + scenario->evaders.size());
-  auto last_report = dds::Clock::now();
-  std::uint32_t last_episode = 0, ticks_at_report = 0;
+  Progress progress("world", options.episodes, std::cerr, {args.quiet, stderrIsTerminal()},
+                    std::chrono::steady_clock::now());
+  const auto ticksPlayed = [&] {
+    std::uint64_t ticks = world.currentTick();
+    for (const auto& e : world.result().episodes) ticks += e.ticks;
+    return ticks;
+  };
   std::vector<dds::Message> batch;  // every sample pending at a wake-up, handled before one tick()
   while (!world.finished() && !stopRequested()) {
     const auto now = dds::Clock::now();
@@ -150,19 +156,12 @@ int runWorld(const WorldArgs& args) {
     const auto arrived = dds::Clock::now();
     for (const dds::Message& m : batch) world.handle(m, arrived);
     world.tick(dds::Clock::now());
-    if (dds::Clock::now() - last_report > std::chrono::seconds(1) || world.episode() != last_episode) {
-      const double seconds = std::chrono::duration<double>(dds::Clock::now() - last_report).count();
-      const auto done = world.result().episodes.size();
-      std::cerr << "world: episode " << world.episode() << "/" << options.episodes << ", tick "
-                << world.currentTick() << ", " << done << " done";
-      if (world.episode() == last_episode && seconds > 0)
-        std::cerr << ", " << static_cast<int>((world.currentTick() - ticks_at_report) / seconds) << " ticks/s";
-      std::cerr << "\n";
-      last_report = dds::Clock::now();
-      last_episode = world.episode();
-      ticks_at_report = world.currentTick();
-    }
+    progress.update(world.episode(), static_cast<std::uint32_t>(world.result().episodes.size()), world.currentTick(),
+                    ticksPlayed(), std::chrono::steady_clock::now());
   }
+  if (world.refusal().empty())
+    progress.finish(static_cast<std::uint32_t>(world.result().episodes.size()), ticksPlayed(),
+                    std::chrono::steady_clock::now());
   bus.value()->flush(std::chrono::milliseconds(2000));
   if (!world.refusal().empty()) {
     std::cerr << "pursuit world: refusing to start the run: " << world.refusal() << "\n";

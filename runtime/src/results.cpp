@@ -117,6 +117,36 @@ std::string formatTable1(const std::vector<RunResult>& runs) {
   return out.str();
 }
 
+Result<RunResult> runFromJson(const nlohmann::json& j) {
+  using nlohmann::json;
+  try {
+    RunResult run;
+    run.scenario = j.at("scenario").get<std::string>();
+    run.seed = j.at("seed").get<std::uint64_t>();
+    run.coalition = j.at("coalition").get<std::string>();
+    run.planner = j.at("planner").get<std::string>();
+    run.spawn = j.at("spawn").get<std::string>();
+    run.max_ticks = j.at("max_ticks").get<std::uint32_t>();
+    for (const json& e : j.at("episodes")) {
+      EpisodeRecord r;
+      r.episode = e.at("episode").get<std::uint32_t>();
+      r.ticks = e.at("ticks").get<std::uint32_t>();
+      for (const auto& [id, t] : e.at("capture_times").items())
+        r.capture_times[static_cast<std::uint32_t>(std::stoul(id))] =
+            t.is_null() ? std::nullopt : std::optional<std::uint32_t>(t.get<std::uint32_t>());
+      r.captured = e.at("captured").get<std::uint32_t>();
+      r.mean_omega = e.at("mean_omega").get<double>();
+      r.mean_reward = e.at("mean_reward").get<double>();
+      r.mean_evader_utility = e.at("mean_evader_utility").get<double>();
+      r.refused_moves = e.at("refused_moves").get<std::uint32_t>();
+      run.episodes.push_back(std::move(r));
+    }
+    return run;
+  } catch (const std::exception& e) {  // json::exception, and std::stoul on an evader id that is no number
+    return Error{std::string("not a results.json of pursuit: ") + e.what()};
+  }
+}
+
 const std::array<PaperRow, 2>& paperTable1() {
   static const std::array<PaperRow, 2> rows{{{"paper: AGR (MDP)", 111.925, 0.44, 67.09},
                                              {"paper: YAMAM (Q-learning)", 74.0, 0.52, 65.81}}};

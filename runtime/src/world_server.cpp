@@ -183,12 +183,13 @@ struct WorldServer::State {
 
   // The reports that the intents of this state carry: what the previous tick did to each pursuer.
   void accumulateReports() {
-    double omega_tick = 0;
+    double omega_tick = 0, reward_tick = 0;
     int playing = 0;
     for (const auto& [id, in] : intents) {
       if (!in.played) continue;
       reward_sum += in.reward;
       ++reward_count;
+      reward_tick += in.reward;
       omega_tick += in.omega;
       ++playing;
     }
@@ -196,14 +197,26 @@ struct WorldServer::State {
       omega_sum += omega_tick / playing;
       ++omega_ticks;
     }
-    writeTrace(playing > 0 ? omega_tick / playing : 0.0);
+    writeTrace(playing > 0 ? omega_tick / playing : 0.0, playing > 0 ? reward_tick / playing : 0.0);
   }
 
-  void writeTrace(double omega) {
+  // One line per tick: the pursuers' mean Ω and mean reward that the intents of this state report (what
+  // the previous tick did), the evaders' mean utility in this state (free neighbours / 4), the agents.
+  void writeTrace(double omega, double reward) {
     if (!trace) return;
+    double utility = 0;
+    int evaders = 0;
+    for (const Agent& a : game->agents()) {
+      if (!a.active || a.role != Role::kEvader) continue;
+      int free = 0;
+      for (world::Cell n : world::neighbours(a.pos)) free += game->blocked(n) ? 0 : 1;
+      utility += free / 4.0;
+      ++evaders;
+    }
     std::ostringstream line;
     line << "{\"episode\":" << episode << ",\"tick\":" << game->tick() << ",\"task_epoch\":" << task_epoch
-         << ",\"omega\":" << omega << ",\"agents\":[";
+         << ",\"omega\":" << omega << ",\"reward\":" << reward
+         << ",\"evader_utility\":" << (evaders > 0 ? utility / evaders : 0.0) << ",\"agents\":[";
     bool first = true;
     for (const Agent& a : game->agents()) {
       if (!a.active) continue;

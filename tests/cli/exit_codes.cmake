@@ -94,3 +94,23 @@ expect_exit(0 "agr \\+ shortest" ${PURSUIT} sim --scenario ${paper} --episodes 1
 expect_exit(2 "--agr-planner" ${PURSUIT} sim --scenario ${paper} --agr-planner fast)
 expect_exit(2 "--planner" ${PURSUIT} world --scenario ${paper} --planner fast)
 expect_exit(2 "--planner" ${PURSUIT} agent --role pursuer --id 0 --scenario ${paper} --planner fast)
+
+# Progress on stderr: off a terminal (here, a pipe) plain lines and the last one; --quiet, nothing; on a
+# terminal (script(1) gives it one) a line redrawn in place.
+execute_process(COMMAND ${PURSUIT} sim --scenario ${paper} --episodes 3 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT err MATCHES "sim yamam \\+ qlearning: 3/3 episodes, [0-9]+ ticks in [0-9.]+ s\n" OR err MATCHES "\r")
+  message(FATAL_ERROR "progress off a terminal: exit ${rc}, stderr: ${err}")
+endif()
+execute_process(COMMAND ${PURSUIT} sim --scenario ${paper} --episodes 3 --quiet RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT err STREQUAL "")
+  message(FATAL_ERROR "--quiet: exit ${rc}, stderr: ${err}")
+endif()
+find_program(SCRIPT script)
+if(NOT SCRIPT)
+  message(FATAL_ERROR "script(1) (util-linux) is needed for the terminal case")
+endif()
+execute_process(COMMAND ${SCRIPT} -qec "${PURSUIT} sim --scenario ${paper} --episodes 300 --planner shortest" /dev/null
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 100)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "\rsim yamam \\+ shortest: episode [0-9]+/300, tick [0-9]+, [0-9]+ done, [0-9]+ ticks/s, [0-9]+:[0-9][0-9] left")
+  message(FATAL_ERROR "progress on a terminal: exit ${rc}, output: ${out}")
+endif()

@@ -41,6 +41,7 @@ struct WorldArgs {
   std::uint32_t intent_timeout_ms = 2000;
   std::uint32_t startup_ms = kDefaultStartupMs;
   std::uint32_t min_tick_ms = 0;  // pacing, 0: none
+  bool quiet = false;             // no progress lines
   Liveness liveness;  // the world uses the lease only
   dds::NetworkOptions network;
 };
@@ -78,6 +79,7 @@ struct LaunchArgs {
   std::string self;                     // this executable, for the children
   std::uint32_t timeout_s = 0;          // 0: no limit
   std::string log_level = "warn";       // passed on to every child
+  bool quiet = false;                   // no progress: passed on to the world
   Liveness liveness;                    // passed on to every child
   std::uint32_t world_timeout_ms = kDefaultWorldTimeoutMs;  // passed on to every agent
   std::uint32_t startup_ms = kDefaultStartupMs;             // passed on to the world and every agent

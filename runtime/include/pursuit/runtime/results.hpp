@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pursuit/coordinator/coalition.hpp"
+#include "pursuit/world/result.hpp"
 
 namespace pursuit::runtime {
 
@@ -83,6 +84,10 @@ nlohmann::json toJson(const RunResult& run);
 // One row per run ("yamam + qlearning", ...), then the paper's two rows, then the ratio of the mean capture
 // times of YAMAM and AGR beside the paper's (when both methods ran).
 std::string formatTable1(const std::vector<RunResult>& runs);
+
+// A results.json read back (what `pursuit report` plots): the run's settings and its episodes; the error
+// names the field that is missing or of the wrong type.
+Result<RunResult> runFromJson(const nlohmann::json& results);
 
 // Table 1 of the paper: AGR (its pursuers plan with an MDP) and YAMAM (Q-learning), 40 episodes.
 struct PaperRow {
