@@ -57,7 +57,9 @@ function(pursuit_agreement_mutant rule number)
 endfunction()
 pursuit_agreement_mutant(R1 15)
 pursuit_agreement_mutant(R1_vote 1 UNIT_TEST Agreement.FalselySuspectingADecidedMemberReopensUntilItIsLiveAgain)
-# Mutation 2 (R2 ignores the votes) is caught by nothing: no vote it could follow was ever decided on.
+# Mutation 2 (R2 ignores the votes) is safe in every explored schedule (a vote it ignores was never decided
+# on, R7 and R8 keep the agreement), so the exploration cannot tell; the rule's unit test can.
+pursuit_agreement_mutant(R2_votes 2 UNIT_TEST Agreement.ALaterRoundProposesTheHighestVoteWhoseViewLiesInsideItsView)
 pursuit_agreement_mutant(R2 16)
 pursuit_agreement_mutant(R3 3)
 pursuit_agreement_mutant(R3_view_digest 5)

@@ -384,3 +384,41 @@ TEST(Agreement, ProposalFromAnIdThatIsNoPursuerIsRefused) {
   from2.agent_id = 2;
   EXPECT_TRUE(a.onProposal(from2, 0).decided);
 }
+
+// R2, the votes (DESIGN §5, one-decree Paxos): agents 1 and 2 proposed X over the view {1, 2} while 3 was
+// not heard, and neither decided (their proposals were lost); 3 comes back, and round 1 has the view
+// {1, 2, 3}. Its adverts carry the votes for X, whose view lies inside the new one: X (with its view) is
+// proposed again and decided in round 1, not the optimum of {1, 2, 3} (with 3's ω of 1.0, {1, 3} would
+// pursue).
+TEST(Agreement, ALaterRoundProposesTheHighestVoteWhoseViewLiesInsideItsView) {
+  Net net;
+  const c::OwnSkills own[3] = {skills(3, 4), skills(0, 0), skills(2, 2)};
+  net.take(0, net.agents[0].start(inputs(), own[0], {1, 2}, 0));
+  net.take(1, net.agents[1].start(inputs(), own[1], {1, 2}, 0));
+  // The adverts of 1 and 2 reach each other only; both propose X, and the proposals are lost.
+  std::vector<std::pair<int, Message>> adverts(net.queue.begin(), net.queue.end());
+  net.queue.clear();
+  for (auto& [from, m] : adverts) net.deliver(1 - from, m);
+  ASSERT_EQ(net.agents[0].phase(), c::AgreementPhase::kProposed);
+  net.queue.clear();
+  EXPECT_FALSE(net.agents[0].decision() || net.agents[1].decision());
+  // 3 starts, hearing everyone; 1 and 2 hear it again and reach round 1 by the deadline.
+  net.take(2, net.agents[2].start(inputs(), own[2], {1, 2, 3}, 50));
+  net.queue.clear();  // its round-0 advert went nowhere
+  for (int i = 0; i < 2; ++i) {
+    net.take(i, net.agents[i].onPeerAlive(3, 50));
+    if (net.agents[i].round() == 0) net.take(i, net.agents[i].onTimer(net.agents[i].deadline()));
+    ASSERT_EQ(net.agents[i].round(), 1u);
+  }
+  net.pump(200);
+  for (std::size_t i = 0; i < net.agents.size(); ++i) {
+    const auto& a = net.agents[i];
+    ASSERT_TRUE(a.decision().has_value()) << "agent " << i + 1;
+    EXPECT_EQ(a.decision()->round, 1u);
+    EXPECT_EQ(a.decision()->view, (std::vector<std::uint32_t>{1, 2}));  // the vote's, proposed again whole
+  }
+  EXPECT_EQ(net.agents[0].decision()->members, (std::vector<std::uint32_t>{1, 2}));  // X, the vote
+  EXPECT_EQ(net.agents[1].decision()->members, (std::vector<std::uint32_t>{1, 2}));
+  EXPECT_EQ(net.agents[2].decision()->evader, -1);  // 3 idles
+  EXPECT_EQ(net.agents[2].decision()->coalition_digest, net.agents[0].decision()->coalition_digest);
+}
