@@ -57,6 +57,13 @@ void addWorldTimeoutOptions(CLI::App* command, std::uint32_t& startup_ms, std::u
       ->check(CLI::Range(0u, 3600000u));
 }
 
+// cli::Progress on stderr, or not.
+void addQuietOption(CLI::App* command, bool& quiet) {
+  command->add_flag("--quiet", quiet,
+                    "No progress on stderr (otherwise a line redrawn in place on a terminal, a line every 10 s "
+                    "when stderr is a file or a pipe)");
+}
+
 // How this process reaches its peers (README, "Run across machines"); the built vendor's configuration.
 void addNetworkOptions(CLI::App* command, pursuit::dds::NetworkOptions& n) {
   command->add_option("--dds-profile", n.profile,
@@ -151,9 +158,7 @@ int main(int argc, char** argv) {
   sim_cmd->add_option("--spawn", sim.spawn, "scenario: the fixed start cells; random: seeded random cells per episode")
       ->check(CLI::IsMember({"scenario", "random"}));
   sim_cmd->add_option("--out", sim.out, "Folder for results.json and trace.jsonl (one subfolder per method when several)");
-  sim_cmd->add_flag("--quiet", sim.quiet,
-                    "No progress on stderr (otherwise a line redrawn in place on a terminal, a line every 10 s "
-                    "when stderr is a file or a pipe)");
+  addQuietOption(sim_cmd, sim.quiet);
 
   pursuit::cli::ReportOptions report;
   CLI::App* report_cmd = app.add_subcommand(
@@ -208,9 +213,7 @@ int main(int argc, char** argv) {
                         "Pace the run: publish each state no sooner than this after the previous one (to watch it "
                         "live, or for tests); 0: as fast as the agents answer")
       ->check(CLI::Range(0u, 60000u));
-  world_cmd->add_flag("--quiet", world.quiet,
-                      "No progress on stderr (otherwise a line redrawn in place on a terminal, a line every 10 s "
-                      "when stderr is a file or a pipe)");
+  addQuietOption(world_cmd, world.quiet);
   addLeaseOption(world_cmd, world.liveness);
   addNetworkOptions(world_cmd, world.network);
 
