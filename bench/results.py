@@ -102,9 +102,9 @@ def main():
       "with the paper's: it does not define how ta and ts are counted nor the evaders' expected utility; here ω "
       "counts ticks of progress towards the capture slot (DESIGN §4) and the utility is the share of free "
       "neighbours (DESIGN §3).\n")
-    verdict = "wins" if ym / am <= 0.661 else ("wins, by less than in the paper," if ym < am else "loses")
-    w(f"**In the paper's pairing YAMAM {verdict}** (ratio {ym / am:.3f} over the seeds, {min(ratios):.3f}–"
-      f"{max(ratios):.3f} per seed, against the paper's 0.661).\n")
+    verdict = "wins" if ym / am <= 0.661 else ("wins, by less than in the paper" if ym < am else "loses")
+    w(f"**In the paper's pairing YAMAM {verdict}**: ratio {ym / am:.3f} over the seeds, {min(ratios):.3f}–"
+      f"{max(ratios):.3f} per seed, against the paper's 0.661.\n")
 
     # The ablation.
     planners = ["qlearning", "shortest", "greedy"]

@@ -46,7 +46,7 @@ planner:
   kind: qlearning
   alpha: 0.1
   gamma: 0.9
-  epsilon: {start: 0.2, end: 0.01, decay: 0.8}
+  epsilon: {start: 0.05, end: 0.0, decay: 0.8}  # starts from the shortest path's values (start: shortest)
 episodes:
   max_ticks: 1000
   life: 300

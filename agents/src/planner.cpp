@@ -10,7 +10,36 @@ double qLearningUpdate(double q, double reward, double best_next, double alpha, 
 }
 
 QLearningPlanner::QLearningPlanner(const world::PlannerSettings& settings)
-    : settings_(settings), q_(Table::Constant(settings.initial_q)), epsilon_(settings.epsilon_start) {}
+    : settings_(settings), q_(settings.start == "shortest" && settings.gamma < 1.0 ? shortestPathStart(settings)
+                                                                                  : Table::Constant(settings.initial_q)),
+      epsilon_(settings.epsilon_start) {}
+
+namespace {
+constexpr int kBandFloor[QLearningPlanner::kBands] = {1, 2, 4, 8, 16};  // the least distance of each band
+int bandOf(int distance) {
+  int b = 0;
+  while (b + 1 < QLearningPlanner::kBands && distance >= kBandFloor[b + 1]) ++b;
+  return b;
+}
+}  // namespace
+
+QLearningPlanner::Table QLearningPlanner::shortestPathStart(const world::PlannerSettings& s) {
+  // The reward of a tick is the distance gained plus reward_tick (plus reward_refused when refused). On
+  // the slot a pursuer gains nothing: V(0) = r / (1 − γ); d steps away, following the path gains 1 a tick
+  // for d ticks: V(d) = (1 + r)(1 − γ^d) / (1 − γ) + γ^d · V(0). A band is valued at its least distance.
+  const double g = s.gamma, r = s.reward_tick;
+  const auto value = [&](int d) { return (1.0 + r) * (1.0 - std::pow(g, d)) / (1.0 - g) + std::pow(g, d) * r / (1.0 - g); };
+  Table q;
+  for (int state = 0; state < kStates; ++state) {
+    const int d = state < kOnSlot ? kBandFloor[state / 16] : 0;
+    const double v = value(d), behind = value(d + 1);
+    q(state, 0) = state < kOnSlot ? r + g * v : v;                        // stay
+    for (int a = 1; a < kActions; ++a) q(state, a) = -1.0 + r + g * behind;  // a step away
+    if (state < kOnSlot)  // forward: the path's step, refused when its cell is blocked (bit 0 of the rotated mask)
+      q(state, 1) = (state & 1) ? s.reward_refused + r + g * v : v;
+  }
+  return q;
+}
 
 void QLearningPlanner::startEpisode(std::uint32_t episode) {
   const double decayed = settings_.epsilon_start * std::pow(settings_.epsilon_decay, episode > 0 ? episode - 1 : 0);
@@ -27,9 +56,9 @@ int headingOf(const Guidance& g) {
 int QLearningPlanner::stateOf(const Guidance& g) {
   const int heading = headingOf(g);
   const unsigned mask = g.blocked_mask & 0xF;
-  if (heading < 0) return 16 + static_cast<int>(mask);
+  if (heading < 0) return kOnSlot + static_cast<int>(mask);
   const unsigned rotated = ((mask >> heading) | (mask << (4 - heading))) & 0xF;
-  return static_cast<int>(rotated);
+  return 16 * bandOf(g.distance) + static_cast<int>(rotated);
 }
 
 Action QLearningPlanner::moveOf(const Guidance& g, int action) {
@@ -45,7 +74,7 @@ Action QLearningPlanner::decide(const PlannerInput& input, world::Rng& rng) {
     pending_ = false;
   }
   int action = 0;
-  if (rng.uniform() < epsilon_) {
+  if (state < kOnSlot && rng.uniform() < epsilon_) {  // on the slot (or without a path), no exploration
     action = static_cast<int>(rng.below(kActions));
   } else {  // greedy, ties broken by the agent's Rng
     const double best = q_.row(state).maxCoeff();

@@ -276,7 +276,8 @@ std::string table1Markdown(const std::vector<LoadedRun>& runs) {
     const Band c = bandOf(capture);
     capture_of[members.front()->run.coalition] = c.mean;
     md << "| " << name << " | " << members.size() << " (" << seeds << ") | " << fixed(c.mean, 1) << " | "
-       << (c.n > 1 ? fixed(c.mean - c.half, 1) + "–" + fixed(c.mean + c.half, 1) : std::string("—")) << " | "
+       << (c.n > 1 ? fixed(std::max(0.0, c.mean - c.half), 1) + "–" + fixed(c.mean + c.half, 1) : std::string("—"))
+       << " | "
        << fixed(bandOf(median).mean, 1) << " | " << percent(bandOf(captured).mean) << " | "
        << fixed(bandOf(omega).mean, 3) << " | " << percent(bandOf(utility).mean) << " |\n";
   }

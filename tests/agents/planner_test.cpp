@@ -54,9 +54,15 @@ TEST(QLearningPlanner, StateIsRotationConsistent) {
   // Heading east with south blocked is "right blocked", like heading north with east blocked.
   EXPECT_EQ(QL::stateOf(guidance(Action::kEast, 0b0100)), 0b0010);
   EXPECT_EQ(QL::stateOf(guidance(Action::kWest, 0b0001)), 0b0010);  // west, north blocked: right
-  // On the slot or without a path: 16 + the mask as is.
-  EXPECT_EQ(QL::stateOf(guidance(Action::kStay, 0b0101, true)), 16 + 0b0101);
-  EXPECT_EQ(QL::stateOf(guidance(Action::kStay, 0b0011)), 16 + 0b0011);
+  // The distance band: 16 · band + the rotated mask (1, 2-3, 4-7, 8-15, 16+ steps).
+  ag::Guidance far = guidance(Action::kEast, 0b0100);
+  far.distance = 9;
+  EXPECT_EQ(QL::stateOf(far), 16 * 3 + 0b0010);
+  far.distance = 40;
+  EXPECT_EQ(QL::stateOf(far), 16 * 4 + 0b0010);
+  // On the slot or without a path: kOnSlot + the mask as is.
+  EXPECT_EQ(QL::stateOf(guidance(Action::kStay, 0b0101, true)), QL::kOnSlot + 0b0101);
+  EXPECT_EQ(QL::stateOf(guidance(Action::kStay, 0b0011)), QL::kOnSlot + 0b0011);
 }
 
 TEST(QLearningPlanner, MoveOfMapsRelativeToAbsolute) {
@@ -78,7 +84,38 @@ w::PlannerSettings greedySettings() {
   w::PlannerSettings s;
   s.epsilon_start = 0.0;
   s.epsilon_end = 0.0;
+  s.start = "flat";
   return s;  // initial_q 10, alpha 0.1, gamma 0.9
+}
+
+// `start: shortest`: before any update, the greedy choice is the shortest-path planner's in every state:
+// the path's step when free, wait when it is blocked, stay on the slot; and the way is worth more the
+// less of it is left.
+TEST(QLearningPlanner, ShortestStartActsAsTheShortestPathPlanner) {
+  w::PlannerSettings settings = greedySettings();
+  settings.start = "shortest";
+  const QL::Table q = QL::shortestPathStart(settings);
+  for (int state = 0; state < QL::kStates; ++state) {
+    int best = 0;
+    for (int a = 1; a < QL::kActions; ++a)
+      if (q(state, a) > q(state, best)) best = a;
+    const int expected = state < QL::kOnSlot && !(state & 1) ? 1 : 0;  // forward, else stay
+    EXPECT_EQ(best, expected) << "state " << state;
+  }
+  // One step away: the step gains 1 − 0.01 and arrives, V(0) = −0.01 / 0.1.
+  EXPECT_NEAR(q(0, 1), 0.99 + 0.9 * -0.1, 1e-12);
+  EXPECT_NEAR(q(1, 1), -0.5 - 0.01 + 0.9 * q(0, 1), 1e-12);  // refused: the same state next
+  EXPECT_GT(q(16, 1), q(0, 1));                              // 2-3 steps away
+  QL planner(settings);
+  ag::ShortestPathPlanner shortest;
+  w::Rng a(3), b(3);
+  for (unsigned mask = 0; mask < 16; ++mask)
+    for (int distance : {1, 3, 20})
+      for (Action first : {Action::kNorth, Action::kEast, Action::kSouth, Action::kWest, Action::kStay}) {
+        ag::Guidance g = guidance(first, mask, first == Action::kStay);
+        g.distance = first == Action::kStay ? 0 : distance;
+        EXPECT_EQ(planner.decide(input(g), a), shortest.decide(input(g), b)) << "mask " << mask;
+      }
 }
 
 TEST(QLearningPlanner, RewardIsAppliedAtTheNextDecision) {

@@ -41,8 +41,11 @@ class QLearningPlanner final : public Planner {
   // State: the first step of a geodesic shortest path (or "on the slot") and which of the four neighbours
   // are blocked. Both are seen from the first step, so that the four headings share what they learn: the
   // mask is rotated so that bit 0 is the first step, and actions are stay, forward, right, back, left.
-  // States 0–15: on the way (rotated mask); 16–31: on the slot or no path (mask as is).
-  static constexpr int kStates = 2 * 16;
+  // States 16·b + rotated mask on the way, b the distance band (1, 2–3, 4–7, 8–15, 16+): the value of the
+  // way depends on how much of it is left; 16·kBands + mask on the slot or without a path (mask as is).
+  static constexpr int kBands = 5;
+  static constexpr int kOnSlot = 16 * kBands;
+  static constexpr int kStates = kOnSlot + 16;
   static constexpr int kActions = 5;
   using Table = Eigen::Matrix<double, kStates, kActions>;
 
@@ -54,6 +57,9 @@ class QLearningPlanner final : public Planner {
   void finish() override;
 
   static int stateOf(const Guidance& g);
+  // The start values of `start: shortest`: each (state, action) valued as if the pursuer then followed
+  // the shortest path, under the scenario's rewards (γ < 1).
+  static Table shortestPathStart(const world::PlannerSettings& settings);
   // The move that relative action `action` (0 stay, 1 forward, 2 right, 3 back, 4 left) is under `g`.
   static Action moveOf(const Guidance& g, int action);
   const Table& table() const { return q_; }

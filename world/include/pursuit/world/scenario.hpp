@@ -47,7 +47,10 @@ struct PlannerSettings {
   double epsilon_start = 0.2;      // exploration in the first episode
   double epsilon_end = 0.01;       // floor of the exploration
   double epsilon_decay = 0.8;      // factor per episode
-  double initial_q = 10.0;         // optimistic start, about r_max / (1 − γ): every action gets tried
+  double initial_q = 10.0;         // start value of every (state, action) when `start` is flat
+  // "shortest": each (state, action) starts at its value under the shortest-path policy and the rewards
+  // below (DESIGN §6), so that learning starts from the baseline; "flat": initial_q everywhere.
+  std::string start = "shortest";
   double reward_tick = -0.01;
   double reward_refused = -0.5;
   double reward_capture = 5.0;
