@@ -129,6 +129,11 @@ AgreementOutput Agreement::start(const EpochInputs& inputs, const OwnSkills& own
   AgreementOutput out;
   inputs_ = inputs;
   own_ = own;
+  // Tying of groups that cannot form in this epoch (a member is not among its pursuers: lost, or left the
+  // grid) is not advertised: the peers would refuse the advert as naming an unknown pursuer.
+  std::erase_if(own_.tying, [&](const TyingEntry& t) {
+    return std::any_of(t.pursuers.begin(), t.pursuers.end(), [&](std::uint32_t id) { return !knownPursuer(id); });
+  });
   live_.clear();
   for (std::uint32_t id : live)
     if (knownPursuer(id)) live_.insert(id);

@@ -422,3 +422,24 @@ TEST(Agreement, ALaterRoundProposesTheHighestVoteWhoseViewLiesInsideItsView) {
   EXPECT_EQ(net.agents[2].decision()->evader, -1);  // 3 idles
   EXPECT_EQ(net.agents[2].decision()->coalition_digest, net.agents[0].decision()->coalition_digest);
 }
+
+// A pursuer remembers the Tying of a group with a pursuer that is not in this epoch (lost, absent from the
+// episode): it advertises without that entry, so its peers do not refuse its advert, and the epoch decides.
+TEST(Agreement, TyingOfAGroupWithAPursuerOutsideTheEpochIsNotAdvertised) {
+  Net net;
+  c::EpochInputs two = inputs();
+  two.pursuers.erase(3);  // pursuer 3 was lost: the epoch has 1 and 2
+  const c::OwnSkills with_lost{3, 4, {{100, {1, 3}, 0.3}, {100, {1, 2}, 0.4}}};
+  auto out = net.agents[0].start(two, with_lost, {1, 2}, 0);
+  ASSERT_TRUE(out.advert.has_value());
+  ASSERT_EQ(out.advert->tying.size(), 1u);
+  EXPECT_EQ(out.advert->tying[0].pursuers, (std::vector<std::uint32_t>{1, 2}));
+  net.take(0, out);
+  net.take(1, net.agents[1].start(two, skills(0, 0), {1, 2}, 0));
+  net.cut = {2};  // pursuer 3's agent is not in this epoch
+  net.pump();
+  EXPECT_TRUE(net.rejected.empty()) << net.rejected.front();
+  ASSERT_TRUE(net.agents[0].decision().has_value());
+  ASSERT_TRUE(net.agents[1].decision().has_value());
+  EXPECT_EQ(net.agents[0].decision()->members, (std::vector<std::uint32_t>{1, 2}));
+}

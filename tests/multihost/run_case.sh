@@ -105,10 +105,11 @@ case "$case" in
     # took too; after the heal the higher nonce of each pair gives its id up and claims another
     net=(--interface eth0) seed_args=(--seed 11) sim_seed=(--seed 11) agent_seed_free=1
     "$cluster_sh" partition "$name" 2 3 ;;
-  late_viewer)  # a run long enough (12 episodes, ~10 s) that the world still runs when the viewer is discovered:
-    # a Fast DDS participant that misses the first announcements is seen at the next, 3 s later, and the
-    # history of a writer that has ended is gone with it
-    net=(--interface eth0) episodes=12 ;;
+  late_viewer)  # a run long enough (12 episodes paced at 10 ms a tick, ~10 s) that the world still runs when
+    # the viewer is discovered: a Fast DDS participant that misses the first announcements is seen at the
+    # next, 3 s later, and the history of a writer that has ended is gone with it (unpaced, 12 episodes
+    # took 1.8 s once the pursuers learned faster)
+    net=(--interface eth0) episodes=12 world_net_extra=(--min-tick-ms 10) ;;
   loss_one_*|loss_all_*)  # every lost sample stalls the lockstep until a heartbeat repairs it: 150 ticks
     percent="${case##*_}" where=2
     [ "${case#loss_all}" != "$case" ] && where=all
