@@ -217,13 +217,20 @@ for v in victims:
         fail(f"pursuer {v} is not recorded lost in episode 1: lost = {r['lost']}")
 print("  ok: lost", [(l["agent"], l["episode"], l["tick"], l["silent_ms"]) for l in r["lost"]])
 tick = min(lost[v]["tick"] for v in victims)
-running = [e for e in r["epochs"] if e["episode"] == 1 and e["start_tick"] <= tick][-1]
+# The epoch running when the victims left the grid (at the end of `tick`); a capture at that very tick
+# begins the next epoch from the state without them, which re-forms the groups as well.
+running = [e for e in r["epochs"] if e["episode"] == 1 and e["start_tick"] < tick][-1]
 print(f"  epoch {running['task_epoch']} (from tick {running['start_tick']}) was running at the loss: "
       f"rounds {running['rounds']}, deliveries {running['deliveries']}, view {running['view']}")
-if running["rounds"] < 2:
+fresh = [e for e in r["epochs"] if e["episode"] == 1 and e["start_tick"] == tick
+         and e["view"] and not set(victims) & set(e["view"])]
+if running["rounds"] < 2 and not fresh:
     fail(f"the epoch running at the loss was not reopened: rounds {running['rounds']} (needs AgentNode to reopen "
          "an epoch when a decided member leaves the grid)")
-print("  ok: the survivors reopened the running epoch")
+if running["rounds"] >= 2:
+    print("  ok: the survivors reopened the running epoch")
+else:
+    print(f"  ok: epoch {fresh[0]['task_epoch']} began at the loss's tick without them: view {fresh[0]['view']}")
 for e in r["episodes"]:
     for evader, t in e["capture_times"].items():
         if t is None or t >= r["max_ticks"]:
