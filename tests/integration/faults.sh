@@ -217,12 +217,12 @@ for v in victims:
         fail(f"pursuer {v} is not recorded lost in episode 1: lost = {r['lost']}")
 print("  ok: lost", [(l["agent"], l["episode"], l["tick"], l["silent_ms"]) for l in r["lost"]])
 tick = min(lost[v]["tick"] for v in victims)
-# The epoch running when the victims left the grid (at the end of `tick`); a capture at that very tick
-# begins the next epoch from the state without them, which re-forms the groups as well.
+# The epoch running when the victims left the grid (at the end of `tick`); a capture at that tick or the
+# next begins the next epoch from a state without them, which re-forms the groups as well.
 running = [e for e in r["epochs"] if e["episode"] == 1 and e["start_tick"] < tick][-1]
 print(f"  epoch {running['task_epoch']} (from tick {running['start_tick']}) was running at the loss: "
       f"rounds {running['rounds']}, deliveries {running['deliveries']}, view {running['view']}")
-fresh = [e for e in r["epochs"] if e["episode"] == 1 and e["start_tick"] == tick
+fresh = [e for e in r["epochs"] if e["episode"] == 1 and tick <= e["start_tick"] <= tick + 1
          and e["view"] and not set(victims) & set(e["view"])]
 if running["rounds"] < 2 and not fresh:
     fail(f"the epoch running at the loss was not reopened: rounds {running['rounds']} (needs AgentNode to reopen "
