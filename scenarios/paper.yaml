@@ -46,7 +46,8 @@ planner:
   kind: qlearning
   alpha: 0.1
   gamma: 0.9
-  epsilon: {start: 0.05, end: 0.0, decay: 0.8}  # starts from the shortest path's values (start: shortest)
+  experience: peers  # learns from every pursuer's moves in the world state, not only its own
+  epsilon: {start: 0.05, end: 0.0, decay: 0.5}  # starts from the shortest path's values (start: shortest)
 episodes:
   max_ticks: 1000
   life: 300

@@ -60,12 +60,12 @@ std::vector<int> assignCaptureSlots(std::span<const Cell> members, std::span<con
   return search.best;
 }
 
-std::optional<Cell> captureTarget(std::span<const Cell> members, int index, Cell evader,
-                                  world::GeodesicDistances& distances) {
+std::optional<CaptureTarget> captureTarget(std::span<const Cell> members, int index, Cell evader,
+                                           world::GeodesicDistances& distances) {
   const std::vector<Cell> slots = captureSlots(distances.grid(), evader);
   if (slots.empty()) return std::nullopt;
   const std::vector<int> assignment = assignCaptureSlots(members, slots, distances);
-  if (assignment[index] >= 0) return slots[assignment[index]];
+  if (assignment[index] >= 0) return CaptureTarget{slots[assignment[index]]};
   Cell nearest = slots.front();
   int nearest_d = std::numeric_limits<int>::max();
   for (Cell s : slots) {
@@ -75,7 +75,7 @@ std::optional<Cell> captureTarget(std::span<const Cell> members, int index, Cell
       nearest = s;
     }
   }
-  return nearest;
+  return CaptureTarget{nearest, true};
 }
 
 }  // namespace pursuit::agents

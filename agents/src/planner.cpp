@@ -31,7 +31,7 @@ QLearningPlanner::Table QLearningPlanner::shortestPathStart(const world::Planner
   const auto value = [&](int d) { return (1.0 + r) * (1.0 - std::pow(g, d)) / (1.0 - g) + std::pow(g, d) * r / (1.0 - g); };
   Table q;
   for (int state = 0; state < kStates; ++state) {
-    const int d = state < kOnSlot ? kBandFloor[state / 16] : 0;
+    const int d = state < kSpare ? kBandFloor[state / 16] : state < kOnSlot ? kBandFloor[kBands - 1] : 0;
     const double v = value(d), behind = value(d + 1);
     q(state, 0) = state < kOnSlot ? r + g * v : v;                        // stay
     for (int a = 1; a < kActions; ++a) q(state, a) = -1.0 + r + g * behind;  // a step away
@@ -53,12 +53,12 @@ int headingOf(const Guidance& g) {
 }
 }  // namespace
 
-int QLearningPlanner::stateOf(const Guidance& g) {
+int QLearningPlanner::stateOf(const Guidance& g, bool spare) {
   const int heading = headingOf(g);
   const unsigned mask = g.blocked_mask & 0xF;
   if (heading < 0) return kOnSlot + static_cast<int>(mask);
   const unsigned rotated = ((mask >> heading) | (mask << (4 - heading))) & 0xF;
-  return 16 * bandOf(g.distance) + static_cast<int>(rotated);
+  return (spare ? kSpare : 16 * bandOf(g.distance)) + static_cast<int>(rotated);
 }
 
 Action QLearningPlanner::moveOf(const Guidance& g, int action) {
@@ -67,8 +67,14 @@ Action QLearningPlanner::moveOf(const Guidance& g, int action) {
   return world::kMoves[static_cast<std::size_t>((heading + action - 1) % 4)];
 }
 
+int QLearningPlanner::actionOf(const Guidance& g, Action move) {
+  if (move == Action::kStay) return 0;
+  const int heading = std::max(0, headingOf(g));
+  return (static_cast<int>(move) - 1 - heading + 4) % 4 + 1;
+}
+
 Action QLearningPlanner::decide(const PlannerInput& input, world::Rng& rng) {
-  const int state = stateOf(input.guidance);
+  const int state = stateOf(input.guidance, input.spare);
   if (pending_) {
     update(last_state_, last_action_, pending_reward_, q_.row(state).maxCoeff());
     pending_ = false;
@@ -101,6 +107,11 @@ void QLearningPlanner::finish() {
   if (pending_) update(last_state_, last_action_, pending_reward_, 0.0);
   pending_ = false;
   awaiting_reward_ = false;
+}
+
+void QLearningPlanner::learnFrom(const ObservedMove& m) {
+  const double best_next = m.after ? q_.row(stateOf(m.after->guidance, m.after->spare)).maxCoeff() : 0.0;
+  update(stateOf(m.before.guidance, m.before.spare), actionOf(m.before.guidance, m.move), m.reward, best_next);
 }
 
 void QLearningPlanner::update(int state, int action, double r, double best_next) {

@@ -262,7 +262,7 @@ struct AgentNode::State {
   void tryAct(Clock::time_point now) {
     if (!pending || !agreement.decision() || agreement.epoch() != pending->task_epoch) return;
     const auto& d = *agreement.decision();
-    pursuer->setRole(d.evader, d.members);
+    pursuer->setRole(d.evader, d.members, d.coalition.groups);
     const world::Game& game = gameOf(*pending);
     sendIntent(pending->tick, pursuer->decide(game, *distances), pending_report, now);
     acted = true;

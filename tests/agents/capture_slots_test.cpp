@@ -119,18 +119,27 @@ TEST(CaptureTarget, MembersWithASlotGetTheirSlot) {
   const w::Grid grid(4, 4);
   w::GeodesicDistances distances(grid);
   const Cells members{{3, 3}, {2, 0}, {0, 2}, {3, 0}};  // as in SurplusMembersGetMinusOne
-  EXPECT_EQ(ag::captureTarget(members, 1, {0, 0}, distances), (Cell{1, 0}));
-  EXPECT_EQ(ag::captureTarget(members, 2, {0, 0}, distances), (Cell{0, 1}));
+  for (int m : {1, 2}) {
+    const auto target = ag::captureTarget(members, m, {0, 0}, distances);
+    ASSERT_TRUE(target.has_value());
+    EXPECT_EQ(target->slot, m == 1 ? (Cell{1, 0}) : (Cell{0, 1}));
+    EXPECT_FALSE(target->spare);
+  }
 }
 
 TEST(CaptureTarget, MemberWithoutASlotHeadsForTheNearestSlot) {
   const w::Grid grid(4, 4);
   w::GeodesicDistances distances(grid);
   const Cells members{{3, 3}, {2, 0}, {0, 2}, {3, 0}};
-  EXPECT_EQ(ag::captureTarget(members, 3, {0, 0}, distances), (Cell{1, 0}));  // 2 vs 4
-  EXPECT_EQ(ag::captureTarget(members, 0, {0, 0}, distances), (Cell{1, 0}));  // 5 vs 5: the first slot
+  const auto spareSlot = [&](const Cells& cells, int m) {
+    const auto target = ag::captureTarget(cells, m, {0, 0}, distances);
+    EXPECT_TRUE(target.has_value() && target->spare) << "member " << m;
+    return target ? target->slot : Cell{-1, -1};
+  };
+  EXPECT_EQ(spareSlot(members, 3), (Cell{1, 0}));  // 2 vs 4
+  EXPECT_EQ(spareSlot(members, 0), (Cell{1, 0}));  // 5 vs 5: the first slot
   const Cells others{{3, 3}, {2, 0}, {0, 2}, {0, 3}};
-  EXPECT_EQ(ag::captureTarget(others, 3, {0, 0}, distances), (Cell{0, 1}));  // (0,3): 4 vs 2
+  EXPECT_EQ(spareSlot(others, 3), (Cell{0, 1}));  // (0,3): 4 vs 2
 }
 
 TEST(CaptureTarget, NoFreeNeighbourGivesNothing) {

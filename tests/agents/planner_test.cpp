@@ -1,7 +1,9 @@
 // Planners, path guidance and the pursuer agent (DESIGN §4, §6).
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <ostream>
+#include <string>
 #include <vector>
 
 #include "pursuit/agents/agents.hpp"
@@ -60,6 +62,11 @@ TEST(QLearningPlanner, StateIsRotationConsistent) {
   EXPECT_EQ(QL::stateOf(far), 16 * 3 + 0b0010);
   far.distance = 40;
   EXPECT_EQ(QL::stateOf(far), 16 * 4 + 0b0010);
+  // A spare member: kSpare + the rotated mask, at any distance.
+  EXPECT_EQ(QL::stateOf(far, true), QL::kSpare + 0b0010);
+  far.distance = 2;
+  EXPECT_EQ(QL::stateOf(far, true), QL::kSpare + 0b0010);
+  EXPECT_EQ(QL::stateOf(guidance(Action::kStay, 0b0101, true), true), QL::kOnSlot + 0b0101);
   // On the slot or without a path: kOnSlot + the mask as is.
   EXPECT_EQ(QL::stateOf(guidance(Action::kStay, 0b0101, true)), QL::kOnSlot + 0b0101);
   EXPECT_EQ(QL::stateOf(guidance(Action::kStay, 0b0011)), QL::kOnSlot + 0b0011);
@@ -78,6 +85,14 @@ TEST(QLearningPlanner, MoveOfMapsRelativeToAbsolute) {
   const ag::Guidance on_slot = guidance(Action::kStay, 0, true);  // no heading: as if facing north
   EXPECT_EQ(QL::moveOf(on_slot, 1), Action::kNorth);
   EXPECT_EQ(QL::moveOf(on_slot, 4), Action::kWest);
+}
+
+TEST(QLearningPlanner, ActionOfInvertsMoveOf) {
+  for (Action first : {Action::kNorth, Action::kEast, Action::kSouth, Action::kWest, Action::kStay}) {
+    const ag::Guidance g = guidance(first, 0, first == Action::kStay);
+    for (int a = 0; a < QL::kActions; ++a) EXPECT_EQ(QL::actionOf(g, QL::moveOf(g, a)), a) << "action " << a;
+  }
+  EXPECT_EQ(QL::actionOf(guidance(Action::kWest, 0), Action::kNorth), 2);  // heading west, north is right
 }
 
 w::PlannerSettings greedySettings() {
@@ -157,6 +172,24 @@ TEST(QLearningPlanner, FinishIsATerminalUpdate) {
   planner.finish();
   EXPECT_DOUBLE_EQ(planner.table()(s, a), 9.5);
   EXPECT_EQ(entriesDifferentFrom(planner.table(), 10.0), 1);
+}
+
+// A peer's move is learnt with eq. (8) at once, from its state and relative action; its successor
+// situation gives max Q(s', ·), and a move that ended its role is terminal.
+TEST(QLearningPlanner, LearnFromIsEquationEightOnThePeersMove) {
+  QL planner(greedySettings());
+  const ag::Guidance east = guidance(Action::kEast, 0);           // state 0
+  const ag::Guidance right = guidance(Action::kNorth, 0b0010);    // state 2
+  planner.learnFrom({input(east), Action::kSouth, 0.99, input(right)});  // south is "right" heading east
+  EXPECT_DOUBLE_EQ(planner.table()(0, 2), ag::qLearningUpdate(10.0, 0.99, 10.0, 0.1, 0.9));
+  EXPECT_EQ(entriesDifferentFrom(planner.table(), 10.0), 1);
+  planner.learnFrom({input(right), Action::kNorth, 5.99, std::nullopt});  // forward, and captured
+  EXPECT_DOUBLE_EQ(planner.table()(2, 1), 0.9 * 10.0 + 0.1 * 5.99);
+  EXPECT_EQ(entriesDifferentFrom(planner.table(), 10.0), 2);
+  ag::PlannerInput spare = input(east);
+  spare.spare = true;
+  planner.learnFrom({spare, Action::kStay, -0.01, input(east)});
+  EXPECT_DOUBLE_EQ(planner.table()(QL::kSpare, 0), ag::qLearningUpdate(10.0, -0.01, planner.table().row(0).maxCoeff(), 0.1, 0.9));
 }
 
 TEST(QLearningPlanner, EpsilonDecaysPerEpisode) {
@@ -294,7 +327,8 @@ TEST(PursuerAgent, RefusedMoveCountsAsAffectedOnly) {
   // Pursuer 1 (lower id) steps into (1,3) first: 2's move is refused, and the way round is 5 long.
   const w::TickReport report = game.applyTick(std::vector<Action>{Action::kSouth, Action::kEast, Action::kStay});
   ASSERT_EQ(report.refused, (std::vector<std::uint32_t>{2}));
-  EXPECT_DOUBLE_EQ(agent.observe(game, report, d), (3 - 5) - 0.01 - 0.5);
+  // The reward counts the static geodesic distance (3, unchanged), not the way round agents.
+  EXPECT_DOUBLE_EQ(agent.observe(game, report, d), 0.0 - 0.01 - 0.5);
   EXPECT_EQ(agent.skills().tasks_affected, 1u);
   EXPECT_EQ(agent.skills().tasks_achieved, 0u);
   EXPECT_DOUBLE_EQ(agent.processingDegree(), 0.1);
@@ -334,6 +368,39 @@ TEST(PursuerAgent, WithoutARoleStaysAndCountsNothing) {
   EXPECT_DOUBLE_EQ(agent.processingDegree(), 0.1);
 }
 
+// With `experience: peers`, a pursuer learns from what its group mate did (read from the states alone):
+// one eq. (8) update for the peer's move right after the tick, its own waiting for its next state.
+TEST(PursuerAgent, LearnsFromAPeersMoveWithPeerExperience) {
+  const w::Grid grid(7, 7);
+  for (const char* experience : {"peers", "own"}) {
+    w::Game game(grid, {pursuer(0, 0, 3), pursuer(1, 0, 1), evader(10, 4, 3)});
+    w::GeodesicDistances d(grid);
+    w::PlannerSettings learner = greedySettings();
+    learner.experience = experience;
+    ag::PursuerAgent agent(0, learner, 1);
+    ag::PursuerAgent peer(1, shortestSettings(), 1);
+    const std::vector<pursuit::coordinator::Group> coalition{{10, {0, 1}}};
+    agent.setRole(10, {0, 1}, coalition);
+    peer.setRole(10, {0, 1}, coalition);
+    // Slots of (4,3): 0 takes the west one (3,3), 1 the north one (4,2), 5 steps away.
+    const ag::Guidance seen = ag::guideTowards(game, {0, 1}, {4, 2}, d);
+    const Action mine = agent.decide(game, d);
+    const Action theirs = peer.decide(game, d);
+    ASSERT_EQ(theirs, Action::kEast);
+    const w::TickReport report = game.applyTick(std::vector<Action>{mine, theirs, Action::kStay});
+    ASSERT_TRUE(report.refused.empty());
+    (void)agent.observe(game, report, d);
+    auto& q = dynamic_cast<const QL&>(agent.planner()).table();
+    if (std::string(experience) == "own") {
+      EXPECT_EQ(entriesDifferentFrom(q, 10.0), 0);  // its own update waits for its next state
+      continue;
+    }
+    ASSERT_EQ(entriesDifferentFrom(q, 10.0), 1);
+    EXPECT_DOUBLE_EQ(q(QL::stateOf(seen), QL::actionOf(seen, Action::kEast)),
+                     ag::qLearningUpdate(10.0, 1.0 - 0.01, 10.0, 0.1, 0.9));
+  }
+}
+
 // Four learning pursuers chase a random evader; returns every action taken and the final digest.
 std::pair<std::vector<Action>, std::uint64_t> chase(std::uint64_t seed) {
   w::Grid grid(8, 8);
@@ -344,7 +411,7 @@ std::pair<std::vector<Action>, std::uint64_t> chase(std::uint64_t seed) {
   for (std::uint32_t id = 0; id < 4; ++id) {
     agents.emplace_back(id, w::PlannerSettings{}, seed);
     agents.back().startEpisode(1);
-    agents.back().setRole(10, {0, 1, 2, 3});
+    agents.back().setRole(10, {0, 1, 2, 3}, {{10, {0, 1, 2, 3}}});
   }
   ag::EvaderAgent prey(10, w::EvaderPolicy{w::EvaderPolicy::Kind::kRandom, 0.0}, seed);
   std::vector<Action> all;

@@ -42,6 +42,18 @@ TEST(Simulation, OtherSeedOtherTrajectory) {
   EXPECT_NE(digests(a), digests(b));
 }
 
+// Learning from the peers' moves changes what the pursuers do within two episodes, so the sim = DDS digest
+// tests (integration/run_dds.sh, on scenarios/paper.yaml with `experience: peers`) would see it go wrong.
+TEST(Simulation, PeerExperienceChangesTheTrajectories) {
+  w::Scenario peers = paper();
+  ASSERT_EQ(peers.planner.kind, "qlearning");
+  ASSERT_EQ(peers.planner.experience, "peers");
+  w::Scenario own = peers;
+  own.planner.experience = "own";
+  const cli::SimOptions o{"yamam", 2, 7, false};
+  EXPECT_NE(digests(cli::runSimulation(peers, o, nullptr)), digests(cli::runSimulation(own, o, nullptr)));
+}
+
 TEST(Simulation, ResultsFollowTheContract) {
   w::Scenario s = paper();
   s.planner.kind = "shortest";

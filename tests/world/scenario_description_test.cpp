@@ -39,6 +39,7 @@ TEST(ScenarioDescription, EveryGameSettingChangesTheDigest) {
   const w::Scenario a = paper();
   std::vector<std::function<void(w::Scenario&)>> edits = {
       [](w::Scenario& s) { s.planner.alpha = 0.2; },
+      [](w::Scenario& s) { s.planner.experience = "own"; },
       [](w::Scenario& s) { s.pursuers[3].start.x -= 1; },
       [](w::Scenario& s) { s.evaders[0].required = 3; },
       [](w::Scenario& s) { s.evaders[1].policy.flee_probability = 0.7; },

@@ -68,6 +68,7 @@ TEST(ScenarioParse, MinimalScenarioWithDefaults) {
   EXPECT_DOUBLE_EQ(s.planner.gamma, 0.9);
   EXPECT_DOUBLE_EQ(s.planner.epsilon_start, 0.2);
   EXPECT_DOUBLE_EQ(s.planner.epsilon_end, 0.01);
+  EXPECT_EQ(s.planner.experience, "peers");
 }
 
 TEST(ScenarioParse, SettingsAreRead) {
@@ -76,7 +77,7 @@ TEST(ScenarioParse, SettingsAreRead) {
       "pursuers:\n  - {id: 3, x: 2, y: 2}\n  - {id: 1, x: 0, y: 0}\n"
       "evaders:\n  - {id: 9, x: 4, y: 3, required: 2, policy: random}\n"
       "coalition: {method: agr, solver: enumerate, weights: {omega: 2, dist: 0, tying: 1}, tying: {y1: 0.2}}\n"
-      "planner: {kind: greedy, alpha: 0.5, epsilon: {start: 0.3, end: 0.1, decay: 0.5}, rewards: {capture: 7}}\n"
+      "planner: {kind: greedy, alpha: 0.5, experience: own, epsilon: {start: 0.3, end: 0.1, decay: 0.5}, rewards: {capture: 7}}\n"
       "episodes: {max_ticks: 50, life: 20}\n");
   EXPECT_EQ(s.name, "small");
   EXPECT_EQ(s.seed, 42u);
@@ -94,6 +95,7 @@ TEST(ScenarioParse, SettingsAreRead) {
   EXPECT_EQ(s.planner.kind, "greedy");
   EXPECT_DOUBLE_EQ(s.planner.alpha, 0.5);
   EXPECT_DOUBLE_EQ(s.planner.epsilon_decay, 0.5);
+  EXPECT_EQ(s.planner.experience, "own");
   EXPECT_DOUBLE_EQ(s.planner.reward_capture, 7.0);
   EXPECT_DOUBLE_EQ(s.planner.reward_refused, -0.5);  // untouched default
   EXPECT_EQ(s.episodes.max_ticks, 50u);
@@ -203,6 +205,7 @@ TEST(ScenarioErrors, Settings) {
               "positive");
   expectError(kGrid + kAgents + "planner: {kind: astar}\n", "planner.kind", "'astar'");
   expectError(kGrid + kAgents + "planner: {alpha: 1.5}\n", "planner.alpha", "out of range");
+  expectError(kGrid + kAgents + "planner: {experience: all}\n", "planner.experience", "'all'");
   expectError(kGrid + kAgents + "planner: {epsilon: {start: 0.1, end: 0.2}}\n", "planner.epsilon.end",
               "larger than");
   expectError(kGrid + kAgents + "episodes: {max_ticks: 0}\n", "episodes.max_ticks", "out of range");

@@ -234,9 +234,10 @@ void readCoalition(Reader& r, const YAML::Node& node, CoalitionSettings& c) {
 }
 
 void readPlanner(Reader& r, const YAML::Node& node, PlannerSettings& p) {
-  r.onlyKeys(node, "planner", {"kind", "alpha", "gamma", "initial_q", "start", "epsilon", "rewards"});
+  r.onlyKeys(node, "planner", {"kind", "alpha", "gamma", "initial_q", "start", "experience", "epsilon", "rewards"});
   if (node["kind"]) p.kind = r.choice(node["kind"], "planner.kind", {"qlearning", "shortest", "greedy"});
   if (node["start"]) p.start = r.choice(node["start"], "planner.start", {"shortest", "flat"});
+  if (node["experience"]) p.experience = r.choice(node["experience"], "planner.experience", {"peers", "own"});
   r.optionalReal(node, "alpha", "planner", 1e-9, 1.0, p.alpha);
   r.optionalReal(node, "gamma", "planner", 0.0, 1.0, p.gamma);
   r.optionalReal(node, "initial_q", "planner", -1e6, 1e6, p.initial_q);

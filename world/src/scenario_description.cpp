@@ -71,6 +71,7 @@ std::vector<std::string> describeScenario(const Scenario& s) {
   out.push_back("planner.epsilon: " + exact(p.epsilon_start) + "," + exact(p.epsilon_end) + "," + exact(p.epsilon_decay));
   out.push_back("planner.initial_q: " + exact(p.initial_q));
   out.push_back("planner.start: " + p.start);
+  out.push_back("planner.experience: " + p.experience);
   out.push_back("planner.rewards: " + exact(p.reward_tick) + "," + exact(p.reward_refused) + "," + exact(p.reward_capture));
   out.push_back("episodes.max_ticks: " + std::to_string(s.episodes.max_ticks));
   out.push_back("episodes.life: " + std::to_string(s.episodes.life));

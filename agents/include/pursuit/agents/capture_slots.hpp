@@ -22,7 +22,11 @@ std::vector<int> assignCaptureSlots(std::span<const Cell> members, std::span<con
 
 // The cell member `index` heads for: its slot, or (without one) the slot nearest to it; nullopt when the
 // evader has no free neighbour at all.
-std::optional<Cell> captureTarget(std::span<const Cell> members, int index, Cell evader,
-                                  world::GeodesicDistances& distances);
+struct CaptureTarget {
+  Cell slot;
+  bool spare = false;  // no slot of its own: the nearest, which another member takes
+};
+std::optional<CaptureTarget> captureTarget(std::span<const Cell> members, int index, Cell evader,
+                                           world::GeodesicDistances& distances);
 
 }  // namespace pursuit::agents

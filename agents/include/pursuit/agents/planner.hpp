@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -19,6 +20,17 @@ struct PlannerInput {
   Guidance guidance;
   Cell self;
   Cell target;
+  bool spare = false;  // the group has more members than the evader has free neighbours: no slot of its own
+};
+
+// Another pursuer's move, read from two successive world states: the situation it was in (its slot and
+// guidance, computed as it computes them), the move it made, the reward eq. (8) gives it, and its next
+// situation (nullopt when the move ended its role: its evader was captured).
+struct ObservedMove {
+  PlannerInput before;
+  Action move = Action::kStay;
+  double reward = 0;
+  std::optional<PlannerInput> after;
 };
 
 class Planner {
@@ -31,6 +43,8 @@ class Planner {
   virtual void reward(double /*r*/) {}
   // The role ended (capture, new coalition, end of episode): the last reward has no successor state.
   virtual void finish() {}
+  // Experience shared without a message (DESIGN §6): a peer's move, learnt as if it were this planner's.
+  virtual void learnFrom(const ObservedMove& /*move*/) {}
 };
 
 // Q(s,a) ← (1−α)Q(s,a) + α[r + γ·max_a' Q(s',a')], with the discount γ the printed formula dropped.
@@ -44,7 +58,8 @@ class QLearningPlanner final : public Planner {
   // States 16·b + rotated mask on the way, b the distance band (1, 2–3, 4–7, 8–15, 16+): the value of the
   // way depends on how much of it is left; 16·kBands + mask on the slot or without a path (mask as is).
   static constexpr int kBands = 5;
-  static constexpr int kOnSlot = 16 * kBands;
+  static constexpr int kSpare = 16 * kBands;
+  static constexpr int kOnSlot = kSpare + 16;
   static constexpr int kStates = kOnSlot + 16;
   static constexpr int kActions = 5;
   using Table = Eigen::Matrix<double, kStates, kActions>;
@@ -55,13 +70,18 @@ class QLearningPlanner final : public Planner {
   Action decide(const PlannerInput& input, world::Rng& rng) override;
   void reward(double r) override;
   void finish() override;
+  void learnFrom(const ObservedMove& move) override;
 
-  static int stateOf(const Guidance& g);
+  // States 16·kBands + rotated mask: a spare member (more members than free slots), heading for a slot
+  // that another member takes; what it learns (a capture it did not make) stays apart from the way's.
+  static int stateOf(const Guidance& g, bool spare = false);
   // The start values of `start: shortest`: each (state, action) valued as if the pursuer then followed
   // the shortest path, under the scenario's rewards (γ < 1).
   static Table shortestPathStart(const world::PlannerSettings& settings);
   // The move that relative action `action` (0 stay, 1 forward, 2 right, 3 back, 4 left) is under `g`.
   static Action moveOf(const Guidance& g, int action);
+  // Its inverse: the relative action whose move under `g` is `move`.
+  static int actionOf(const Guidance& g, Action move);
   const Table& table() const { return q_; }
   double epsilon() const { return epsilon_; }
 

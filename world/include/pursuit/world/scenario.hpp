@@ -51,6 +51,9 @@ struct PlannerSettings {
   // "shortest": each (state, action) starts at its value under the shortest-path policy and the rewards
   // below (DESIGN §6), so that learning starts from the baseline; "flat": initial_q everywhere.
   std::string start = "shortest";
+  // "peers": a pursuer also learns from every other pursuer's moves, read from the world state (DESIGN §6,
+  // no message, the same in every runtime); "own": from its own moves only.
+  std::string experience = "peers";
   double reward_tick = -0.01;
   double reward_refused = -0.5;
   double reward_capture = 5.0;
