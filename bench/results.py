@@ -15,6 +15,7 @@ import sys
 from pathlib import Path
 
 SEEDS = [7, 8, 9, 10, 11]
+HELD_OUT = list(range(12, 22))  # seeds not used to choose the planner's settings (docs/decisions.md)
 FIXED_EPISODES, RANDOM_EPISODES = 40, 200
 T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262}
 
@@ -105,9 +106,22 @@ def main():
     verdict = "wins" if ym / am <= 0.661 else ("wins, by less than in the paper" if ym < am else "loses")
     w(f"**In the paper's pairing YAMAM {verdict}**: ratio {ym / am:.3f} over the seeds, {min(ratios):.3f}–"
       f"{max(ratios):.3f} per seed, against the paper's 0.661.\n")
+    held = {(m, p): [capture_times(run(exe, scenario, out, m, p, s, FIXED_EPISODES, "scenario")) for s in HELD_OUT]
+            for m, p in [("yamam", base_planner), ("agr", "shortest"), ("yamam", "shortest")]}
+    hy, ha, hs = (mean([mean(t) for t in held[k]]) for k in [("yamam", base_planner), ("agr", "shortest"), ("yamam", "shortest")])
+    first = lambda k: mean([mean(t[:10]) for t in held[k]])
+    last = lambda k: mean([mean(t[-10:]) for t in held[k]])
+    w(f"The planner's settings (exploration, start values, experience) were chosen on seeds {SEEDS[0]}–{SEEDS[-1]}. "
+      f"On seeds {HELD_OUT[0]}–{HELD_OUT[-1]}, not used for that: YAMAM + {base_planner} {hy:.1f} ticks, AGR + "
+      f"shortest {ha:.1f}, ratio {hy / ha:.3f}; against YAMAM + shortest ({hs:.1f}), the first ten episodes take "
+      f"{first(('yamam', base_planner)) / first(('yamam', 'shortest')):.2f} × as long and the last ten "
+      f"{last(('yamam', base_planner)):.1f} against {last(('yamam', 'shortest')):.1f}.\n")
 
     # The ablation.
     planners = ["qlearning", "shortest", "greedy"]
+    own = out / "experience-own.yaml"  # Q-learning from each pursuer's own moves only
+    own.write_text(scenario.read_text().replace("experience: peers", "experience: own"))
+    rows = [(p, p, scenario, "") for p in planners] + [("qlearning, own moves only", "qlearning", own, "-own")]
     w("## The ablation: coalition × planner × start\n")
     w(f"Fixed start: {FIXED_EPISODES} episodes; random spawn (seeded random free cells each episode): "
       f"{RANDOM_EPISODES} episodes. Mean over the seeds, with the 95 % band; \"first ten\" and \"last ten\" are "
@@ -116,19 +130,19 @@ def main():
     w("|---|---|---|---|---|---|---|---|---|---|")
     ablation = {}
     for spawn, episodes in [("scenario", FIXED_EPISODES), ("random", RANDOM_EPISODES)]:
-        for p in planners:
+        for label, p, variant, tag in rows:
             row = {}
             for m in ["yamam", "agr"]:
-                runs = [run(exe, scenario, out, m, p, s, episodes, spawn) for s in SEEDS]
+                runs = [run(exe, variant, out, m, p, s, episodes, spawn, tag) for s in SEEDS]
                 times = [capture_times(r) for r in runs]
                 captured = mean([sum(e["captured"] for e in r["episodes"]) /
                                  sum(len(e["capture_times"]) for e in r["episodes"]) for r in runs])
                 row[m] = (band([mean(t) for t in times]), mean([mean(t[:10]) for t in times]),
                           mean([mean(t[-10:]) for t in times]), captured)
-            ablation[(spawn, p)] = row
+            ablation[(spawn, label)] = row
             (ym_, yh_), yf, yl, yc = row["yamam"]
             (am_, ah_), af, al, ac = row["agr"]
-            w(f"| {'fixed' if spawn == 'scenario' else 'random'} | {p} | {ym_:.1f} ± {yh_:.1f} | {am_:.1f} ± {ah_:.1f} | "
+            w(f"| {'fixed' if spawn == 'scenario' else 'random'} | {label} | {ym_:.1f} ± {yh_:.1f} | {am_:.1f} ± {ah_:.1f} | "
               f"{ym_ / am_:.3f} | {yf:.1f} | {yl:.1f} | {af:.1f} | {al:.1f} | {100 * yc:.1f} %, {100 * ac:.1f} % |")
     w("")
 
