@@ -79,8 +79,12 @@ pursuit_unit_test(agents_tests
   agents/capture_slots_test.cpp
   agents/planner_test.cpp
 )
+pursuit_unit_test(bus_tests
+  dds/validate_test.cpp
+)
 pursuit_unit_test(runtime_tests
   runtime/untrusted_messages_test.cpp
+  runtime/refusal_log_test.cpp
   runtime/joining_test.cpp
   runtime/world_start_test.cpp
   runtime/agent_liveness_test.cpp
@@ -140,7 +144,12 @@ endif()
 # A hostile participant on the run's domain: every kind of bad message, refused, the digests unchanged.
 add_executable(pursuit_inject integration/inject_main.cpp)
 target_link_libraries(pursuit_inject PRIVATE pursuit::dds)
-pursuit_dds_test(dds.hostile_messages --episodes 2 --inject $<TARGET_FILE:pursuit_inject>)
+pursuit_dds_test(dds.hostile_messages --episodes 2 --inject $<TARGET_FILE:pursuit_inject> --flood 100000)
+if(PURSUIT_OTHER_EXE)  # a stranger of the other vendor: its type support writes what this one's refuses to
+  get_filename_component(other_build "${PURSUIT_OTHER_EXE}" DIRECTORY)
+  pursuit_dds_test(dds.hostile_messages_other_vendor --episodes 2 --inject ${other_build}/../tests/pursuit_inject
+                   --flood 100000)
+endif()
 
 # Faults (DESIGN §5, §7; integration/faults.sh): pursuers killed mid-run, one restarted, the world killed,
 # a pursuer that dies between its advert and its proposal.

@@ -12,6 +12,7 @@
 
 #include "pursuit/cli/files.hpp"
 #include "pursuit/dds/dds_bus.hpp"
+#include "pursuit/dds/validate.hpp"
 #include "pursuit/runtime/agent_node.hpp"
 #include "pursuit/cli/progress.hpp"
 #include "pursuit/runtime/joining.hpp"
@@ -48,9 +49,6 @@ std::string secondsText(std::uint32_t ms) {
   return text + " s";
 }
 
-bool fromWorld(const dds::Message& m) {
-  return std::holds_alternative<dds::WorldStateMsg>(m) || std::holds_alternative<dds::GridMapMsg>(m);
-}
 
 // Test-only fault injection (README, "Tests"): with PURSUIT_FAULT_CRASH_IN_AGREEMENT=E in its environment,
 // a pursuer kills itself with SIGKILL as soon as it has advertised for task epoch E and before it proposes:
@@ -129,8 +127,9 @@ int runWorld(const WorldArgs& args) {
   }
   dds::DdsOptions dds_options{args.domain, "pursuit world", {}, *network};
   // Adverts and proposals only as signs of life: during an agreement they are all a pursuer writes (DESIGN §7).
+  // The map topic: any map read is another world's (its own are not delivered back), reported and refused.
   for (dds::Topic t : {dds::Topic::kIntent, dds::Topic::kAdvert, dds::Topic::kProposal, dds::Topic::kCommit,
-                       dds::Topic::kStatus})
+                       dds::Topic::kStatus, dds::Topic::kMap})
     dds_options.topics.add(t);
   auto bus = dds::makeDdsBus(dds_options);
   if (!bus) {
@@ -143,18 +142,20 @@ int runWorld(const WorldArgs& args) {
                bus.value()->vendor(), scenario->pursuers.size() + scenario->evaders.size());
   Progress progress("world", options.episodes, std::cerr, {args.quiet, stderrIsTerminal()},
                     std::chrono::steady_clock::now());
+  std::uint64_t finished_ticks = 0;  // of the episodes in the results so far
+  std::size_t finished_episodes = 0;
   const auto ticksPlayed = [&] {
-    std::uint64_t ticks = world.currentTick();
-    for (const auto& e : world.result().episodes) ticks += e.ticks;
-    return ticks;
+    const auto& episodes = world.result().episodes;
+    for (; finished_episodes < episodes.size(); ++finished_episodes) finished_ticks += episodes[finished_episodes].ticks;
+    return finished_ticks + world.currentTick();
   };
-  std::vector<dds::Message> batch;  // every sample pending at a wake-up, handled before one tick()
+  std::vector<dds::Delivery> batch;  // every sample pending at a wake-up, handled before one tick()
   while (!world.finished() && !stopRequested()) {
     const auto now = dds::Clock::now();
     batch.clear();
     bus.value()->receiveAll(std::min(now + kPoll, std::max(now, world.nextDeadline())), batch);
     const auto arrived = dds::Clock::now();
-    for (const dds::Message& m : batch) world.handle(m, arrived);
+    for (const dds::Delivery& d : batch) world.handle(d, arrived);
     world.tick(dds::Clock::now());
     progress.update(world.episode(), static_cast<std::uint32_t>(world.result().episodes.size()), world.currentTick(),
                     ticksPlayed(), std::chrono::steady_clock::now());
@@ -163,6 +164,7 @@ int runWorld(const WorldArgs& args) {
     progress.finish(static_cast<std::uint32_t>(world.result().episodes.size()), ticksPlayed(),
                     std::chrono::steady_clock::now());
   bus.value()->flush(std::chrono::milliseconds(2000));
+  world.flushRefusals();  // the counts not yet logged (one line a second per sender and reason)
   if (!world.refusal().empty()) {
     std::cerr << "pursuit world: refusing to start the run: " << world.refusal() << "\n";
     return 1;
@@ -218,8 +220,8 @@ bool agentId(const AgentArgs& args, const world::Scenario& scenario, std::option
 
 // Messages that arrive before the agent has joined, for the node once it exists: the coalition topics and
 // the states, not the heartbeats (the next one comes soon), and at most a bounded number.
-void keepEarly(std::deque<dds::Message>& early, dds::Message m) {
-  if (std::holds_alternative<dds::AgentStatusMsg>(m)) return;
+void keepEarly(std::deque<dds::Delivery>& early, dds::Delivery m) {
+  if (std::holds_alternative<dds::AgentStatusMsg>(m.message)) return;
   if (early.size() >= 4096) early.pop_front();
   early.push_back(std::move(m));
 }
@@ -256,11 +258,15 @@ int runAgent(const AgentArgs& args) {
     return 1;
   }
   dds::Bus& bus = *made.value();
-  std::deque<dds::Message> early;
-  std::optional<dds::GridMapMsg> map;  // the world's, with the run's configuration
-  auto keep = [&](dds::Message m) {
-    if (auto* g = std::get_if<dds::GridMapMsg>(&m)) map = std::move(*g);
-    else keepEarly(early, std::move(m));
+  std::deque<dds::Delivery> early;
+  // The world's map, with the run's configuration: the first well-formed one read. Its writer is the run's
+  // world for this agent; a map of another participant goes to the node, which refuses it as a second
+  // world's (and so does a malformed one).
+  std::optional<dds::Delivery> map;
+  auto keep = [&](dds::Delivery d) {
+    const bool is_map = std::holds_alternative<dds::GridMapMsg>(d.message);
+    if (is_map && !dds::refusalOf(d.message) && (!map || map->sender == d.sender)) map = std::move(d);
+    else keepEarly(early, std::move(d));
   };
 
   std::uint32_t id = 0;
@@ -275,14 +281,15 @@ int runAgent(const AgentArgs& args) {
       claim_options.settle = 2 * claim_options.lease;
       runtime::IdClaim claim(*scenario, role, nonce, claim_options, dds::Clock::now());
       for (std::uint32_t given_up : yielded) claim.exclude(given_up);
-      std::vector<dds::Message> batch;
+      std::vector<dds::Delivery> batch;
       while (!claim.id() && claim.error().empty() && !stopRequested()) {
         batch.clear();
         bus.receiveAll(dds::Clock::now() + kPoll, batch);
         const auto now = dds::Clock::now();
-        for (dds::Message& m : batch) {
-          if (auto* st = std::get_if<dds::AgentStatusMsg>(&m)) claim.handle(*st, now);
-          keep(std::move(m));
+        for (dds::Delivery& d : batch) {
+          if (auto* st = std::get_if<dds::AgentStatusMsg>(&d.message); st && !dds::refusalOf(d.message))
+            claim.handle(*st, now);
+          keep(std::move(d));
         }
         if (auto announcement = claim.poll(dds::Clock::now())) bus.publish(*announcement);
       }
@@ -316,11 +323,11 @@ int runAgent(const AgentArgs& args) {
     const auto worldGone = [&](dds::Clock::time_point now) {
       return world_timeout.count() > 0 && now - last_world > world_timeout;
     };
-    std::vector<dds::Message> batch;  // every sample pending at a wake-up
+    std::vector<dds::Delivery> batch;  // every sample pending at a wake-up
     while (!map && !stopRequested()) {
       batch.clear();
       bus.receiveAll(dds::Clock::now() + kPoll, batch);
-      for (dds::Message& m : batch) keep(std::move(m));
+      for (dds::Delivery& d : batch) keep(std::move(d));
       const auto now = dds::Clock::now();
       if (!map && startup.count() > 0 && now - began > startup) {
         std::cerr << "pursuit agent " << id << ": no world map for " << secondsText(args.startup_ms)
@@ -341,7 +348,8 @@ int runAgent(const AgentArgs& args) {
       }
     }
     if (stopRequested()) return 130;
-    auto settings = runtime::settingsFromWorld(*scenario, *map, args.seed, args.coalition, args.planner);
+    const auto& world_map = std::get<dds::GridMapMsg>(map->message);
+    auto settings = runtime::settingsFromWorld(*scenario, world_map, args.seed, args.coalition, args.planner);
     if (!settings) {
       std::cerr << "pursuit agent " << id << ": refusing to join the run: " << settings.error().message << "\n";
       waiting.stage = dds::AgentStage::kRefused;  // so that the world's report names this agent and why
@@ -375,7 +383,7 @@ int runAgent(const AgentArgs& args) {
     };
     last_world = dds::Clock::now();
     node.handle(*map, last_world);
-    for (const dds::Message& m : early) {
+    for (const dds::Delivery& m : early) {
       node.handle(m, dds::Clock::now());
       crashIfDue();
     }
@@ -384,8 +392,8 @@ int runAgent(const AgentArgs& args) {
       batch.clear();
       bus.receiveAll(dds::Clock::now() + kPoll, batch);
       const auto now = dds::Clock::now();
-      for (const dds::Message& m : batch) {
-        if (fromWorld(m)) last_world = now;
+      for (const dds::Delivery& m : batch) {
+        if (node.fromRunsWorld(m)) last_world = now;  // a stranger's states do not keep a dead world alive
         node.handle(m, now);
         crashIfDue();  // after each message: the next one might be the last advert the proposal waits for
       }
@@ -408,6 +416,7 @@ int runAgent(const AgentArgs& args) {
       continue;
     }
     bus.flush(std::chrono::milliseconds(1000));
+    node.flushRefusals();
     if (node.failed()) {
       std::cerr << "pursuit agent " << id << ": " << node.failure() << "\n";
       return 1;

@@ -1,9 +1,12 @@
 // `pursuit view`: a read-only observer of a running domain — the map, then one line per world state.
 #include <iostream>
+#include <map>
 #include <optional>
 
 #include "pursuit/cli/process_commands.hpp"
 #include "pursuit/dds/dds_bus.hpp"
+#include "pursuit/dds/validate.hpp"
+#include "pursuit/runtime/refusal_log.hpp"
 
 namespace pursuit::cli {
 
@@ -18,8 +21,12 @@ int runView(const ViewArgs& args) {
     return 1;
   }
   const auto deadline = dds::Clock::now() + std::chrono::seconds(args.timeout_s == 0 ? 1u << 30 : args.timeout_s);
+  // The run's world is the writer of the first well-formed map (as for the agents); samples of any other
+  // participant are refused, logged a line a second at most.
+  std::optional<dds::Sender> world;
   bool have_map = false;
-  std::optional<dds::WorldStateMsg> before_map;  // the latest state that came before the map, shown after it
+  std::map<dds::Sender, dds::WorldStateMsg> before_map;  // each writer's latest state before the map
+  runtime::RefusalLog refusals("view");
   // Prints a state; an exit code when it ends the view (the run is over, or was refused).
   auto show = [&](const dds::WorldStateMsg& st) -> std::optional<int> {
     std::cout << "episode " << st.episode << " tick " << st.tick << " task_epoch " << st.task_epoch << " agents "
@@ -32,9 +39,24 @@ int runView(const ViewArgs& args) {
     return std::nullopt;
   };
   while (!stopRequested() && dds::Clock::now() < deadline) {
-    auto m = bus.value()->receive(std::min(deadline, dds::Clock::now() + std::chrono::milliseconds(100)));
-    if (!m) continue;
-    if (auto* map = std::get_if<dds::GridMapMsg>(&*m)) {
+    auto d = bus.value()->receive(std::min(deadline, dds::Clock::now() + std::chrono::milliseconds(100)));
+    if (!d) continue;
+    const dds::Message* m = &d->message;
+    if (auto why = dds::refusalOf(*m)) {
+      refusals.refuse(d->sender, "a malformed " + std::string(dds::topicName(dds::topicOf(*m))) + " sample", *why,
+                      dds::Clock::now());
+      continue;
+    }
+    if (std::holds_alternative<dds::GridMapMsg>(*m) && !world) world = d->sender;
+    if (world && d->sender != *world) {
+      if (have_map || std::holds_alternative<dds::GridMapMsg>(*m))
+        refusals.refuse(d->sender, "a sample of a participant that is not the run's world",
+                        "the view follows participant " + world->text(), dds::Clock::now());
+      else if (auto* early = std::get_if<dds::WorldStateMsg>(m))
+        before_map[d->sender] = *early;
+      continue;
+    }
+    if (auto* map = std::get_if<dds::GridMapMsg>(m)) {
       int obstacles = 0;
       for (auto c : map->cells) obstacles += c;
       std::cout << "map " << map->width << "x" << map->height << " scenario '" << map->scenario << "' obstacles "
@@ -43,11 +65,12 @@ int runView(const ViewArgs& args) {
                 << map->scenario_digest << std::dec << std::endl;
       have_map = true;
       if (args.once) return 0;
-      if (before_map)
-        if (auto code = show(*before_map)) return *code;
-    } else if (auto* st = std::get_if<dds::WorldStateMsg>(&*m)) {  // the map first, then the states
+      if (auto early = before_map.find(*world); early != before_map.end())
+        if (auto code = show(early->second)) return *code;
+      before_map.clear();
+    } else if (auto* st = std::get_if<dds::WorldStateMsg>(m)) {  // the map first, then the states
       if (!have_map) {
-        before_map = *st;
+        before_map[d->sender] = *st;
         continue;
       }
       if (auto code = show(*st)) return *code;

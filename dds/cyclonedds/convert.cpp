@@ -6,10 +6,10 @@
 namespace pursuit::dds::cyclonedds {
 namespace {
 
-// Points a C sequence at `v`, cut to the IDL bound; the sequence does not own the buffer.
+// Points a C sequence at `v` (checked against the IDL bound by refusalOf before it gets here); the sequence
+// does not own the buffer.
 template <typename Seq, typename T>
-void point(Seq& s, std::vector<T>& v, std::size_t bound) {
-  if (v.size() > bound) v.resize(bound);
+void point(Seq& s, std::vector<T>& v) {
   s._maximum = s._length = static_cast<std::uint32_t>(v.size());
   s._buffer = v.empty() ? nullptr : v.data();
   s._release = false;
@@ -39,7 +39,7 @@ void toWire(const GridMapMsg& m, GridMapWire& w) {
   w.sample.width = m.width;
   w.sample.height = m.height;
   w.cells = m.cells;
-  point(w.sample.cells, w.cells, bounds::kCells);
+  point(w.sample.cells, w.cells);
   copyString(w.sample.scenario, m.scenario);
   w.sample.run_id = m.run_id;
   w.sample.seed = m.seed;
@@ -47,7 +47,7 @@ void toWire(const GridMapMsg& m, GridMapWire& w) {
   copyString(w.sample.planner, m.planner);
   w.sample.scenario_digest = m.scenario_digest;
   w.scenario_text.assign(m.scenario_text.begin(), m.scenario_text.end());
-  point(w.sample.scenario_text, w.scenario_text, bounds::kScenarioText);
+  point(w.sample.scenario_text, w.scenario_text);
 }
 
 Message fromWire(const pursuit_GridMap& w) {
@@ -73,13 +73,13 @@ void toWire(const WorldStateMsg& m, WorldStateWire& w) {
   w.sample.digest = m.digest;
   w.agents.clear();
   for (const auto& a : m.agents) w.agents.push_back({a.agent_id, a.role, a.x, a.y, a.group});
-  point(w.sample.agents, w.agents, bounds::kAgentIds);
+  point(w.sample.agents, w.agents);
   w.sample.run_id = m.run_id;
   w.sample.phase = static_cast<std::uint8_t>(m.phase);
   w.captured = m.captured;
   w.refused = m.refused;
-  point(w.sample.captured, w.captured, bounds::kAgentIds);
-  point(w.sample.refused, w.refused, bounds::kAgentIds);
+  point(w.sample.captured, w.captured);
+  point(w.sample.refused, w.refused);
   w.sample.epoch_start_tick = m.epoch_start_tick;
 }
 
@@ -94,7 +94,7 @@ Message fromWire(const pursuit_WorldState& w) {
     m.agents.push_back({p.agent_id, p.role, p.x, p.y, p.group});
   }
   m.run_id = w.run_id;
-  m.phase = static_cast<Phase>(w.phase);  // an unknown phase is refused by the reader
+  m.phase = static_cast<Phase>(w.phase);  // an unknown phase is refused by refusalOf
   m.captured = copyOf(w.captured);
   m.refused = copyOf(w.refused);
   m.epoch_start_tick = w.epoch_start_tick;
@@ -102,11 +102,11 @@ Message fromWire(const pursuit_WorldState& w) {
 }
 
 void toWire(const MoveIntentMsg& m, MoveIntentWire& w) {
-  w.sample = {m.agent_id, m.episode, m.tick, m.action, m.group, static_cast<std::uint8_t>(m.played ? 1 : 0), m.omega, m.reward};
+  w.sample = {m.agent_id, m.episode, m.tick, m.action, m.group, m.played, m.omega, m.reward, m.refused};
 }
 
 Message fromWire(const pursuit_MoveIntent& w) {
-  return MoveIntentMsg{w.agent_id, w.episode, w.tick, w.action, w.group, w.played != 0, w.omega, w.reward};
+  return MoveIntentMsg{w.agent_id, w.episode, w.tick, w.action, w.group, w.played, w.omega, w.reward, w.refused};
 }
 
 void toWire(const SkillAdvertMsg& m, SkillAdvertWire& w) {
@@ -118,22 +118,22 @@ void toWire(const SkillAdvertMsg& m, SkillAdvertWire& w) {
   w.sample.omega = m.omega;
   w.distances.clear();
   for (const auto& d : m.distances) w.distances.push_back({d.evader, d.distance});
-  point(w.sample.distances, w.distances, bounds::kDistances);
-  const std::size_t entries = std::min<std::size_t>(m.tying.size(), bounds::kTyingEntries);
+  point(w.sample.distances, w.distances);
+  const std::size_t entries = m.tying.size();
   w.members.assign(entries, {});
   w.tying.assign(entries, {});
   for (std::size_t k = 0; k < entries; ++k) {
     w.members[k] = m.tying[k].pursuers;
     w.tying[k].evader = m.tying[k].evader;
-    point(w.tying[k].pursuers, w.members[k], bounds::kMembers);
+    point(w.tying[k].pursuers, w.members[k]);
     w.tying[k].value = m.tying[k].value;
   }
-  point(w.sample.tying, w.tying, bounds::kTyingEntries);
+  point(w.sample.tying, w.tying);
   w.sample.vote_round = m.vote_round;
   w.sample.vote_view_digest = m.vote_view_digest;
   w.sample.vote_coalition_digest = m.vote_coalition_digest;
   w.vote_view = m.vote_view;
-  point(w.sample.vote_view, w.vote_view, bounds::kAgentIds);
+  point(w.sample.vote_view, w.vote_view);
 }
 
 Message fromWire(const pursuit_SkillAdvert& w) {
@@ -165,7 +165,7 @@ void toWire(const RoleProposalMsg& m, RoleProposalWire& w) {
   w.sample.coalition_digest = m.coalition_digest;
   w.sample.evader = m.evader;
   w.members = m.members;
-  point(w.sample.members, w.members, bounds::kMembers);
+  point(w.sample.members, w.members);
 }
 
 Message fromWire(const pursuit_RoleProposal& w) {
@@ -179,7 +179,7 @@ void toWire(const RoleCommitMsg& m, RoleCommitWire& w) {
   w.sample.view_digest = m.view_digest;
   w.sample.digest = m.coalition_digest;
   w.view = m.view;
-  point(w.sample.view, w.view, bounds::kAgentIds);
+  point(w.sample.view, w.view);
   w.sample.tsd = m.tsd;
   w.sample.deliveries = m.deliveries;
 }
@@ -194,7 +194,7 @@ void toWire(const AgentStatusMsg& m, AgentStatusWire& w) {
   w.sample.episode = m.episode;
   w.sample.tick = m.tick;
   w.sample.epoch = m.epoch;
-  w.sample.committed = m.committed ? 1 : 0;
+  w.sample.committed = m.committed;
   copyString(w.sample.vendor, m.vendor);
   w.sample.peers = m.peers;
   w.sample.nonce = m.nonce;
@@ -202,7 +202,7 @@ void toWire(const AgentStatusMsg& m, AgentStatusWire& w) {
   w.sample.scenario_digest = m.scenario_digest;
   w.sample.seed = m.seed;
   w.heard = m.heard;
-  point(w.sample.heard, w.heard, bounds::kAgentIds);
+  point(w.sample.heard, w.heard);
 }
 
 Message fromWire(const pursuit_AgentStatus& w) {
@@ -212,7 +212,7 @@ Message fromWire(const pursuit_AgentStatus& w) {
   m.episode = w.episode;
   m.tick = w.tick;
   m.epoch = w.epoch;
-  m.committed = w.committed != 0;
+  m.committed = w.committed;
   m.vendor = stringOf(w.vendor);
   m.peers = w.peers;
   m.nonce = w.nonce;

@@ -4,12 +4,17 @@
 #include <dds/version.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <array>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <cstdlib>
 
 #include "../src/inbox.hpp"
 #include "convert.hpp"
 #include "pursuit/dds/dds_bus.hpp"
+#include "pursuit/dds/validate.hpp"
 
 namespace pursuit::dds {
 namespace {
@@ -80,6 +85,7 @@ class CycloneDdsBus final : public Bus {
   }
 
   std::optional<std::string> open(const DdsOptions& options) {
+    check_writes_ = options.check_writes;
     const std::string config = configFor(options.network);
     domain_ = dds_create_domain(static_cast<dds_domainid_t>(options.domain), config.c_str());
     if (domain_ < 0)
@@ -103,6 +109,10 @@ class CycloneDdsBus final : public Bus {
   }
 
   bool publish(const Message& message) override {
+    if (auto why = check_writes_ ? refusalOf(message) : std::nullopt) {
+      spdlog::error("cyclonedds: not publishing on {}: {}", topicName(topicOf(message)), *why);
+      return false;
+    }
     const auto t = static_cast<std::size_t>(topicOf(message));
     dds_return_t rc = DDS_RETCODE_OK;
     std::visit(
@@ -121,8 +131,8 @@ class CycloneDdsBus final : public Bus {
     return rc == DDS_RETCODE_OK;
   }
 
-  std::optional<Message> receive(Clock::time_point deadline) override { return inbox_.pop(deadline); }
-  std::size_t receiveAll(Clock::time_point deadline, std::vector<Message>& out) override {
+  std::optional<Delivery> receive(Clock::time_point deadline) override { return inbox_.pop(deadline); }
+  std::size_t receiveAll(Clock::time_point deadline, std::vector<Delivery>& out) override {
     return inbox_.popAll(deadline, out);
   }
   std::string vendor() const override { return ddsVendor(); }
@@ -139,19 +149,41 @@ class CycloneDdsBus final : public Bus {
     return dds_write(writers_[t], &wire.sample);
   }
 
+  // What a reader's listener needs: the inbox, and the participant of each writer it has read from (the
+  // sample info names a writer by a local instance handle; its GUID takes a look-up, done once a writer).
+  struct ReaderContext {
+    detail::Inbox* inbox = nullptr;
+    std::mutex mutex;  // guards senders (one listener call at a time per reader, but not promised)
+    std::map<dds_instance_handle_t, Sender> senders;
+
+    Sender senderOf(dds_entity_t reader, dds_instance_handle_t writer) {
+      std::lock_guard lock(mutex);
+      if (auto it = senders.find(writer); it != senders.end()) return it->second;
+      Sender sender;  // unknown (all zero) when the writer is already gone
+      if (dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, writer)) {
+        std::copy(ep->participant_key.v, ep->participant_key.v + sender.prefix.size(), sender.prefix.begin());
+        dds_builtintopic_free_endpoint(ep);
+        senders[writer] = sender;
+      }
+      return sender;
+    }
+  };
+
   template <typename C>
   static void onData(dds_entity_t reader, void* arg) {  // a Cyclone thread: convert and enqueue only
-    auto* inbox = static_cast<detail::Inbox*>(arg);
+    auto* context = static_cast<ReaderContext*>(arg);
     void* samples[16] = {nullptr};
     dds_sample_info_t infos[16];
-    std::vector<Message> batch;  // one lock and one wake-up of the agent's loop per take
+    std::vector<Delivery> batch;  // one lock and one wake-up of the agent's loop per take
     for (;;) {
       const dds_return_t n = dds_take(reader, samples, infos, 16, 16);
       if (n <= 0) break;
       for (dds_return_t i = 0; i < n; ++i)
-        if (infos[i].valid_data) batch.push_back(cyclonedds::fromWire(*static_cast<const C*>(samples[i])));
+        if (infos[i].valid_data)
+          batch.push_back({cyclonedds::fromWire(*static_cast<const C*>(samples[i])),
+                           context->senderOf(reader, infos[i].publication_handle)});
       dds_return_loan(reader, samples, n);
-      inbox->pushAll(batch);
+      context->inbox->pushAll(batch);
     }
   }
 
@@ -166,7 +198,9 @@ class CycloneDdsBus final : public Bus {
     dds_delete_qos(wq);
     if (writers_[i] < 0) return "Cyclone DDS refused to create a writer on " + name + ": " + why(writers_[i]);
     if (options.topics.has(t)) {
-      dds_listener_t* listener = dds_create_listener(&inbox_);
+      contexts_[i] = std::make_unique<ReaderContext>();
+      contexts_[i]->inbox = &inbox_;
+      dds_listener_t* listener = dds_create_listener(contexts_[i].get());
       dds_lset_data_available(listener, &CycloneDdsBus::onData<C>);
       dds_qos_t* rq = qosFor(t, true);
       const dds_entity_t reader = dds_create_reader(participant_, topic, rq, listener);
@@ -181,6 +215,8 @@ class CycloneDdsBus final : public Bus {
   dds_entity_t participant_ = 0;
   std::array<dds_entity_t, kTopicCount> writers_{};
   detail::Inbox inbox_;
+  bool check_writes_ = true;
+  std::array<std::unique_ptr<ReaderContext>, kTopicCount> contexts_;  // outlive the readers (deleted first)
 };
 
 }  // namespace

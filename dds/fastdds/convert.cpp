@@ -3,26 +3,20 @@
 #include <algorithm>
 
 namespace pursuit::dds::fastdds {
-namespace {
-// Bounded sequences: a longer vector is cut to the IDL bound rather than rejected by the serializer.
-template <typename T>
-std::vector<T> bounded(const std::vector<T>& v, std::size_t bound) {
-  return v.size() <= bound ? v : std::vector<T>(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(bound));
-}
-}  // namespace
+// Samples are checked against the IDL's bounds before they are converted (refusalOf): nothing is cut here.
 
 ::pursuit::GridMap toWire(const GridMapMsg& m) {
   ::pursuit::GridMap w;
   w.width(m.width);
   w.height(m.height);
-  w.cells(bounded(m.cells, bounds::kCells));
-  w.scenario(m.scenario.substr(0, bounds::kScenarioName));
+  w.cells(m.cells);
+  w.scenario(m.scenario);
   w.run_id(m.run_id);
   w.seed(m.seed);
-  w.coalition(m.coalition.substr(0, 16));
-  w.planner(m.planner.substr(0, 16));
+  w.coalition(m.coalition);
+  w.planner(m.planner);
   w.scenario_digest(m.scenario_digest);
-  w.scenario_text(bounded(std::vector<std::uint8_t>(m.scenario_text.begin(), m.scenario_text.end()), bounds::kScenarioText));
+  w.scenario_text(std::vector<std::uint8_t>(m.scenario_text.begin(), m.scenario_text.end()));
   return w;
 }
 
@@ -47,7 +41,7 @@ GridMapMsg fromWire(const ::pursuit::GridMap& w) {
   w.tick(m.tick);
   w.task_epoch(m.task_epoch);
   w.digest(m.digest);
-  for (const auto& a : bounded(m.agents, bounds::kAgentIds)) {
+  for (const auto& a : m.agents) {
     ::pursuit::AgentPose p;
     p.agent_id(a.agent_id);
     p.role(a.role);
@@ -58,8 +52,8 @@ GridMapMsg fromWire(const ::pursuit::GridMap& w) {
   }
   w.run_id(m.run_id);
   w.phase(static_cast<uint8_t>(m.phase));
-  w.captured(bounded(m.captured, bounds::kAgentIds));
-  w.refused(bounded(m.refused, bounds::kAgentIds));
+  w.captured(m.captured);
+  w.refused(m.refused);
   w.epoch_start_tick(m.epoch_start_tick);
   return w;
 }
@@ -72,7 +66,7 @@ WorldStateMsg fromWire(const ::pursuit::WorldState& w) {
   m.digest = w.digest();
   for (const auto& p : w.agents()) m.agents.push_back({p.agent_id(), p.role(), p.x(), p.y(), p.group()});
   m.run_id = w.run_id();
-  m.phase = static_cast<Phase>(w.phase());  // an unknown phase is refused by the reader
+  m.phase = static_cast<Phase>(w.phase());  // an unknown phase is refused by refusalOf
   m.captured = w.captured();
   m.refused = w.refused();
   m.epoch_start_tick = w.epoch_start_tick();
@@ -86,14 +80,15 @@ WorldStateMsg fromWire(const ::pursuit::WorldState& w) {
   w.tick(m.tick);
   w.action(m.action);
   w.group(m.group);
-  w.played(m.played ? 1 : 0);
+  w.played(m.played);
+  w.refused(m.refused);
   w.omega(m.omega);
   w.reward(m.reward);
   return w;
 }
 
 MoveIntentMsg fromWire(const ::pursuit::MoveIntent& w) {
-  return {w.agent_id(), w.episode(), w.tick(), w.action(), w.group(), w.played() != 0, w.omega(), w.reward()};
+  return {w.agent_id(), w.episode(), w.tick(), w.action(), w.group(), w.played(), w.omega(), w.reward(), w.refused()};
 }
 
 ::pursuit::SkillAdvert toWire(const SkillAdvertMsg& m) {
@@ -104,23 +99,23 @@ MoveIntentMsg fromWire(const ::pursuit::MoveIntent& w) {
   w.tasks_achieved(m.tasks_achieved);
   w.tasks_affected(m.tasks_affected);
   w.omega(m.omega);
-  for (const auto& d : bounded(m.distances, bounds::kDistances)) {
+  for (const auto& d : m.distances) {
     ::pursuit::EvaderDistance e;
     e.evader(d.evader);
     e.distance(d.distance);
     w.distances().push_back(e);
   }
-  for (const auto& t : bounded(m.tying, bounds::kTyingEntries)) {
+  for (const auto& t : m.tying) {
     ::pursuit::TyingEntry e;
     e.evader(t.evader);
-    e.pursuers(bounded(t.pursuers, bounds::kMembers));
+    e.pursuers(t.pursuers);
     e.value(t.value);
     w.tying().push_back(e);
   }
   w.vote_round(m.vote_round);
   w.vote_view_digest(m.vote_view_digest);
   w.vote_coalition_digest(m.vote_coalition_digest);
-  w.vote_view(bounded(m.vote_view, bounds::kAgentIds));
+  w.vote_view(m.vote_view);
   return w;
 }
 
@@ -149,7 +144,7 @@ SkillAdvertMsg fromWire(const ::pursuit::SkillAdvert& w) {
   w.view_digest(m.view_digest);
   w.coalition_digest(m.coalition_digest);
   w.evader(m.evader);
-  w.members(bounded(m.members, bounds::kMembers));
+  w.members(m.members);
   return w;
 }
 
@@ -164,7 +159,7 @@ RoleProposalMsg fromWire(const ::pursuit::RoleProposal& w) {
   w.round(m.round);
   w.view_digest(m.view_digest);
   w.digest(m.coalition_digest);
-  w.view(bounded(m.view, bounds::kAgentIds));
+  w.view(m.view);
   w.tsd(m.tsd);
   w.deliveries(m.deliveries);
   return w;
@@ -181,14 +176,14 @@ RoleCommitMsg fromWire(const ::pursuit::RoleCommit& w) {
   w.episode(m.episode);
   w.tick(m.tick);
   w.epoch(m.epoch);
-  w.committed(m.committed ? 1 : 0);
-  w.vendor(m.vendor.substr(0, 32));
+  w.committed(m.committed);
+  w.vendor(m.vendor);
   w.peers(m.peers);
   w.nonce(m.nonce);
   w.stage(static_cast<std::uint8_t>(m.stage));
   w.scenario_digest(m.scenario_digest);
   w.seed(m.seed);
-  w.heard(bounded(m.heard, bounds::kAgentIds));
+  w.heard(m.heard);
   return w;
 }
 
@@ -199,7 +194,7 @@ AgentStatusMsg fromWire(const ::pursuit::AgentStatus& w) {
   m.episode = w.episode();
   m.tick = w.tick();
   m.epoch = w.epoch();
-  m.committed = w.committed() != 0;
+  m.committed = w.committed();
   m.vendor = w.vendor().to_string();
   m.peers = w.peers();
   m.nonce = w.nonce();

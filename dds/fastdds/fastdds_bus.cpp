@@ -17,6 +17,7 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <array>
 
 #include "../src/inbox.hpp"
@@ -25,6 +26,7 @@
 #include "tid_cache.hpp"
 #endif
 #include "pursuit/dds/dds_bus.hpp"
+#include "pursuit/dds/validate.hpp"
 
 namespace pursuit::dds {
 namespace {
@@ -118,13 +120,16 @@ class Listener final : public f::DataReaderListener {
   void on_data_available(f::DataReader* reader) override {  // a Fast DDS thread: convert and enqueue only
     Wire sample;
     f::SampleInfo info;
-    std::vector<Message> batch;  // one lock and one wake-up of the agent's loop for all that is pending
+    std::vector<Delivery> batch;  // one lock and one wake-up of the agent's loop for all that is pending
     // Fast DDS 2.9 cannot keep a participant's own samples from its readers (ignore_participant is not
     // implemented and the ignore_local_endpoints property came in a later release), so they are taken
     // and dropped here by the writer's GUID prefix; Cyclone's readers ignore them (IGNORELOCAL).
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data || info.sample_identity.writer_guid().guidPrefix == self_) continue;
-      batch.push_back(Message(fastdds::fromWire(sample)));
+      const auto& writer = info.sample_identity.writer_guid().guidPrefix;
+      if (!info.valid_data || writer == self_) continue;
+      Delivery d{Message(fastdds::fromWire(sample)), {}};
+      std::copy(std::begin(writer.value), std::end(writer.value), d.sender.prefix.begin());
+      batch.push_back(std::move(d));
     }
     inbox_.pushAll(batch);
   }
@@ -143,6 +148,7 @@ class FastDdsBus final : public Bus {
   }
 
   std::optional<std::string> open(const DdsOptions& options) {
+    check_writes_ = options.check_writes;
 #if PURSUIT_FASTDDS_TID_CACHE
     fastdds::installTidCache();
 #endif
@@ -181,6 +187,10 @@ class FastDdsBus final : public Bus {
   }
 
   bool publish(const Message& message) override {
+    if (auto why = check_writes_ ? refusalOf(message) : std::nullopt) {
+      spdlog::error("fastdds: not publishing on {}: {}", topicName(topicOf(message)), *why);
+      return false;
+    }
     const auto t = static_cast<std::size_t>(topicOf(message));
     return std::visit(
         [&](const auto& m) {
@@ -192,8 +202,8 @@ class FastDdsBus final : public Bus {
         message);
   }
 
-  std::optional<Message> receive(Clock::time_point deadline) override { return inbox_.pop(deadline); }
-  std::size_t receiveAll(Clock::time_point deadline, std::vector<Message>& out) override {
+  std::optional<Delivery> receive(Clock::time_point deadline) override { return inbox_.pop(deadline); }
+  std::size_t receiveAll(Clock::time_point deadline, std::vector<Delivery>& out) override {
     return inbox_.popAll(deadline, out);
   }
   std::string vendor() const override { return ddsVendor(); }
@@ -236,6 +246,7 @@ class FastDdsBus final : public Bus {
   std::array<f::DataWriter*, kTopicCount> writers_{};
   std::array<std::unique_ptr<f::DataReaderListener>, kTopicCount> listeners_;
   detail::Inbox inbox_;
+  bool check_writes_ = true;
 };
 
 }  // namespace

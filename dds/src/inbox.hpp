@@ -14,7 +14,7 @@ namespace pursuit::dds::detail {
 class Inbox {
  public:
   // From any thread (vendor listeners): only enqueue and wake.
-  void push(Message m) {
+  void push(Delivery m) {
     {
       std::lock_guard lock(mutex_);
       queue_.push_back(std::move(m));
@@ -22,32 +22,32 @@ class Inbox {
     ready_.notify_one();
   }
   // From any thread: several messages under one lock and one wake-up (a listener's whole take).
-  void pushAll(std::vector<Message>& batch) {
+  void pushAll(std::vector<Delivery>& batch) {
     if (batch.empty()) return;
     {
       std::lock_guard lock(mutex_);
-      for (Message& m : batch) queue_.push_back(std::move(m));
+      for (Delivery& m : batch) queue_.push_back(std::move(m));
     }
     batch.clear();
     ready_.notify_one();
   }
   // From the owner's loop.
-  std::optional<Message> pop(Clock::time_point deadline) {
+  std::optional<Delivery> pop(Clock::time_point deadline) {
     std::unique_lock lock(mutex_);
     if (queue_.empty() && deadline > Clock::now())
       ready_.wait_until(lock, deadline, [&] { return !queue_.empty(); });
     if (queue_.empty()) return std::nullopt;
-    Message m = std::move(queue_.front());
+    Delivery m = std::move(queue_.front());
     queue_.pop_front();
     return m;
   }
   // From the owner's loop: everything queued, once the first message came or the deadline passed.
-  std::size_t popAll(Clock::time_point deadline, std::vector<Message>& out) {
+  std::size_t popAll(Clock::time_point deadline, std::vector<Delivery>& out) {
     std::unique_lock lock(mutex_);
     if (queue_.empty() && deadline > Clock::now())
       ready_.wait_until(lock, deadline, [&] { return !queue_.empty(); });
     const std::size_t n = queue_.size();
-    for (Message& m : queue_) out.push_back(std::move(m));
+    for (Delivery& m : queue_) out.push_back(std::move(m));
     queue_.clear();
     return n;
   }
@@ -55,7 +55,7 @@ class Inbox {
  private:
   std::mutex mutex_;  // guards queue_
   std::condition_variable ready_;
-  std::deque<Message> queue_;
+  std::deque<Delivery> queue_;
 };
 
 }  // namespace pursuit::dds::detail

@@ -1,5 +1,7 @@
 #include "pursuit/dds/memory_bus.hpp"
 
+#include "pursuit/dds/validate.hpp"
+
 #include <condition_variable>
 #include <deque>
 #include <map>
@@ -37,21 +39,26 @@ std::uint32_t keyOf(const Message& m) {
 struct MemoryBusHub::Shared {
   struct Endpoint {
     TopicSet topics;
-    std::deque<Message> queue;
+    Sender self;  // its number, as the sender of what it publishes
+    std::deque<Delivery> queue;
     std::condition_variable ready;
   };
   mutable std::mutex mutex;  // guards everything below
   std::vector<Endpoint*> endpoints;
-  std::map<std::pair<int, std::uint32_t>, Message> history;  // (topic, key) → last sample
+  std::uint32_t connected = 0;  // endpoints ever connected: the next one's number
+  std::map<std::pair<int, std::uint32_t>, Delivery> history;  // (topic, key) → last sample
 };
 
 namespace {
 
 class MemoryBus final : public Bus {
  public:
-  MemoryBus(std::shared_ptr<MemoryBusHub::Shared> shared, TopicSet topics) : shared_(std::move(shared)) {
+  MemoryBus(std::shared_ptr<MemoryBusHub::Shared> shared, TopicSet topics, bool checked)
+      : shared_(std::move(shared)), checked_(checked) {
     endpoint_.topics = topics;
     std::lock_guard lock(shared_->mutex);
+    const std::uint32_t number = ++shared_->connected;  // from 1: an all-zero sender is "unknown"
+    for (int b = 0; b < 4; ++b) endpoint_.self.prefix[11 - b] = static_cast<std::uint8_t>(number >> (8 * b));
     for (const auto& [key, m] : shared_->history)
       if (topics.has(static_cast<Topic>(key.first))) endpoint_.queue.push_back(m);
     shared_->endpoints.push_back(&endpoint_);
@@ -62,33 +69,35 @@ class MemoryBus final : public Bus {
   }
 
   bool publish(const Message& m) override {
+    if (checked_ && refusalOf(m)) return false;  // as the DDS backends do (they also log it)
     const Topic t = topicOf(m);
+    const Delivery d{m, endpoint_.self};
     std::lock_guard lock(shared_->mutex);
-    if (transientLocal(t)) shared_->history[{static_cast<int>(t), keyOf(m)}] = m;
+    if (transientLocal(t)) shared_->history[{static_cast<int>(t), keyOf(m)}] = d;
     for (auto* e : shared_->endpoints) {
       if (e == &endpoint_ || !e->topics.has(t)) continue;
-      e->queue.push_back(m);
+      e->queue.push_back(d);
       e->ready.notify_one();
     }
     return true;
   }
 
-  std::optional<Message> receive(Clock::time_point deadline) override {
+  std::optional<Delivery> receive(Clock::time_point deadline) override {
     std::unique_lock lock(shared_->mutex);
     if (endpoint_.queue.empty() && deadline > Clock::now())  // a deadline already past never sleeps
       endpoint_.ready.wait_until(lock, deadline, [&] { return !endpoint_.queue.empty(); });
     if (endpoint_.queue.empty()) return std::nullopt;
-    Message m = std::move(endpoint_.queue.front());
+    Delivery m = std::move(endpoint_.queue.front());
     endpoint_.queue.pop_front();
     return m;
   }
 
-  std::size_t receiveAll(Clock::time_point deadline, std::vector<Message>& out) override {
+  std::size_t receiveAll(Clock::time_point deadline, std::vector<Delivery>& out) override {
     std::unique_lock lock(shared_->mutex);
     if (endpoint_.queue.empty() && deadline > Clock::now())
       endpoint_.ready.wait_until(lock, deadline, [&] { return !endpoint_.queue.empty(); });
     const std::size_t n = endpoint_.queue.size();
-    for (Message& m : endpoint_.queue) out.push_back(std::move(m));
+    for (Delivery& m : endpoint_.queue) out.push_back(std::move(m));
     endpoint_.queue.clear();
     return n;
   }
@@ -97,6 +106,7 @@ class MemoryBus final : public Bus {
 
  private:
   std::shared_ptr<MemoryBusHub::Shared> shared_;
+  bool checked_;
   MemoryBusHub::Shared::Endpoint endpoint_;
 };
 
@@ -105,7 +115,10 @@ class MemoryBus final : public Bus {
 MemoryBusHub::MemoryBusHub() : shared_(std::make_shared<Shared>()) {}
 MemoryBusHub::~MemoryBusHub() = default;
 
-std::unique_ptr<Bus> MemoryBusHub::connect(TopicSet topics) { return std::make_unique<MemoryBus>(shared_, topics); }
+std::unique_ptr<Bus> MemoryBusHub::connect(TopicSet topics) { return std::make_unique<MemoryBus>(shared_, topics, true); }
+std::unique_ptr<Bus> MemoryBusHub::connectUnchecked(TopicSet topics) {
+  return std::make_unique<MemoryBus>(shared_, topics, false);
+}
 
 std::size_t MemoryBusHub::pending() const {
   std::lock_guard lock(shared_->mutex);

@@ -3,6 +3,8 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <climits>
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <set>
@@ -10,6 +12,7 @@
 #include "pursuit/agents/agents.hpp"
 #include "pursuit/coordinator/agreement.hpp"
 #include "pursuit/coordinator/tying_table.hpp"
+#include "pursuit/dds/validate.hpp"
 
 namespace pursuit::runtime {
 
@@ -30,7 +33,7 @@ struct AgentNode::State {
       : scenario(sc), id(i), options(std::move(o)), bus(b),
         agreement(i, coordinator::AgreementOptions{static_cast<std::uint64_t>(options.round_timeout.count()),
                                                    options.coalition == "agr" ? "agr" : sc.coalition.solver}),
-        tying(sc.coalition.tying_step, sc.coalition.tying_first) {
+        tying(sc.coalition.tying_step, sc.coalition.tying_first), refusals("agent " + std::to_string(i)) {
     if (!options.games) {
       own_games = std::make_unique<GameCache>();
       games = own_games.get();
@@ -79,8 +82,13 @@ struct AgentNode::State {
   std::string failure;  // set once: the map is not the scenario's, another process plays this id
   bool yielded_before_start = false;  // the id went to another process before any world state came
   std::map<std::uint64_t, int> rivals_heard;  // heartbeats of other processes heard under this id, by nonce
-  std::uint64_t rejected = 0;
+  RefusalLog refusals;
+  std::optional<dds::Sender> world;  // the run's world: the writer of the first map or state read
+  dds::Sender from;                  // the writer of the sample being handled
+  Clock::time_point now{};           // when it was received
   std::uint64_t heartbeats_sent = 0;
+
+  void refuse(std::string_view reason, std::string_view detail) { refusals.refuse(from, reason, detail, now); }
 
   // Liveness (DESIGN §5): any message of a peer renews its lease; the leases count only while the
   // agreement is open (a new epoch, or a reopened one, grants every pursuer on the grid a fresh one); a
@@ -98,10 +106,7 @@ struct AgentNode::State {
   const world::Game& gameOf(const dds::WorldStateMsg& m) { return games->gameOf(scenario, m); }
 
   void publish(const coordinator::AgreementOutput& out, Clock::time_point now) {
-    for (const auto& why : out.rejected) {
-      ++rejected;
-      spdlog::warn("agent {}: {}", id, why);
-    }
+    for (const auto& why : out.rejected) refuse("a coalition message breaking the agreement's rules", why);
     if (out.advert) bus.publish(*out.advert);
     if (out.proposal) bus.publish(*out.proposal);
     if (out.commit) bus.publish(*out.commit);
@@ -144,6 +149,7 @@ struct AgentNode::State {
     m.played = report.played;
     m.omega = report.omega;
     m.reward = report.reward;
+    m.refused = static_cast<std::uint32_t>(std::min<std::uint64_t>(refusals.total(), UINT32_MAX));
     bus.publish(m);
     last_write = now;
   }
@@ -175,11 +181,6 @@ struct AgentNode::State {
   }
 
   void onState(const dds::WorldStateMsg& m, Clock::time_point now) {
-    if (!dds::knownPhase(m.phase)) {
-      ++rejected;
-      spdlog::warn("agent {}: world state with unknown phase {} refused", id, static_cast<int>(m.phase));
-      return;
-    }
     if (m.phase == dds::Phase::kRefused) {
       if (failure.empty()) {
         failure = "the world refused to start the run: not every agent reached every other (its log names them)";
@@ -284,11 +285,7 @@ struct AgentNode::State {
   // heartbeats steadily: a stray sample (or a forged one without a nonce) stops nobody.
   void onRival(const dds::AgentStatusMsg& m) {
     if (m.nonce == options.nonce || m.stage == dds::AgentStage::kClaiming) return;
-    if (m.nonce == 0) {
-      ++rejected;
-      spdlog::warn("agent {}: heartbeat under this agent's id without a nonce refused", id);
-      return;
-    }
+    if (m.nonce == 0) return refuse("a heartbeat under this agent's id without a nonce", "nonce 0");
     if (++rivals_heard[m.nonce] != kRivalHeartbeats) return;
     if (m.nonce < options.nonce) {
       if (failure.empty()) {
@@ -380,8 +377,25 @@ AgentNode::AgentNode(const world::Scenario& scenario, std::uint32_t id, AgentNod
     : s_(std::make_unique<State>(scenario, id, std::move(options), bus)) {}
 AgentNode::~AgentNode() = default;
 
-void AgentNode::handle(const dds::Message& message, Clock::time_point now) {
+void AgentNode::handle(const dds::Delivery& delivery, Clock::time_point now) {
   auto& s = *s_;
+  const dds::Message& message = delivery.message;
+  s.from = delivery.sender;
+  s.now = now;
+  if (auto why = dds::refusalOf(message))
+    return s.refuse("a malformed " + std::string(dds::topicName(dds::topicOf(message))) + " sample", *why);
+  const dds::Topic topic = dds::topicOf(message);
+  if (topic == dds::Topic::kMap || topic == dds::Topic::kState) {
+    if (!s.world) s.world = delivery.sender;
+    if (delivery.sender != *s.world) {
+      if (auto* other = std::get_if<dds::GridMapMsg>(&message))
+        return s.refuse("the map of a second world on the domain",
+                        "scenario '" + other->scenario + "', run " + std::to_string(other->run_id) +
+                            "; this agent plays the run of participant " + s.world->text());
+      return s.refuse("a world state from a participant that is not the run's world",
+                      "this agent plays the run of participant " + s.world->text());
+    }
+  }
   if (auto* st = std::get_if<dds::WorldStateMsg>(&message)) {
     s.onState(*st, now);
   } else if (auto* map = std::get_if<dds::GridMapMsg>(&message)) {
@@ -390,11 +404,8 @@ void AgentNode::handle(const dds::Message& message, Clock::time_point now) {
     s.onStatus(*status, now);
   } else if (s.pursuer) {  // the coalition topics; the agreement keeps those of an epoch it has not begun
     const std::uint32_t sender = dds::keyOf(message);
-    if (auto r = s.roles.find(sender); r == s.roles.end() || r->second != Role::kPursuer) {
-      ++s.rejected;
-      spdlog::warn("agent {}: coalition message from {} ignored: not a pursuer of the scenario", s.id, sender);
-      return;
-    }
+    if (auto r = s.roles.find(sender); r == s.roles.end() || r->second != Role::kPursuer)
+      return s.refuse("a coalition message from an id that is not a pursuer of the scenario", "id " + std::to_string(sender));
     if (s.options.heartbeats && sender != s.id) s.heard(sender, now);  // any message renews the lease
     const auto t = State::ms(now);
     if (auto* a = std::get_if<dds::SkillAdvertMsg>(&message)) s.publish(s.agreement.onAdvert(*a, t), now);
@@ -417,7 +428,15 @@ bool AgentNode::finished() const { return s_->done; }
 bool AgentNode::failed() const { return !s_->failure.empty(); }
 const std::string& AgentNode::failure() const { return s_->failure; }
 bool AgentNode::yieldedIdBeforeStart() const { return s_->yielded_before_start; }
-std::uint64_t AgentNode::rejectedMessages() const { return s_->rejected; }
+std::uint64_t AgentNode::rejectedMessages() const { return s_->refusals.total(); }
+const RefusalLog& AgentNode::refusals() const { return s_->refusals; }
+void AgentNode::flushRefusals() { s_->refusals.flush(); }
+std::optional<dds::Sender> AgentNode::world() const { return s_->world; }
+bool AgentNode::fromRunsWorld(const dds::Delivery& d) const {
+  const dds::Topic t = dds::topicOf(d.message);
+  return (t == dds::Topic::kMap || t == dds::Topic::kState) && (!s_->world || d.sender == *s_->world) &&
+         !dds::refusalOf(d.message);
+}
 coordinator::AgreementPhase AgentNode::agreementPhase() const {
   return s_->pursuer ? s_->agreement.phase() : coordinator::AgreementPhase::kIdle;
 }

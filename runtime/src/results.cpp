@@ -73,9 +73,21 @@ nlohmann::json toJson(const RunResult& run) {
   for (const auto& l : run.lost)
     lost.push_back({{"agent", l.agent}, {"role", l.role}, {"episode", l.episode}, {"tick", l.tick},
                     {"silent_ms", l.silent_ms}, {"reason", l.reason}});
+  json refused_agents = json::object();
+  std::uint64_t refused_total = 0;
+  for (const auto& [reason, n] : run.refused.world) refused_total += n;
+  for (const auto& [agent, n] : run.refused.agents) {
+    refused_agents[std::to_string(agent)] = n;
+    refused_total += n;
+  }
+  json other_worlds = json::array();
+  for (const auto& o : run.other_worlds)
+    other_worlds.push_back({{"participant", o.participant}, {"scenario", o.scenario}, {"run_id", o.run_id}});
+  const json refused = {{"total", refused_total}, {"world", run.refused.world}, {"agents", refused_agents}};
   const Summary s = summarize(run);
   return {{"scenario", run.scenario}, {"seed", run.seed}, {"coalition", run.coalition}, {"planner", run.planner},
           {"spawn", run.spawn}, {"max_ticks", run.max_ticks}, {"episodes", episodes}, {"epochs", epochs}, {"lost", lost},
+          {"refused", refused}, {"other_worlds", other_worlds},
           {"summary",
            {{"episodes", s.episodes}, {"mean_capture_time", s.mean_capture_time},
             {"median_capture_time", s.median_capture_time}, {"stddev_capture_time", s.stddev_capture_time},

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "pursuit/dds/validate.hpp"
 #include "pursuit/runtime/spawn.hpp"
 #include "pursuit/world/scenario_description.hpp"
 #include "world_presence.hpp"
@@ -68,12 +69,18 @@ struct WorldServer::State {
   Clock::time_point deadline{};
   Clock::time_point startup_deadline{};
   Clock::time_point last_publish{};
+  // The state last published, sent again while intents are missing (DESIGN §7): a reader's history can
+  // lose it under a flood of other writers' samples on the same topic (keep-last), and the agent would
+  // then never answer it.
+  dds::WorldStateMsg last_state;
+  Clock::time_point next_repeat{};
+  std::uint64_t repeats = 0;
   std::optional<Clock::time_point> held_until;  // the next state, paced (min_tick), goes out then
   std::set<std::uint32_t> duplicated_evaders;                  // two processes played them during the run
   std::set<std::pair<std::uint32_t, std::uint64_t>> reported;  // (agent, what) already logged once
   std::string refusal;  // why the run was not started
   bool evader_left = false;  // an evader on the grid was lost during this tick: a new task epoch
-  std::uint64_t missing = 0, rejected = 0;
+  std::uint64_t missing = 0;
 
   // Metrics of the episode being played.
   EpisodeRecord record;
@@ -99,9 +106,14 @@ struct WorldServer::State {
     return k >= 0 && game->agents()[static_cast<std::size_t>(k)].active;
   }
 
-  void reject(const std::string& what) {
-    ++rejected;
-    spdlog::warn("world: {}", what);
+  RefusalLog refusals{"world"};
+  dds::Sender from;         // the writer of the sample being handled
+  Clock::time_point now{};  // when it was received
+  std::map<dds::Sender, dds::GridMapMsg> other_worlds;  // maps of other worlds heard on the domain
+
+  void reject(std::string_view reason, const std::string& detail) {
+    refusals.refuse(from, reason, detail, now);
+    run.refused.world = refusals.byReason();
   }
 
   // The agents that must answer the current state.
@@ -137,6 +149,8 @@ struct WorldServer::State {
     intents.clear();
     deadline = now + options.intent_timeout;
     last_publish = now;
+    next_repeat = now + options.intent_timeout / 4;
+    last_state = std::move(m);
     held_until.reset();
   }
 
@@ -326,31 +340,29 @@ struct WorldServer::State {
 
   void onIntent(const dds::MoveIntentMsg& m, Clock::time_point now) {
     auto role = roles.find(m.agent_id);
-    if (role == roles.end()) return reject("intent for unknown agent " + std::to_string(m.agent_id) + " refused");
+    if (role == roles.end()) return reject("an intent for an agent not in the scenario", "agent " + std::to_string(m.agent_id));
     signOfLife(m.agent_id, now);
     if (stage != Stage::kRunning && stage != Stage::kEpisodeOver) return;
     if (!live(m.agent_id)) return;  // lost: it stays put until it leaves the grid at the end of the tick
     if (m.episode != episode || m.tick != game->tick()) {
       if (m.episode > episode || (m.episode == episode && m.tick > game->tick()))
-        reject("intent from agent " + std::to_string(m.agent_id) + " for a future tick refused");
+        reject("an intent for a future tick", "agent " + std::to_string(m.agent_id) + ", tick " + std::to_string(m.tick));
       else if (m.episode < episode || m.tick + 1 < game->tick())  // the last tick's may cross the new state
-        reject("intent from agent " + std::to_string(m.agent_id) + " for past tick " + std::to_string(m.tick) +
-               " refused (now " + std::to_string(game->tick()) + ")");
+        reject("an intent for a past tick", "agent " + std::to_string(m.agent_id) + ", tick " + std::to_string(m.tick) +
+                                                  " (now " + std::to_string(game->tick()) + ")");
       return;
     }
     const int k = game->indexOf(m.agent_id);
     if (k < 0 || !game->agents()[static_cast<std::size_t>(k)].active)
-      return reject("intent from agent " + std::to_string(m.agent_id) + " refused: it is not on the grid");
-    if (m.action > static_cast<std::uint8_t>(world::Action::kWest))
-      return reject("intent from agent " + std::to_string(m.agent_id) + " refused: action " +
-                    std::to_string(m.action) + " is not a move");
+      return reject("an intent from an agent not on the grid", "agent " + std::to_string(m.agent_id));
     if (m.played && !(m.omega >= 0.1 && m.omega <= 1.0))
-      return reject("intent from agent " + std::to_string(m.agent_id) + " refused: omega outside [0.1, 1]");
+      return reject("an intent with omega outside [0.1, 1]", "agent " + std::to_string(m.agent_id) + ", omega " + std::to_string(m.omega));
     if (role->second == Role::kEvader && (m.played || m.group != -1))
-      return reject("intent from evader " + std::to_string(m.agent_id) + " refused: it reports a pursuer role");
+      return reject("an evader's intent reporting a pursuer's role", "evader " + std::to_string(m.agent_id));
     auto [it, fresh] = intents.emplace(m.agent_id, m);
+    if (fresh && m.refused > 0) run.refused.agents[m.agent_id] = m.refused;
     if (!fresh) {
-      if (it->second.action != m.action) reject("a second, different intent from agent " + std::to_string(m.agent_id) + " refused");
+      if (it->second.action != m.action) reject("a second, different intent for one tick", "agent " + std::to_string(m.agent_id));
       return;
     }
     maybeAdvance(now);
@@ -358,7 +370,7 @@ struct WorldServer::State {
 
   void onCommit(const dds::RoleCommitMsg& m, Clock::time_point now) {
     if (!roles.count(m.agent_id) || roles.at(m.agent_id) != Role::kPursuer)
-      return reject("commit from unknown pursuer " + std::to_string(m.agent_id) + " ignored");
+      return reject("a commit from an id that is not a pursuer of the scenario", "id " + std::to_string(m.agent_id));
     signOfLife(m.agent_id, now);
     if (epoch_index < 0 || m.epoch != task_epoch) return;
     auto& e = run.epochs[static_cast<std::size_t>(epoch_index)];
@@ -373,6 +385,19 @@ struct WorldServer::State {
     }
     e.agreement_us = static_cast<std::uint64_t>(
         std::chrono::duration_cast<std::chrono::microseconds>(now - epoch_began).count());
+  }
+
+  // A map on the domain that this world did not write: another world runs there (a second run on the
+  // same domain id, or a forgery). Its agents and ours refuse each other's world samples; reported once per
+  // participant as an error, recorded in the results, every later map of it counted as refused.
+  void onOtherWorld(const dds::GridMapMsg& m) {
+    if (other_worlds.emplace(from, m).second) {
+      spdlog::error("world: another world writes on this domain: participant {}, scenario '{}', run {}; the agents of "
+                    "this run follow this world (the writer of the first map they read) and refuse its samples",
+                    from.text(), m.scenario, m.run_id);
+      run.other_worlds.push_back({from.text(), m.scenario, m.run_id});
+    }
+    reject("the map of another world on the domain", "participant " + from.text());
   }
 
   // An advert or a proposal: the world reads them only as signs of life (DESIGN §7).
@@ -426,12 +451,9 @@ struct WorldServer::State {
   void onStatus(const dds::AgentStatusMsg& m, Clock::time_point now) {
     if (m.agent_id == dds::kClaimKey) return;  // an agent still claiming an id (`--id auto`)
     auto role = roles.find(m.agent_id);
-    if (role == roles.end()) return reject("heartbeat from unknown agent " + std::to_string(m.agent_id) + " ignored");
-    if (!dds::knownStage(static_cast<std::uint8_t>(m.stage)))
-      return reject("heartbeat from agent " + std::to_string(m.agent_id) + " with unknown stage " +
-                    std::to_string(static_cast<int>(m.stage)) + " refused");
+    if (role == roles.end()) return reject("a heartbeat from an agent not in the scenario", "agent " + std::to_string(m.agent_id));
     const std::string name = who(m.agent_id);
-    if (m.nonce == 0 && options.use_leases) return reject("heartbeat from " + name + " without a nonce refused");
+    if (m.nonce == 0 && options.use_leases) return reject("a heartbeat without a nonce", name);
     const auto silent = presence.silentFor(m.agent_id, now);
     const auto news = presence.onHeartbeat(m, now);
     if (news.duplicate) {
@@ -497,7 +519,13 @@ void WorldServer::start(Clock::time_point now) {
   if (!s_->options.use_leases) s_->beginEpisode(now);
 }
 
-void WorldServer::handle(const dds::Message& message, Clock::time_point now) {
+void WorldServer::handle(const dds::Delivery& delivery, Clock::time_point now) {
+  const dds::Message& message = delivery.message;
+  s_->from = delivery.sender;
+  s_->now = now;
+  if (auto why = dds::refusalOf(message))
+    return s_->reject("a malformed " + std::string(dds::topicName(dds::topicOf(message))) + " sample", *why);
+  if (auto* other = std::get_if<dds::GridMapMsg>(&message)) return s_->onOtherWorld(*other);
   if (auto* in = std::get_if<dds::MoveIntentMsg>(&message)) s_->onIntent(*in, now);
   else if (auto* c = std::get_if<dds::RoleCommitMsg>(&message)) s_->onCommit(*c, now);
   else if (auto* st = std::get_if<dds::AgentStatusMsg>(&message)) s_->onStatus(*st, now);
@@ -522,6 +550,13 @@ void WorldServer::tick(Clock::time_point now) {
     if (now >= *s.held_until) s.publishState(now);
     return;
   }
+  if ((s.stage == State::Stage::kRunning || s.stage == State::Stage::kEpisodeOver) && now >= s.next_repeat &&
+      now < s.deadline && s.options.use_leases) {
+    s.bus.publish(s.last_state);  // the agents that answered ignore it; one that never read it answers now
+    s.next_repeat = now + s.options.intent_timeout / 4;
+    ++s.repeats;
+    spdlog::info("world: tick {} of episode {}: state sent again, intents still missing", s.game->tick(), s.episode);
+  }
   if ((s.stage == State::Stage::kRunning || s.stage == State::Stage::kEpisodeOver) && now >= s.deadline) {
     spdlog::warn("world: tick {} of episode {}: intents missing after the deadline; they count as stay",
                  s.game->tick(), s.episode);
@@ -542,10 +577,13 @@ const RunResult& WorldServer::result() const { return s_->run; }
 std::uint32_t WorldServer::episode() const { return s_->episode; }
 std::uint32_t WorldServer::currentTick() const { return s_->game ? s_->game->tick() : 0; }
 std::uint64_t WorldServer::missingIntents() const { return s_->missing; }
-std::uint64_t WorldServer::rejectedMessages() const { return s_->rejected; }
+std::uint64_t WorldServer::rejectedMessages() const { return s_->refusals.total(); }
+const RefusalLog& WorldServer::refusals() const { return s_->refusals; }
+void WorldServer::flushRefusals() { s_->refusals.flush(); }
 Clock::time_point WorldServer::nextDeadline() const {
   if (s_->held_until) return *s_->held_until;
-  return s_->stage == State::Stage::kWaitingForAgents ? s_->startup_deadline : s_->deadline;
+  if (s_->stage == State::Stage::kWaitingForAgents) return s_->startup_deadline;
+  return s_->options.use_leases ? std::min(s_->deadline, s_->next_repeat) : s_->deadline;
 }
 
 }  // namespace pursuit::runtime

@@ -5,11 +5,14 @@
 #
 # usage: run_dds.sh --exe PURSUIT [--other OTHER_PURSUIT] [--episodes N] [--spawn random] [--name NAME]
 #   --other: run the odd pursuers and the evaders from OTHER (a build against the other DDS vendor).
+#   --inject INJECT [--flood N]: a hostile participant (pursuit_inject) on the run's domain, which also
+#     writes N bad world states at once; the run must refuse everything, log a line a second at most per
+#     sender and reason, count the refusals in results.json, and give the digests of `sim`.
 # Exit 77 (ctest: skipped) when this machine cannot create a network namespace (not root, no iproute2).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
-exe="" other="" inject="" episodes=2 spawn=scenario name=run
+exe="" other="" inject="" flood=0 episodes=2 spawn=scenario name=run
 while [ $# -gt 0 ]; do
   case "$1" in
     --exe) exe="$2"; shift 2 ;;
@@ -18,6 +21,7 @@ while [ $# -gt 0 ]; do
     --spawn) spawn="$2"; shift 2 ;;
     --name) name="$2"; shift 2 ;;
     --inject) inject="$2"; shift 2 ;;
+    --flood) flood="$2"; shift 2 ;;
     *) echo "run_dds.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -47,7 +51,7 @@ args=(launch --scenario "$scenario" --episodes "$episodes" --spawn "$spawn" --do
 env_ns=(ip netns exec "$ns" env FASTRTPS_DEFAULT_PROFILES_FILE="$root/config/fastdds/localhost.xml"
         CYCLONEDDS_URI="file://$root/config/cyclonedds/localhost.xml")
 if [ -n "$inject" ]; then  # the hostile participant joins the domain before the run and stays to its end
-  timeout -k 5 250 "${env_ns[@]}" "$inject" --domain 7 --seconds 240 > "$work/inject.txt" 2>&1 &
+  timeout -k 5 250 "${env_ns[@]}" "$inject" --domain 7 --seconds 240 --flood "$flood" > "$work/inject.txt" 2>&1 &
 fi
 # The watchdog: launch stops every child and fails after --timeout; `timeout` stops launch itself.
 status=0
@@ -83,8 +87,28 @@ if [ -n "$inject" ]; then
   wait || true
   cat "$work/inject.txt"
   grep -q "hostile messages" "$work/inject.txt" || { echo "the injector did not run" >&2; exit 1; }
-  refused=$(grep -c "refused" "$work/launch.err" || true)
-  echo "refusals logged: $refused"
-  [ "$refused" -gt 0 ] || { echo "no refusal was logged" >&2; exit 1; }
+  lines=$(grep -c "refused" "$work/launch.err" || true)
+  python3 - "$work/dds/results.json" "$lines" "$flood" "$(wc -c < "$work/launch.err")" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+lines, flood, log_bytes = int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
+refused = r["refused"]
+print(f"refusals counted: {refused['total']} (world: {refused['world']}; agents: {refused['agents']}); "
+      f"refusal lines logged: {lines}; log {log_bytes} bytes; other worlds: {r['other_worlds']}")
+if lines == 0 or refused["total"] == 0:
+    sys.exit("no refusal was logged or counted")
+if not refused["agents"]:
+    sys.exit("no agent reported a refusal (forged world states, the second world's map)")
+if not r["other_worlds"]:
+    sys.exit("the world did not report the second world on its domain")
+if flood:
+    # The writer keeps the last sample only (keep-last 1, DESIGN §7): how much of a flood reaches the readers
+    # is the transport's affair; what reaches them is refused and counted, by the thousand. 13 processes, a
+    # dozen reasons, one line a second per sender and reason: a few hundred lines at most.
+    if refused["total"] < 1000:
+        sys.exit(f"the flood of {flood} samples did not reach the agents: only {refused['total']} refusals counted")
+    if lines > 2000 or log_bytes > 2_000_000:
+        sys.exit(f"the log is not rate-limited: {lines} refusal lines, {log_bytes} bytes")
+PY
 fi
 echo "run_dds.sh: $name passed"

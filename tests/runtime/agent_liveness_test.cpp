@@ -74,7 +74,7 @@ struct Cluster {
       for (std::size_t k = 0; k < nodes.size(); ++k)
         while (auto m = buses[k]->receive(d::Clock::time_point{})) {
           progress = true;
-          if (drop && drop(*m)) continue;
+          if (drop && drop(m->message)) continue;
           nodes[k]->handle(*m, now);
           ++delivered;
         }

@@ -69,7 +69,7 @@ struct WorldRun {
   // The latest world state published so far.
   const d::WorldStateMsg& state() {
     while (auto m = observer->receive({}))
-      if (auto* st = std::get_if<d::WorldStateMsg>(&*m)) last = *st;
+      if (auto* st = std::get_if<d::WorldStateMsg>(&m->message)) last = *st;
     return last;
   }
   bool onGrid(std::uint32_t id) {

@@ -30,7 +30,7 @@ struct Harness {
     d::TopicSet agent_topics, world_topics;
     for (d::Topic t : {d::Topic::kMap, d::Topic::kState, d::Topic::kAdvert, d::Topic::kProposal, d::Topic::kCommit})
       agent_topics.add(t);
-    world_topics.add(d::Topic::kIntent).add(d::Topic::kCommit);
+    world_topics.add(d::Topic::kIntent).add(d::Topic::kCommit).add(d::Topic::kMap);
     r::AgentNodeOptions o;
     o.heartbeats = false;
     o.shared = &distances;
@@ -42,7 +42,7 @@ struct Harness {
     wo.seed = s.seed;
     wo.use_leases = false;
     world_bus = hub.connect(world_topics);
-    attacker = hub.connect({});
+    attacker = hub.connectUnchecked({});  // writes what the IDL forbids, as a stranger can
     world = std::make_unique<r::WorldServer>(scenario, wo, *world_bus, nullptr);
     world->start({});
   }
@@ -55,12 +55,12 @@ struct Harness {
       bool progress = false;
       for (std::size_t k = 0; k < nodes.size(); ++k)
         while (auto m = buses[k]->receive({})) {
-          if (attack) attack(*m, *attacker);
+          if (attack) attack(m->message, *attacker);
           nodes[k]->handle(*m, {});
           progress = true;
         }
       while (auto m = world_bus->receive({})) {
-        if (attack) attack(*m, *attacker);
+        if (attack) attack(m->message, *attacker);
         world->handle(*m, {});
         progress = true;
       }
@@ -70,6 +70,13 @@ struct Harness {
   std::uint64_t agentRejections() const {
     std::uint64_t n = 0;
     for (const auto& node : nodes) n += node->rejectedMessages();
+    return n;
+  }
+  // Refusals of every agent for `reason`.
+  std::uint64_t agentRejections(const std::string& reason) const {
+    std::uint64_t n = 0;
+    for (const auto& node : nodes)
+      if (auto it = node->refusals().byReason().find(reason); it != node->refusals().byReason().end()) n += it->second;
     return n;
   }
 
@@ -144,5 +151,89 @@ TEST(UntrustedMessages, ForgedCoalitionMessagesAreRefusedAndChangeNothing) {
   ASSERT_TRUE(attacked);
   ASSERT_TRUE(run.world->finished());
   EXPECT_GE(run.agentRejections(), 3u);
+  EXPECT_EQ(run.world->result().episodes.at(0).digest, expected);
+}
+
+// World samples from a participant that is not the run's world (DESIGN §7, issue: hostile input): a forged
+// state that moves every pursuer, a forged "run over", and a second world's map and state. Every agent
+// refuses them; the world reports the second world; the run plays as if they had never been sent.
+TEST(UntrustedMessages, WorldSamplesFromAStrangerAreRefusedAndChangeNothing) {
+  const w::Scenario s = paper();
+  const std::uint64_t expected = cleanDigest(s);
+  Harness run(s);
+  int attacked = 0;
+  std::uint32_t last = 0;  // once per attacked tick, however many readers see its state
+  run.play([&](const d::Message& m, d::Bus& attacker) {
+    const auto* state = std::get_if<d::WorldStateMsg>(&m);
+    if (!state || state->tick == 0 || state->tick % 5 || state->tick == last || attacked >= 20) return;
+    last = state->tick;
+    ++attacked;
+    d::WorldStateMsg forged = *state;
+    forged.tick += 1;
+    for (auto& a : forged.agents) a.x = static_cast<std::int16_t>(a.x > 0 ? a.x - 1 : a.x + 1);
+    attacker.publish(forged);
+    d::WorldStateMsg over = *state;
+    over.phase = d::Phase::kRunOver;
+    attacker.publish(over);
+    d::GridMapMsg second;
+    second.width = static_cast<std::uint16_t>(run.scenario.grid.width());
+    second.height = static_cast<std::uint16_t>(run.scenario.grid.height());
+    second.cells = run.scenario.grid.cells();
+    second.scenario = run.scenario.name;
+    second.coalition = "yamam";
+    second.planner = "shortest";
+    second.run_id = 77;
+    attacker.publish(second);
+  });
+  ASSERT_TRUE(run.world->finished());
+  EXPECT_GE(attacked, 10);
+  // Every agent refused every attack (the last one may still be queued when the run ends).
+  const auto agents = run.nodes.size();
+  const auto forged = run.agentRejections("a world state from a participant that is not the run's world");
+  EXPECT_GE(forged, 2 * agents * (attacked - 1));
+  EXPECT_LE(forged, 2 * agents * attacked);
+  const auto maps = run.agentRejections("the map of a second world on the domain");
+  EXPECT_GE(maps, agents * (attacked - 1));
+  EXPECT_LE(maps, agents * attacked);
+  ASSERT_EQ(run.world->result().other_worlds.size(), 1u);  // reported once, counted every time
+  EXPECT_EQ(run.world->result().other_worlds[0].run_id, 77u);
+  EXPECT_GE(run.world->result().refused.world.at("the map of another world on the domain"),
+            static_cast<std::uint64_t>(attacked - 1));
+  EXPECT_EQ(run.world->result().episodes.at(0).digest, expected);
+  for (const auto& node : run.nodes) EXPECT_FALSE(node->failed()) << node->failure();
+}
+
+// Samples the IDL does not allow are refused where they are read, not converted: an unknown phase is not
+// "run over", a sequence over its bound is not cut, `played` is 0 or 1. The agents count them in their
+// intents, and the world's results carry the counts.
+TEST(UntrustedMessages, MalformedSamplesAreRefusedNotConverted) {
+  const w::Scenario s = paper();
+  const std::uint64_t expected = cleanDigest(s);
+  Harness run(s);
+  int attacked = 0;
+  std::uint32_t last = 0;  // once per attacked tick, however many readers see its state
+  run.play([&](const d::Message& m, d::Bus& attacker) {
+    const auto* state = std::get_if<d::WorldStateMsg>(&m);
+    if (!state || state->tick == 0 || state->tick % 5 || state->tick == last || attacked >= 20) return;
+    last = state->tick;
+    ++attacked;
+    d::WorldStateMsg bad = *state;
+    bad.phase = static_cast<d::Phase>(7);
+    attacker.publish(bad);
+    bad = *state;
+    bad.captured.assign(d::bounds::kAgentIds + 1, 100);
+    attacker.publish(bad);
+    attacker.publish(d::MoveIntentMsg{3, state->episode, state->tick, 1, -1, 7, 0.5, 0});
+  });
+  ASSERT_TRUE(run.world->finished());
+  EXPECT_GE(attacked, 10);
+  const auto states = run.agentRejections("a malformed pursuit/world/state sample");
+  EXPECT_GE(states, 2 * run.nodes.size() * (attacked - 1));
+  EXPECT_LE(states, 2 * run.nodes.size() * attacked);
+  EXPECT_GE(run.world->result().refused.world.at("a malformed pursuit/agent/intent sample"),
+            static_cast<std::uint64_t>(attacked - 1));
+  std::uint64_t reported = 0;  // by the agents' intents, as the results record them
+  for (const auto& [agent, n] : run.world->result().refused.agents) reported += n;
+  EXPECT_GT(reported, 0u);
   EXPECT_EQ(run.world->result().episodes.at(0).digest, expected);
 }

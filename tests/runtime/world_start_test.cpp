@@ -62,7 +62,7 @@ struct Start {
   std::optional<d::Phase> lastPhase() {
     std::optional<d::Phase> phase;
     while (auto m = observer->receive({}))
-      if (auto* st = std::get_if<d::WorldStateMsg>(&*m)) phase = st->phase;
+      if (auto* st = std::get_if<d::WorldStateMsg>(&m->message)) phase = st->phase;
     return phase;
   }
 
@@ -78,7 +78,7 @@ TEST(WorldStart, TheMapCarriesTheRunsConfiguration) {
   Start s;
   auto m = s.observer->receive({});
   ASSERT_TRUE(m);
-  const auto* map = std::get_if<d::GridMapMsg>(&*m);
+  const auto* map = std::get_if<d::GridMapMsg>(&m->message);
   ASSERT_TRUE(map);
   EXPECT_EQ(map->seed, 11u);
   EXPECT_EQ(map->coalition, "yamam");

@@ -59,7 +59,7 @@ struct Paced {
   std::vector<std::uint32_t> published() {
     std::vector<std::uint32_t> ticks;
     while (auto m = observer->receive({}))
-      if (auto* st = std::get_if<d::WorldStateMsg>(&*m)) {
+      if (auto* st = std::get_if<d::WorldStateMsg>(&m->message)) {
         last = *st;
         ticks.push_back(st->tick);
       }
@@ -100,7 +100,7 @@ TEST(WorldMap, RepeatedEverySecondOnlyWhileJoinedAgentsWaitForTheRun) {
   world.start(t0);
   const auto maps = [&] {
     int n = 0;
-    while (auto m = observer->receive({})) n += std::holds_alternative<d::GridMapMsg>(*m);
+    while (auto m = observer->receive({})) n += std::holds_alternative<d::GridMapMsg>(m->message);
     return n;
   };
   EXPECT_EQ(maps(), 1);

@@ -2,6 +2,7 @@
 // (memory_bus.hpp) and once per vendor (dds_bus.hpp). Topics, type names and QoS are those of DESIGN §7.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <optional>
@@ -24,17 +25,37 @@ struct TopicSet {
   bool has(Topic t) const { return (bits >> static_cast<int>(t)) & 1u; }
 };
 
+// Who wrote a sample: its DDS participant, by the GUID prefix of the writer (the same bytes on both vendors'
+// wire, so a Fast DDS reader and a Cyclone one name a writer alike). On the in-memory bus, the endpoint's
+// number. Nothing in a sample's contents can forge it; only a vendor's security plugins authenticate it.
+struct Sender {
+  std::array<std::uint8_t, 12> prefix{};
+  friend bool operator==(const Sender&, const Sender&) = default;
+  friend auto operator<=>(const Sender&, const Sender&) = default;
+  bool known() const { return *this != Sender{}; }
+  std::string text() const;  // "01.0f.3a.…" (twelve bytes in hex), as the vendors' tools print it
+};
+
+// A received sample and who wrote it.
+struct Delivery {
+  Message message;
+  Sender sender;
+};
+
 class Bus {
  public:
   virtual ~Bus() = default;
-  // Publishes on the message's topic. Thread-safe. False when the transport refused (logged by the backend).
+  // Publishes on the message's topic. Thread-safe. False when the transport refused (logged by the backend)
+  // or the message breaks the IDL's bounds or enums (refusalOf, logged): nothing is cut to fit.
   virtual bool publish(const Message& message) = 0;
-  // The next message on a subscribed topic, in arrival order; waits until `deadline`, then nullopt. Own
-  // messages are not delivered back. Called from the owner's loop only; vendor threads merely enqueue.
-  virtual std::optional<Message> receive(Clock::time_point deadline) = 0;
+  // The next message on a subscribed topic, in arrival order, with its writer; waits until `deadline`, then
+  // nullopt. Own messages are not delivered back. Samples are delivered as decoded, unvalidated: the reader
+  // decides what it trusts (refusalOf, and who may write what). Called from the owner's loop only; vendor
+  // threads merely enqueue.
+  virtual std::optional<Delivery> receive(Clock::time_point deadline) = 0;
   // Every pending message, appended to `out` in arrival order: waits until `deadline` for the first one,
   // then takes all that are queued, under one lock. Returns how many were appended. Same rules as receive().
-  virtual std::size_t receiveAll(Clock::time_point deadline, std::vector<Message>& out) = 0;
+  virtual std::size_t receiveAll(Clock::time_point deadline, std::vector<Delivery>& out) = 0;
   // "memory", "fastdds 2.9.1", "cyclonedds 0.10.2", ...
   virtual std::string vendor() const = 0;
   // Waits (at most `timeout`) until the reliable samples written so far are acknowledged by the readers

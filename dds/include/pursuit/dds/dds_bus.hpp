@@ -16,6 +16,9 @@ struct DdsOptions {
   std::string name;    // the participant's name, as external tools show it ("pursuit world", "pursuit agent 3")
   TopicSet topics;     // what this endpoint reads
   NetworkConfig network;  // resolveNetwork() of the command's options
+  // publish() refuses samples that break the IDL's bounds or enums (refusalOf). Off only in the tests'
+  // hostile participant, which must be able to write what any stranger's type support can.
+  bool check_writes = true;
 };
 
 // The participant with its readers and writers, or an error that names what the vendor refused.

@@ -74,9 +74,10 @@ struct MoveIntentMsg {
   std::uint32_t tick = 0;
   std::uint8_t action = 0;  // world::Action
   std::int32_t group = -1;
-  bool played = false;  // the previous tick: had a role
-  double omega = 0;     // the previous tick: ω after it
-  double reward = 0;    // the previous tick: reward
+  std::uint8_t played = 0;  // the previous tick: had a role (1) or not (0); anything else is refused
+  double omega = 0;         // the previous tick: ω after it
+  double reward = 0;        // the previous tick: reward
+  std::uint32_t refused = 0;  // samples this agent has refused so far (for the run's results)
 };
 
 // Where an agent process is on its way into a run (AgentStatus.stage).
@@ -90,7 +91,7 @@ struct AgentStatusMsg {
   std::uint32_t episode = 0;
   std::uint32_t tick = 0;
   std::uint32_t epoch = 0;
-  bool committed = false;
+  std::uint8_t committed = 0;  // 0 or 1; anything else is refused
   std::string vendor;
   std::uint32_t peers = 0;  // pursuers whose heartbeat it hears (0 for an evader)
   std::uint64_t nonce = 0;  // random per process

@@ -7,11 +7,13 @@
 
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "pursuit/coordinator/agreement.hpp"
 #include "pursuit/dds/bus.hpp"
 #include "pursuit/runtime/liveness.hpp"
+#include "pursuit/runtime/refusal_log.hpp"
 #include "pursuit/world/game.hpp"
 #include "pursuit/world/geodesic.hpp"
 #include "pursuit/world/scenario.hpp"
@@ -53,7 +55,12 @@ class AgentNode {
   AgentNode(const world::Scenario& scenario, std::uint32_t id, AgentNodeOptions options, dds::Bus& bus);
   ~AgentNode();
 
-  void handle(const dds::Message& message, dds::Clock::time_point now);
+  // A sample and its writer. The world topics are read only from the run's world: the participant that
+  // wrote the first map (or state) this node read; a map or state from any other participant is refused
+  // (a second world on the domain, or a forgery), as is any malformed sample (dds::refusalOf).
+  void handle(const dds::Delivery& delivery, dds::Clock::time_point now);
+  // The same for a message without a known writer (tests and in-process callers: an all-zero sender).
+  void handle(const dds::Message& message, dds::Clock::time_point now) { handle(dds::Delivery{message, {}}, now); }
   void tick(dds::Clock::time_point now);  // heartbeats, leases, agreement deadlines
   bool finished() const;                  // the world announced the end of the run
   bool failed() const;                    // the map on the wire is not the scenario's, or the id is taken
@@ -61,7 +68,13 @@ class AgentNode {
   // failed() because another process holds this id (the lower nonce keeps it), before this agent saw any
   // world state: an agent that took the id with `--id auto` claims another one.
   bool yieldedIdBeforeStart() const;
-  std::uint64_t rejectedMessages() const;
+  std::uint64_t rejectedMessages() const;  // refused samples, all reasons
+  const RefusalLog& refusals() const;
+  void flushRefusals();  // logs the refusals counted since their last line (at the end of the run)
+  // The participant this node takes for the run's world (nullopt before the first map or state).
+  std::optional<dds::Sender> world() const;
+  // True when `d` is a map or state of the run's world (or the first one): a sign that the world lives.
+  bool fromRunsWorld(const dds::Delivery& d) const;
   // Where this pursuer's agreement stands (kIdle for an evader), and for which task epoch.
   coordinator::AgreementPhase agreementPhase() const;
   std::uint32_t agreementEpoch() const;

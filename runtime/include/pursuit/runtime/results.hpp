@@ -54,6 +54,20 @@ struct EpisodeRecord {
   std::vector<std::uint32_t> absent;  // agents lost before the episode began and not heard since: not spawned
 };
 
+// Another world heard on the run's domain (its map): a second run on the same domain id, or a forgery.
+struct OtherWorldRecord {
+  std::string participant;  // Sender::text() of its writer
+  std::string scenario;
+  std::uint64_t run_id = 0;
+};
+
+// Samples refused during the run (never converted, never followed): by the world, by reason; and by each
+// agent, as its last intent reported (all reasons together).
+struct RefusedRecord {
+  std::map<std::string, std::uint64_t> world;
+  std::map<std::uint32_t, std::uint64_t> agents;
+};
+
 struct RunResult {
   std::string scenario;
   std::uint64_t seed = 0;
@@ -64,6 +78,8 @@ struct RunResult {
   std::vector<EpisodeRecord> episodes;
   std::vector<EpochRecord> epochs;
   std::vector<LostRecord> lost;  // in the order the world declared them
+  RefusedRecord refused;
+  std::vector<OtherWorldRecord> other_worlds;
 };
 
 struct Summary {

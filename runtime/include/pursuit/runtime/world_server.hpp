@@ -15,6 +15,7 @@
 
 #include "pursuit/dds/bus.hpp"
 #include "pursuit/runtime/liveness.hpp"
+#include "pursuit/runtime/refusal_log.hpp"
 #include "pursuit/runtime/results.hpp"
 #include "pursuit/world/game.hpp"
 #include "pursuit/world/scenario.hpp"
@@ -46,7 +47,10 @@ class WorldServer {
   // episode begins once every agent joined and every pursuer hears every other (at once without leases).
   // At the start-up deadline with one of them missing, the run is refused (refusal() says why).
   void start(dds::Clock::time_point now);
-  void handle(const dds::Message& message, dds::Clock::time_point now);
+  // A sample and its writer: malformed ones are refused (dds::refusalOf), a map is another world's.
+  void handle(const dds::Delivery& delivery, dds::Clock::time_point now);
+  // The same without a known writer (tests and in-process callers: an all-zero sender).
+  void handle(const dds::Message& message, dds::Clock::time_point now) { handle(dds::Delivery{message, {}}, now); }
   // Intent deadlines, leases, the wait for agents at start.
   void tick(dds::Clock::time_point now);
 
@@ -59,7 +63,9 @@ class WorldServer {
   std::uint32_t episode() const;
   std::uint32_t currentTick() const;
   std::uint64_t missingIntents() const;
-  std::uint64_t rejectedMessages() const;
+  std::uint64_t rejectedMessages() const;  // refused samples, all reasons
+  const RefusalLog& refusals() const;
+  void flushRefusals();  // logs the refusals counted since their last line (at the end of the run)
   // When the next deadline falls (for a loop that sleeps until then).
   dds::Clock::time_point nextDeadline() const;
 

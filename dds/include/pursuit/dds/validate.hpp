@@ -1,0 +1,18 @@
+// What a sample must be to be read at all (issue: hostile input): within the IDL's bounds, every enum a
+// known value, every number finite and in its range. A sample that is not is refused, never converted
+// into something that is (an unknown phase is not "run over", a long sequence is not cut). The readers
+// check what depends on the run (who may write, which agents exist); this is what the wire type alone says.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "pursuit/dds/messages.hpp"
+
+namespace pursuit::dds {
+
+// Why `m` is refused ("WorldState.phase 7 is not a phase"), or nullopt when it is well formed. The writers
+// check their own samples with it too: a publish that would break the contract fails instead.
+std::optional<std::string> refusalOf(const Message& m);
+
+}  // namespace pursuit::dds

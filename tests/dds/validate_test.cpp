@@ -1,0 +1,157 @@
+// What a sample must be to be read at all (dds::refusalOf): the IDL's bounds, known enum values, finite
+// numbers in range. Each rule is broken once, and well-formed samples of every type pass.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "pursuit/dds/bus.hpp"
+#include "pursuit/dds/memory_bus.hpp"
+#include "pursuit/dds/validate.hpp"
+
+namespace d = pursuit::dds;
+
+namespace {
+
+d::GridMapMsg goodMap() {
+  d::GridMapMsg m;
+  m.width = 3;
+  m.height = 2;
+  m.cells = {0, 1, 0, 0, 0, 1};
+  m.scenario = "small";
+  m.coalition = "yamam";
+  m.planner = "qlearning";
+  return m;
+}
+
+d::WorldStateMsg goodState() {
+  d::WorldStateMsg m;
+  m.agents = {{0, 0, 1, 1, 100}, {100, 1, 2, 1, -1}};
+  m.captured = {100};
+  return m;
+}
+
+// The refusal names the field.
+void expectRefused(const d::Message& m, const std::string& field) {
+  const auto why = d::refusalOf(m);
+  ASSERT_TRUE(why.has_value()) << "expected a refusal naming " << field;
+  EXPECT_NE(why->find(field), std::string::npos) << *why;
+}
+
+}  // namespace
+
+TEST(RefusalOf, WellFormedSamplesOfEveryTypePass) {
+  d::SkillAdvertMsg advert;
+  advert.omega = 0.5;
+  advert.distances = {{100, 3.0}};
+  advert.tying = {{100, {0, 1}, 0.3}};
+  d::AgentStatusMsg status;
+  status.stage = d::AgentStage::kWaitingForWorld;
+  status.committed = 1;
+  for (const d::Message& m : std::vector<d::Message>{
+           goodMap(), goodState(), d::MoveIntentMsg{3, 1, 2, 4, 100, 1, 0.9, -0.01, 5}, advert,
+           d::RoleProposalMsg{1, 0, 3, 1, 2, 100, {0, 3}}, d::RoleCommitMsg{1, 0, 3, 1, 2, {0, 3}, 0.4, 9}, status})
+    EXPECT_FALSE(d::refusalOf(m).has_value()) << *d::refusalOf(m);
+}
+
+TEST(RefusalOf, UnknownEnumValuesAreRefusedNotConverted) {
+  d::WorldStateMsg state = goodState();
+  state.phase = static_cast<d::Phase>(4);  // the first value past kRefused
+  expectRefused(state, "WorldState.phase");
+  state = goodState();
+  state.agents[0].role = 2;
+  expectRefused(state, "WorldState.agents.role");
+  expectRefused(d::MoveIntentMsg{3, 1, 2, 5, -1, 0, 0, 0, 0}, "MoveIntent.action");
+  expectRefused(d::MoveIntentMsg{3, 1, 2, 1, -1, 2, 0.5, 0, 0}, "MoveIntent.played");
+  d::AgentStatusMsg status;
+  status.stage = static_cast<d::AgentStage>(4);
+  expectRefused(status, "AgentStatus.stage");
+  status.stage = d::AgentStage::kJoined;
+  status.committed = 3;
+  expectRefused(status, "AgentStatus.committed");
+  status.committed = 0;
+  status.role = 9;
+  expectRefused(status, "AgentStatus.role");
+}
+
+TEST(RefusalOf, SequencesOverTheirBoundAreRefusedNotCut) {
+  d::WorldStateMsg state = goodState();
+  state.refused.assign(d::bounds::kAgentIds + 1, 3);
+  expectRefused(state, "WorldState.refused");
+  state.refused.assign(d::bounds::kAgentIds, 3);  // at the bound: fine
+  EXPECT_FALSE(d::refusalOf(state).has_value());
+  d::SkillAdvertMsg advert;
+  advert.tying = {{100, std::vector<std::uint32_t>(d::bounds::kMembers + 1, 1), 0.1}};
+  expectRefused(advert, "SkillAdvert.tying.pursuers");
+  advert.tying.clear();
+  advert.distances.assign(d::bounds::kDistances + 1, {100, 1.0});
+  expectRefused(advert, "SkillAdvert.distances");
+  expectRefused(d::RoleProposalMsg{1, 0, 3, 1, 2, 100, std::vector<std::uint32_t>(d::bounds::kMembers + 1, 1)},
+                "RoleProposal.members");
+  expectRefused(d::RoleCommitMsg{1, 0, 3, 1, 2, std::vector<std::uint32_t>(d::bounds::kAgentIds + 1, 1), 0.4, 9},
+                "RoleCommit.view");
+  d::GridMapMsg map = goodMap();
+  map.scenario.assign(d::bounds::kScenarioName + 1, 'x');
+  expectRefused(map, "GridMap.scenario");
+}
+
+TEST(RefusalOf, NumbersMustBeFiniteAndInRange) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  expectRefused(d::MoveIntentMsg{3, 1, 2, 1, -1, 1, 1.5, 0, 0}, "MoveIntent.omega");
+  expectRefused(d::MoveIntentMsg{3, 1, 2, 1, -1, 1, 0.5, nan, 0}, "MoveIntent.reward");
+  expectRefused(d::MoveIntentMsg{3, 1, 2, 1, -7, 1, 0.5, 0, 0}, "MoveIntent.group");
+  d::SkillAdvertMsg advert;
+  advert.omega = nan;
+  expectRefused(advert, "SkillAdvert.omega");
+  advert.omega = 0.5;
+  advert.distances = {{100, -1.0}};
+  expectRefused(advert, "SkillAdvert.distances.distance");
+  advert.distances = {{100, 2.0}};
+  advert.tying = {{100, {1}, inf}};
+  expectRefused(advert, "SkillAdvert.tying.value");
+  expectRefused(d::RoleCommitMsg{1, 0, 3, 1, 2, {3}, nan, 9}, "RoleCommit.tsd");
+  expectRefused(d::RoleProposalMsg{1, 0, 3, 1, 2, -2, {3}}, "RoleProposal.evader");
+}
+
+TEST(RefusalOf, AMapMustDescribeItsGrid) {
+  d::GridMapMsg map = goodMap();
+  map.cells.pop_back();
+  expectRefused(map, "GridMap.cells");
+  map = goodMap();
+  map.cells[0] = 2;
+  expectRefused(map, "GridMap.cells");
+  map = goodMap();
+  map.width = 0;
+  map.cells.clear();
+  expectRefused(map, "GridMap");
+  map = goodMap();
+  map.planner = "astar";
+  expectRefused(map, "GridMap.planner");
+  map = goodMap();
+  map.coalition = "";
+  expectRefused(map, "GridMap.coalition");
+}
+
+// The writers refuse what the readers would: nothing is cut to fit on the way out either.
+TEST(RefusalOf, APublishThatBreaksTheContractFails) {
+  d::MemoryBusHub hub;
+  auto writer = hub.connect({});
+  auto reader = hub.connect(d::TopicSet{}.add(d::Topic::kState));
+  d::WorldStateMsg bad = goodState();
+  bad.captured.assign(d::bounds::kAgentIds + 1, 100);
+  EXPECT_FALSE(writer->publish(bad));
+  EXPECT_TRUE(writer->publish(goodState()));
+  auto got = reader->receive({});
+  ASSERT_TRUE(got.has_value());
+  EXPECT_EQ(std::get<d::WorldStateMsg>(got->message).captured.size(), 1u);
+  EXPECT_FALSE(reader->receive({}).has_value());
+  // Each endpoint writes under a sender of its own, never the unknown (all-zero) one.
+  EXPECT_TRUE(got->sender.known());
+  auto other = hub.connect({});
+  EXPECT_TRUE(other->publish(goodState()));
+  auto second = reader->receive({});
+  ASSERT_TRUE(second.has_value());
+  EXPECT_NE(second->sender, got->sender);
+  EXPECT_EQ(got->sender.text().size(), 12u * 3 - 1);  // "xx.xx.….xx"
+}
