@@ -307,7 +307,7 @@ int runAgent(const AgentArgs& args) {
     dds::AgentStatusMsg waiting;
     waiting.agent_id = id;
     waiting.role = static_cast<std::uint8_t>(role);
-    waiting.vendor = bus.vendor().substr(0, 32);
+    waiting.vendor = bus.vendor().substr(0, dds::bounds::kVendorName);
     waiting.nonce = nonce;
     waiting.stage = dds::AgentStage::kWaitingForWorld;
     waiting.scenario_digest = digest;

@@ -39,7 +39,10 @@ dds_qos_t* qosFor(Topic t, bool reader) {
   dds_qset_durability(q, transient ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
   // Writers keep the last sample per key; readers a few, so that a second writer of the same key (a stale
   // or a hostile one) cannot push an agent's own sample out before the listener takes it.
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, reader ? 16 : 1);
+  // The world's topics (one instance each, and any participant may write them) keep more: a flood of a
+  // stranger's states must outrun the listener by 256 samples to push the world's out.
+  const bool world = t == Topic::kMap || t == Topic::kState;
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, reader ? (world ? 256 : 16) : 1);
   if (reader) dds_qset_ignorelocal(q, DDS_IGNORELOCAL_PARTICIPANT);  // own messages are not delivered back
   return q;
 }

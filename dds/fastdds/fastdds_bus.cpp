@@ -37,6 +37,9 @@ namespace f = eprosima::fastdds::dds;
 // topics; keep-last 1 (per key). Writers heartbeat every 50 ms so that late readers get the history at once
 // and a lost sample is repaired soon, unless the profile's default data_writer sets its own period.
 constexpr int kReaderDepth = 16;
+// The world's topics (map, state: one instance each, and any participant may write them) keep more: a
+// flood of a stranger's states must outrun the listener by this many samples to push the world's out.
+constexpr int kWorldReaderDepth = 256;
 
 void applyQos(Topic t, f::DataWriterQos& w, f::DataReaderQos& r) {
   const bool reliable = t != Topic::kStatus;
@@ -49,7 +52,8 @@ void applyQos(Topic t, f::DataWriterQos& w, f::DataReaderQos& r) {
   w.history().depth = 1;
   // Readers keep a few samples per key, so that a second writer of the same key (a stale or a hostile
   // one) cannot push an agent's own sample out before the listener takes it.
-  r.history().depth = kReaderDepth;
+  const bool world = t == Topic::kMap || t == Topic::kState;
+  r.history().depth = world ? kWorldReaderDepth : kReaderDepth;
   // Unless a profile set another period (config/fastdds/localhost.xml does: many processes on one host).
   if (w.reliable_writer_qos().times.heartbeatPeriod == f::DATAWRITER_QOS_DEFAULT.reliable_writer_qos().times.heartbeatPeriod)
     w.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50'000'000);
@@ -60,7 +64,7 @@ void applyQos(Topic t, f::DataWriterQos& w, f::DataReaderQos& r) {
   // drop every agent past the tenth.
   for (auto* limits : {&w.resource_limits(), &r.resource_limits()}) {
     limits->max_instances = 4096;
-    limits->max_samples_per_instance = limits == &r.resource_limits() ? kReaderDepth : 1;
+    limits->max_samples_per_instance = limits == &r.resource_limits() ? r.history().depth : 1;
     limits->max_samples = 4096 * kReaderDepth;
     limits->allocated_samples = 16;
   }

@@ -58,8 +58,8 @@ Why first(W&&... whys) {
 Why check(const GridMapMsg& m) {
   if (auto w = first(overBound("GridMap.cells", m.cells.size(), bounds::kCells),
                      overBound("GridMap.scenario", m.scenario.size(), bounds::kScenarioName),
-                     overBound("GridMap.coalition", m.coalition.size(), 16),
-                     overBound("GridMap.planner", m.planner.size(), 16),
+                     overBound("GridMap.coalition", m.coalition.size(), bounds::kConfigName),
+                     overBound("GridMap.planner", m.planner.size(), bounds::kConfigName),
                      overBound("GridMap.scenario_text", m.scenario_text.size(), bounds::kScenarioText)))
     return w;
   if (m.width == 0 || m.height == 0) return std::string("GridMap is ") + std::to_string(m.width) + "x" + std::to_string(m.height);
@@ -121,7 +121,7 @@ Why check(const RoleCommitMsg& m) {
 }
 
 Why check(const AgentStatusMsg& m) {
-  if (auto w = first(overBound("AgentStatus.vendor", m.vendor.size(), 32),
+  if (auto w = first(overBound("AgentStatus.vendor", m.vendor.size(), bounds::kVendorName),
                      overBound("AgentStatus.heard", m.heard.size(), bounds::kAgentIds),
                      role("AgentStatus.role", m.role), flag("AgentStatus.committed", m.committed)))
     return w;

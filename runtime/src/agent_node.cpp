@@ -326,7 +326,7 @@ struct AgentNode::State {
     m.tick = static_cast<std::uint32_t>(std::max<std::int64_t>(0, last_tick));
     m.epoch = agreement.epoch();
     m.committed = agreement.decision().has_value();
-    m.vendor = bus.vendor().substr(0, 32);
+    m.vendor = bus.vendor().substr(0, dds::bounds::kVendorName);
     m.peers = pursuer ? static_cast<std::uint32_t>(live_peers.size()) : 0;
     m.nonce = options.nonce;
     m.stage = dds::AgentStage::kJoined;

@@ -37,9 +37,10 @@ work="$(mktemp -d "${TMPDIR:-/tmp}/pursuit-faults-$case_name.XXXXXX")"
 ns="pursuit-faults-$$-$RANDOM"
 limit=90  # the watchdog: every process of the namespace is killed after this many seconds
 # The world paced to 10 ms a tick (~300 ticks/s otherwise): a test acts on a given tick even on a loaded
-# machine. The rejoin needs episode 1 to outlast a Fast DDS late joiner's discovery (~3 s): 25 ms.
+# machine. The rejoin needs episode 1 to outlast a Fast DDS late joiner's discovery (~3 s): at 25 ms a tick
+# it did not always once Q-learning caught faster (episode 1 ends ~40 ticks after the kill): 50 ms.
 tick_ms=10
-[ "$case_name" = rejoin ] && tick_ms=25
+[ "$case_name" = rejoin ] && tick_ms=50
 watchdog=""
 failed=0
 cleanup() {

@@ -21,6 +21,8 @@ using coordinator::SkillAdvertMsg;
 namespace bounds {
 inline constexpr std::size_t kCells = 1048576;         // GridMap.cells
 inline constexpr std::size_t kScenarioName = 64;       // GridMap.scenario
+inline constexpr std::size_t kConfigName = 16;         // GridMap.coalition, GridMap.planner
+inline constexpr std::size_t kVendorName = 32;         // AgentStatus.vendor
 inline constexpr std::size_t kScenarioText = 1048576;  // GridMap.scenario_text
 inline constexpr std::size_t kAgentIds = 4096;         // WorldState.agents/captured/refused, RoleCommit.view, AgentStatus.heard
 inline constexpr std::size_t kDistances = 1024;        // SkillAdvert.distances
