@@ -7,7 +7,7 @@ cd "$(dirname "$0")"
 
 PACKAGES=(cmake g++ make python3 iproute2 nftables util-linux docker-compose libeigen3-dev libspdlog-dev libyaml-cpp-dev nlohmann-json3-dev
           libcli11-dev libgtest-dev libbenchmark-dev gnuplot-nox
-          libfastrtps-dev fastddsgen fastdds-tools cyclonedds-dev cyclonedds-tools)
+          libfastrtps-dev fastddsgen fastdds-tools cyclonedds-dev cyclonedds-tools openssl libssl-dev)
 VENDORS=(fastdds cyclonedds)
 JOBS=$(nproc 2>/dev/null || echo 2)
 

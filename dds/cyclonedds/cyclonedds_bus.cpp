@@ -72,6 +72,34 @@ std::string configFor(const NetworkConfig& net) {
   return sources;
 }
 
+#ifndef PURSUIT_CYCLONE_SECURITY_DIR
+#define PURSUIT_CYCLONE_SECURITY_DIR ""  // the plugins on the library path
+#endif
+
+// DDS Security (security.hpp) as Cyclone names it: the same dds.sec.* file properties as `file:` URIs, plus
+// where each builtin plugin is and its entry points (dds/CMakeLists.txt finds the folder).
+void applySecurity(const SecurityFiles& files, dds_qos_t* qos) {
+  if (!files.enabled()) return;
+  const auto file = [](const std::string& path) { return "file:" + path; };
+  const std::string dir = PURSUIT_CYCLONE_SECURITY_DIR;
+  const auto plugin = [&](const char* kind, const char* library, const char* entry) {
+    const std::string prefix = std::string("dds.sec.") + kind + ".library.";
+    const std::string path = dir.empty() ? std::string(library) : dir + "lib" + library + ".so";
+    dds_qset_prop(qos, (prefix + "path").c_str(), path.c_str());
+    dds_qset_prop(qos, (prefix + "init").c_str(), (std::string("init_") + entry).c_str());
+    dds_qset_prop(qos, (prefix + "finalize").c_str(), (std::string("finalize_") + entry).c_str());
+  };
+  plugin("auth", "dds_security_auth", "authentication");
+  plugin("access", "dds_security_ac", "access_control");
+  plugin("crypto", "dds_security_crypto", "crypto");
+  dds_qset_prop(qos, "dds.sec.auth.identity_ca", file(files.identity_ca).c_str());
+  dds_qset_prop(qos, "dds.sec.auth.identity_certificate", file(files.certificate).c_str());
+  dds_qset_prop(qos, "dds.sec.auth.private_key", file(files.private_key).c_str());
+  dds_qset_prop(qos, "dds.sec.access.permissions_ca", file(files.permissions_ca).c_str());
+  dds_qset_prop(qos, "dds.sec.access.governance", file(files.governance).c_str());
+  dds_qset_prop(qos, "dds.sec.access.permissions", file(files.permissions).c_str());
+}
+
 class CycloneDdsBus final : public Bus {
  public:
   ~CycloneDdsBus() override {
@@ -87,11 +115,13 @@ class CycloneDdsBus final : public Bus {
              "; its errors are printed above): " + config;
     dds_qos_t* pq = dds_create_qos();
     dds_qset_entity_name(pq, options.name.empty() ? "pursuit" : options.name.c_str());
+    applySecurity(options.security, pq);
     participant_ = dds_create_participant(static_cast<dds_domainid_t>(options.domain), pq, nullptr);
     dds_delete_qos(pq);
     if (participant_ < 0)
       return "Cyclone DDS refused to create a participant on domain " + std::to_string(options.domain) + ": " +
-             why(participant_);
+             why(participant_) +
+             (options.security.enabled() ? " (with --secure: its security errors are printed above)" : "");
     if (auto e = add<pursuit_GridMap>(Topic::kMap, options)) return e;
     if (auto e = add<pursuit_WorldState>(Topic::kState, options)) return e;
     if (auto e = add<pursuit_MoveIntent>(Topic::kIntent, options)) return e;
@@ -104,6 +134,10 @@ class CycloneDdsBus final : public Bus {
 
   bool publish(const Message& message) override {
     const auto t = static_cast<std::size_t>(topicOf(message));
+    if (writers_[t] <= 0) {
+      spdlog::warn("cyclonedds: no writer on {} (not in DdsOptions::writes)", topicName(topicOf(message)));
+      return false;
+    }
     dds_return_t rc = DDS_RETCODE_OK;
     std::visit(
         [&](const auto& m) {
@@ -161,10 +195,14 @@ class CycloneDdsBus final : public Bus {
     const std::string name(topicName(t));
     const dds_entity_t topic = dds_create_topic(participant_, Descriptor<C>::get(), name.c_str(), nullptr, nullptr);
     if (topic < 0) return "Cyclone DDS refused to create topic " + name + ": " + why(topic);
-    dds_qos_t* wq = qosFor(t, false);
-    writers_[i] = dds_create_writer(participant_, topic, wq, nullptr);
-    dds_delete_qos(wq);
-    if (writers_[i] < 0) return "Cyclone DDS refused to create a writer on " + name + ": " + why(writers_[i]);
+    if (options.writes.has(t)) {
+      dds_qos_t* wq = qosFor(t, false);
+      writers_[i] = dds_create_writer(participant_, topic, wq, nullptr);
+      dds_delete_qos(wq);
+      if (writers_[i] < 0)
+        return "Cyclone DDS refused to create a writer on " + name + ": " + why(writers_[i]) +
+               (options.security.enabled() ? " (the permissions do not let this identity publish it)" : "");
+    }
     if (options.topics.has(t)) {
       dds_listener_t* listener = dds_create_listener(&inbox_);
       dds_lset_data_available(listener, &CycloneDdsBus::onData<C>);
@@ -172,7 +210,9 @@ class CycloneDdsBus final : public Bus {
       const dds_entity_t reader = dds_create_reader(participant_, topic, rq, listener);
       dds_delete_qos(rq);
       dds_delete_listener(listener);
-      if (reader < 0) return "Cyclone DDS refused to create a reader on " + name + ": " + why(reader);
+      if (reader < 0)
+        return "Cyclone DDS refused to create a reader on " + name + ": " + why(reader) +
+               (options.security.enabled() ? " (the permissions do not let this identity subscribe to it)" : "");
     }
     return std::nullopt;
   }

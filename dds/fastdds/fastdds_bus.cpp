@@ -109,6 +109,23 @@ std::optional<std::string> applyNetwork(const NetworkConfig& net, f::DomainParti
   return std::nullopt;
 }
 
+// DDS Security (security.hpp) as Fast DDS names it: the builtin PKI-DH authentication, Access-Permissions
+// access control and AES-GCM-GMAC cryptography, each file a `file://` URI (the form Fast DDS 2.9 parses).
+void applySecurity(const SecurityFiles& files, f::DomainParticipantQos& qos) {
+  if (!files.enabled()) return;
+  auto& p = qos.properties().properties();
+  const auto file = [](const std::string& path) { return "file://" + path; };
+  p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", file(files.identity_ca));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", file(files.certificate));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", file(files.private_key));
+  p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", file(files.permissions_ca));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file(files.governance));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file(files.permissions));
+  p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
 class FastDdsBus;
 
 template <typename Wire>
@@ -164,8 +181,11 @@ class FastDdsBus final : public Bus {
     f::DomainParticipantQos qos = factory->get_default_participant_qos();
     qos.name(options.name.empty() ? "pursuit" : options.name);
     if (auto e = applyNetwork(net, qos)) return e;
+    applySecurity(options.security, qos);
     participant_ = factory->create_participant(options.domain, qos);
-    if (!participant_) return "Fast DDS refused to create a participant on domain " + std::to_string(options.domain);
+    if (!participant_)
+      return "Fast DDS refused to create a participant on domain " + std::to_string(options.domain) +
+             (options.security.enabled() ? " (with --secure: its security errors are printed above)" : "");
     publisher_ = participant_->create_publisher(f::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(f::SUBSCRIBER_QOS_DEFAULT);
     if (!publisher_ || !subscriber_) return std::string("Fast DDS refused to create a publisher or subscriber");
@@ -182,6 +202,10 @@ class FastDdsBus final : public Bus {
 
   bool publish(const Message& message) override {
     const auto t = static_cast<std::size_t>(topicOf(message));
+    if (!writers_[t]) {
+      spdlog::warn("fastdds: no writer on {} (not in DdsOptions::writes)", topicName(topicOf(message)));
+      return false;
+    }
     return std::visit(
         [&](const auto& m) {
           auto wire = fastdds::toWire(m);
@@ -219,12 +243,17 @@ class FastDdsBus final : public Bus {
     f::DataWriterQos wq = publisher_->get_default_datawriter_qos();
     f::DataReaderQos rq = subscriber_->get_default_datareader_qos();
     applyQos(t, wq, rq);
-    writers_[i] = publisher_->create_datawriter(topics_[i], wq);
-    if (!writers_[i]) return "Fast DDS refused to create a writer on " + name;
+    if (options.writes.has(t)) {
+      writers_[i] = publisher_->create_datawriter(topics_[i], wq);
+      if (!writers_[i])
+        return "Fast DDS refused to create a writer on " + name +
+               (options.security.enabled() ? " (the permissions do not let this identity publish it)" : "");
+    }
     if (options.topics.has(t)) {
       listeners_[i] = std::make_unique<Listener<Wire>>(inbox_, self);
       if (!subscriber_->create_datareader(topics_[i], rq, listeners_[i].get()))
-        return "Fast DDS refused to create a reader on " + name;
+        return "Fast DDS refused to create a reader on " + name +
+               (options.security.enabled() ? " (the permissions do not let this identity subscribe to it)" : "");
     }
     return std::nullopt;
   }

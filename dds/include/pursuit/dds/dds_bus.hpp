@@ -7,6 +7,7 @@
 
 #include "pursuit/dds/bus.hpp"
 #include "pursuit/dds/network.hpp"
+#include "pursuit/dds/security.hpp"
 #include "pursuit/world/result.hpp"
 
 namespace pursuit::dds {
@@ -16,6 +17,10 @@ struct DdsOptions {
   std::string name;    // the participant's name, as external tools show it ("pursuit world", "pursuit agent 3")
   TopicSet topics;     // what this endpoint reads
   NetworkConfig network;  // resolveNetwork() of the command's options
+  SecurityFiles security;  // resolveSecurity() of `--secure DIR`; empty: no DDS Security
+  // What this endpoint writes: a writer per topic here and none elsewhere (under DDS Security a writer
+  // the permissions do not grant is refused). Default: every topic.
+  TopicSet writes{(1u << kTopicCount) - 1};
 };
 
 // The participant with its readers and writers, or an error that names what the vendor refused.
