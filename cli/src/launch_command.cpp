@@ -10,11 +10,13 @@
 #include <iostream>
 #include <map>
 #include <optional>
+#include <cstdio>
 #include <cstring>
 #include <sstream>
 #include <thread>
 
 #include "pursuit/cli/process_commands.hpp"
+#include "pursuit/dds/dds_bus.hpp"
 #include "pursuit/runtime/results.hpp"
 #include "pursuit/world/scenario.hpp"
 
@@ -59,6 +61,35 @@ std::string exeFor(std::uint32_t id, const LaunchArgs& args) {
   return exe;
 }
 
+// The DDS vendor `exe` is built on ("fastdds", "cyclonedds"), from its --version; empty when unknown.
+std::string vendorOf(const std::string& exe) {
+  const std::string command = "'" + exe + "' --version 2>/dev/null";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return "";
+  char line[256] = {};
+  const bool read = std::fgets(line, sizeof line, pipe) != nullptr;
+  pclose(pipe);
+  return read ? dds::vendorFamily(line) : "";
+}
+
+// A secure launch whose agents run another vendor's build is refused before anything starts: the two
+// vendors' PKI-DH handshakes do not complete with each other (docs/security.md). Nullopt when it may run.
+std::optional<std::string> mixedSecureVendors(const LaunchArgs& args) {
+  const std::string own = dds::vendorFamily(dds::ddsVendor());
+  for (const std::string& spec : args.agent_exes) {
+    const std::string path = spec.substr(spec.find('=') == std::string::npos ? 0 : spec.find('=') + 1);
+    const std::string other = vendorOf(path);
+    if (other == own) continue;
+    return "--secure with --agent-exe '" + spec + "': " + path + " is built on " +
+           (other.empty() ? std::string("an unknown DDS vendor (its --version names none)") : other) +
+           ", this launch on " + own +
+           ": a secure run cannot mix DDS vendors, because Fast DDS 2.9 and Cyclone DDS 0.10 encode the "
+           "Diffie-Hellman public key of the PKI-DH handshake differently, so their participants never "
+           "authenticate each other (docs/security.md); run every process on one vendor, or drop --secure";
+  }
+  return std::nullopt;
+}
+
 constexpr auto kStopGrace = std::chrono::seconds(5);  // from SIGTERM to SIGKILL
 
 }  // namespace
@@ -84,7 +115,20 @@ int runLaunch(const LaunchArgs& args) {
     return 2;
   }
   if (!resolveNetworkOrSay(args.network, "launch")) return 2;
+  if (!args.secure.empty()) {  // every identity of the run checked here, before any child starts
+    if (auto mixed = mixedSecureVendors(args)) {
+      std::cerr << "pursuit launch: " << *mixed << "\n";
+      return 2;
+    }
+    if (!securityOrSay(args.secure, "world", "launch")) return 2;
+    std::vector<std::uint32_t> ids;
+    for (const auto& p : scenario.pursuers) ids.push_back(p.id);
+    for (const auto& e : scenario.evaders) ids.push_back(e.id);
+    for (std::uint32_t id : ids)
+      if (!securityOrSay(args.secure, "agent-" + std::to_string(id), "launch")) return 2;
+  }
   std::vector<std::string> common_run = {"--lease-ms", std::to_string(args.liveness.lease_ms)};
+  if (!args.secure.empty()) common_run.insert(common_run.end(), {"--secure", args.secure});
   const auto network = args.network.arguments();
   common_run.insert(common_run.end(), network.begin(), network.end());
   if (args.seed) common_run.insert(common_run.end(), {"--seed", std::to_string(*args.seed)});

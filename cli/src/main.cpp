@@ -79,6 +79,13 @@ void addNetworkOptions(CLI::App* command, pursuit::dds::NetworkOptions& n) {
                       "ADDRESS -p PORT`); Fast DDS builds only");
 }
 
+// DDS Security (docs/security.md): the certificates, keys and signed documents of scripts/make-certs.sh.
+void addSecureOption(CLI::App* command, std::string& dir) {
+  command->add_option("--secure", dir,
+                      "DDS Security: authenticate, encrypt and check permissions with the folder made by "
+                      "scripts/make-certs.sh (every process of the run needs it; docs/security.md)");
+}
+
 int runSim(const SimArgs& args) {
   auto loaded = pursuit::world::loadScenarioFile(args.scenario);
   if (!loaded) {
@@ -216,6 +223,7 @@ int main(int argc, char** argv) {
   addQuietOption(world_cmd, world.quiet);
   addLeaseOption(world_cmd, world.liveness);
   addNetworkOptions(world_cmd, world.network);
+  addSecureOption(world_cmd, world.secure);
 
   pursuit::cli::AgentArgs agent;
   CLI::App* agent_cmd = app.add_subcommand("agent", "Run one agent (pursuer or evader) as a DDS process");
@@ -236,6 +244,7 @@ int main(int argc, char** argv) {
   addLivenessOptions(agent_cmd, agent.liveness);
   addWorldTimeoutOptions(agent_cmd, agent.startup_ms, agent.world_timeout_ms);
   addNetworkOptions(agent_cmd, agent.network);
+  addSecureOption(agent_cmd, agent.secure);
   agent_cmd->footer(
       "Exit status: 0 the run is over; 1 the world refused the run, another process plays this id, or DDS did "
       "not start; 2 bad arguments, or the agent refused to join (its scenario or flags differ from the world's); "
@@ -272,6 +281,7 @@ int main(int argc, char** argv) {
                          "world state; 0: never")
       ->check(CLI::Range(0u, 3600000u));
   addNetworkOptions(launch_cmd, launch.network);
+  addSecureOption(launch_cmd, launch.secure);
 
   pursuit::cli::ViewArgs view;
   CLI::App* view_cmd = app.add_subcommand("view", "Watch a running domain: the map, then one line per world state");
@@ -279,6 +289,7 @@ int main(int argc, char** argv) {
   view_cmd->add_flag("--once", view.once, "Exit as soon as the map has arrived");
   view_cmd->add_option("--timeout", view.timeout_s, "Give up (exit 1) after this many seconds (0: never)");
   addNetworkOptions(view_cmd, view.network);
+  addSecureOption(view_cmd, view.secure);
 
   try {
     app.parse(argc, argv);

@@ -85,6 +85,16 @@ std::optional<dds::NetworkConfig> resolveNetworkOrSay(const dds::NetworkOptions&
   return resolved.value();
 }
 
+std::optional<dds::SecurityFiles> securityOrSay(const std::string& dir, const std::string& identity, const char* command) {
+  if (dir.empty()) return dds::SecurityFiles{};
+  auto files = dds::resolveSecurity(dir, identity);
+  if (!files) {
+    std::cerr << "pursuit " << command << ": " << files.error().message << "\n";
+    return std::nullopt;
+  }
+  return files.value();
+}
+
 std::optional<std::string> checkLiveness(const Liveness& l) {
   if (l.lease_ms <= l.heartbeat_ms)
     return "--lease-ms " + std::to_string(l.lease_ms) + " must be longer than --heartbeat-ms " +
@@ -122,12 +132,15 @@ int runWorld(const WorldArgs& args) {
   options.flush_trace = true;  // DIR/trace.jsonl.tmp grows tick by tick, for whoever watches the run
   auto network = resolveNetworkOrSay(args.network, "world");
   if (!network) return kUsageError;
+  auto security = securityOrSay(args.secure, "world", "world");
+  if (!security) return kUsageError;
   OutputFiles files(args.out);
   if (auto error = files.open()) {
     std::cerr << "pursuit world: " << *error << "\n";
     return kUsageError;
   }
-  dds::DdsOptions dds_options{args.domain, "pursuit world", {}, *network};
+  dds::DdsOptions dds_options{args.domain, "pursuit world", {}, *network, *security};
+  dds_options.writes = dds::TopicSet{}.add(dds::Topic::kMap).add(dds::Topic::kState);  // the world's alone
   // Adverts and proposals only as signs of life: during an agreement they are all a pursuer writes (DESIGN §7).
   for (dds::Topic t : {dds::Topic::kIntent, dds::Topic::kAdvert, dds::Topic::kProposal, dds::Topic::kCommit,
                        dds::Topic::kStatus})
@@ -164,7 +177,12 @@ int runWorld(const WorldArgs& args) {
                     std::chrono::steady_clock::now());
   bus.value()->flush(std::chrono::milliseconds(2000));
   if (!world.refusal().empty()) {
-    std::cerr << "pursuit world: refusing to start the run: " << world.refusal() << "\n";
+    std::cerr << "pursuit world: refusing to start the run: " << world.refusal()
+              << (args.secure.empty() ? ""
+                                      : " (with --secure, a participant whose certificate or permissions its peers "
+                                        "refuse is never discovered: check that every process uses the same "
+                                        "--secure folder and the same DDS vendor; docs/security.md)")
+              << "\n";
     return 1;
   }
   if (auto error = files.finish(runtime::toJson(world.result()))) {
@@ -237,12 +255,23 @@ int runAgent(const AgentArgs& args) {
   }
   auto network = resolveNetworkOrSay(args.network, "agent");
   if (!network) return kUsageError;
+  if (!args.secure.empty() && !fixed_id) {
+    std::cerr << "pursuit agent: --secure needs a fixed --id: the certificate names the agent (DIR/agent-ID), and "
+                 "--id auto learns its id only after DDS has started\n";
+    return kUsageError;
+  }
+  auto security = securityOrSay(args.secure, fixed_id ? "agent-" + std::to_string(*fixed_id) : "", "agent");
+  if (!security) return kUsageError;
   const bool pursuer = args.role == "pursuer";
   const world::Role role = pursuer ? world::Role::kPursuer : world::Role::kEvader;
   const std::uint64_t nonce = processNonce();
   const std::uint64_t digest = world::scenarioDigest(*scenario);
   const std::string label = fixed_id ? std::to_string(*fixed_id) : std::string("auto");
-  dds::DdsOptions dds_options{args.domain, "pursuit agent " + label, {}, *network};
+  dds::DdsOptions dds_options{args.domain, "pursuit agent " + label, {}, *network, *security};
+  // Agents write the agent topics, pursuers the coalition topics too; never the world's (DESIGN §7).
+  dds_options.writes = dds::TopicSet{}.add(dds::Topic::kIntent).add(dds::Topic::kStatus);
+  if (pursuer)
+    dds_options.writes.add(dds::Topic::kAdvert).add(dds::Topic::kProposal).add(dds::Topic::kCommit);
   // Evaders read the map and the state only (and the heartbeats while they claim an id); the coalition
   // topics and the peers' heartbeats concern the pursuers, and every sample read costs a wake-up.
   dds_options.topics.add(dds::Topic::kMap).add(dds::Topic::kState);
@@ -325,7 +354,12 @@ int runAgent(const AgentArgs& args) {
       if (!map && startup.count() > 0 && now - began > startup) {
         std::cerr << "pursuit agent " << id << ": no world map for " << secondsText(args.startup_ms)
                   << " on domain " << args.domain << " (no world runs there, or this host cannot reach it; see the "
-                  << "README, 'Run across machines'): exiting with status " << kExitNoWorld
+                  << "README, 'Run across machines'"
+                  << (args.secure.empty() ? ""
+                                          : "; with --secure, also a world that refuses this agent's certificate, "
+                                            "one of another identity CA, or of the other DDS vendor: "
+                                            "docs/security.md")
+                  << "): exiting with status " << kExitNoWorld
                   << " so that a supervisor can restart it\n";
         return kExitNoWorld;
       }

@@ -10,8 +10,11 @@ namespace pursuit::cli {
 int runView(const ViewArgs& args) {
   auto network = resolveNetworkOrSay(args.network, "view");
   if (!network) return 2;
-  dds::DdsOptions options{args.domain, "pursuit view", {}, *network};
+  auto security = securityOrSay(args.secure, "view", "view");
+  if (!security) return 2;
+  dds::DdsOptions options{args.domain, "pursuit view", {}, *network, *security};
   options.topics.add(dds::Topic::kMap).add(dds::Topic::kState);
+  options.writes = {};  // an observer writes nothing
   auto bus = dds::makeDdsBus(options);
   if (!bus) {
     std::cerr << "pursuit view: " << bus.error().message << "\n";
@@ -55,7 +58,11 @@ int runView(const ViewArgs& args) {
   }
   if (stopRequested()) return 130;
   std::cerr << "pursuit view: " << (have_map ? "timeout" : "no map received on domain " + std::to_string(args.domain))
-            << " after " << args.timeout_s << " s\n";
+            << " after " << args.timeout_s << " s"
+            << (have_map ? "" : args.secure.empty() ? " (a secure run shows nothing to a viewer without --secure)"
+                                                    : " (with --secure: or the run's participants refused this viewer's "
+                                                      "certificate; docs/security.md)")
+            << "\n";
   return 1;
 }
 

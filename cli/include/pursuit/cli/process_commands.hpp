@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "pursuit/dds/network.hpp"
+#include "pursuit/dds/security.hpp"
 #include "pursuit/runtime/liveness.hpp"
 
 namespace pursuit::cli {
@@ -44,6 +45,7 @@ struct WorldArgs {
   bool quiet = false;             // no progress lines
   Liveness liveness;  // the world uses the lease only
   dds::NetworkOptions network;
+  std::string secure;  // --secure DIR (scripts/make-certs.sh): DDS Security with its certificates; empty: none
 };
 
 // `pursuit agent` exits with this status when it gets no world map within --startup-ms, or hears no world
@@ -63,6 +65,7 @@ struct AgentArgs {
   std::uint32_t startup_ms = kDefaultStartupMs;          // no map for this long: exit 3 (0: never)
   std::uint32_t world_timeout_ms = kDefaultWorldTimeoutMs;  // then no state for this long: exit 3 (0: never)
   dds::NetworkOptions network;
+  std::string secure;  // --secure DIR (scripts/make-certs.sh): DDS Security with its certificates; empty: none
 };
 
 struct LaunchArgs {
@@ -84,6 +87,7 @@ struct LaunchArgs {
   std::uint32_t world_timeout_ms = kDefaultWorldTimeoutMs;  // passed on to every agent
   std::uint32_t startup_ms = kDefaultStartupMs;             // passed on to the world and every agent
   dds::NetworkOptions network;          // passed on to every child
+  std::string secure;  // --secure DIR (scripts/make-certs.sh): DDS Security with its certificates; empty: none
 };
 
 struct ViewArgs {
@@ -91,7 +95,12 @@ struct ViewArgs {
   bool once = false;            // exit as soon as the map arrived
   std::uint32_t timeout_s = 0;  // 0: until the run is over
   dds::NetworkOptions network;
+  std::string secure;  // --secure DIR (scripts/make-certs.sh): DDS Security with its certificates; empty: none
 };
+
+// The DDS Security files of `identity` in `--secure dir` (none when `dir` is empty), or nullopt after printing
+// "pursuit COMMAND: <why>", naming the file and what is wrong with it (exit 2).
+std::optional<dds::SecurityFiles> securityOrSay(const std::string& dir, const std::string& identity, const char* command);
 
 // The options resolved for the built vendor, or nullopt after printing "pursuit COMMAND: <why>" (exit 2).
 std::optional<dds::NetworkConfig> resolveNetworkOrSay(const dds::NetworkOptions& options, const char* command);
