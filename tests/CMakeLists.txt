@@ -142,6 +142,19 @@ add_executable(pursuit_inject integration/inject_main.cpp)
 target_link_libraries(pursuit_inject PRIVATE pursuit::dds)
 pursuit_dds_test(dds.hostile_messages --episodes 2 --inject $<TARGET_FILE:pursuit_inject>)
 
+# DDS Security (docs/security.md; integration/secure.sh, certificates made at test time by
+# scripts/make-certs.sh): a secure run against `sim` with an uncertified intruder on the domain; and the
+# refusals (a writer the permissions do not grant, an expired or foreign-CA certificate, a missing file,
+# a secure launch that mixes vendors).
+add_executable(pursuit_intruder integration/intruder_main.cpp)
+target_link_libraries(pursuit_intruder PRIVATE pursuit::dds)
+foreach(case run refusals)
+  add_test(NAME dds.secure_${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/secure.sh
+           --exe $<TARGET_FILE:pursuit> --intruder $<TARGET_FILE:pursuit_intruder> --other "${PURSUIT_OTHER_EXE}"
+           --case ${case})
+  set_tests_properties(dds.secure_${case} PROPERTIES LABELS integration TIMEOUT 200 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endforeach()
+
 # Faults (DESIGN §5, §7; integration/faults.sh): pursuers killed mid-run, one restarted, the world killed,
 # a pursuer that dies between its advert and its proposal.
 foreach(case crash_two_pursuers rejoin world_dies crash_in_agreement)

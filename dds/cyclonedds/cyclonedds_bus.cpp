@@ -191,6 +191,9 @@ class CycloneDdsBus final : public Bus {
 
   template <typename C>
   std::optional<std::string> add(Topic t, const DdsOptions& options) {
+    // Not even the topic when this endpoint neither reads nor writes it: under DDS Security a topic outside
+    // the permissions is refused.
+    if (!options.writes.has(t) && !options.topics.has(t)) return std::nullopt;
     const auto i = static_cast<std::size_t>(t);
     const std::string name(topicName(t));
     const dds_entity_t topic = dds_create_topic(participant_, Descriptor<C>::get(), name.c_str(), nullptr, nullptr);

@@ -232,6 +232,9 @@ class FastDdsBus final : public Bus {
  private:
   template <typename Wire, typename PubSub>
   std::optional<std::string> add(Topic t, const DdsOptions& options, const eprosima::fastrtps::rtps::GuidPrefix_t& self) {
+    // Not even the topic when this endpoint neither reads nor writes it: under DDS Security a topic outside
+    // the permissions is refused.
+    if (!options.writes.has(t) && !options.topics.has(t)) return std::nullopt;
     const auto i = static_cast<std::size_t>(t);
     f::TypeSupport type(new PubSub());
     if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK)
