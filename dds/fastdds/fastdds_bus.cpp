@@ -17,6 +17,7 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <array>
 
 #include "../src/inbox.hpp"
@@ -124,6 +125,21 @@ void applySecurity(const SecurityFiles& files, f::DomainParticipantQos& qos) {
   p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", file(files.governance));
   p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file(files.permissions));
   p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  // UDP only: with Fast DDS 2.9's shared-memory transport, one to three pairs of pursuers of a secure
+  // 13-process run never heard each other within 60 s (8 of 9 tries, on a loaded 2-core host); over UDP
+  // alone every try started within 10 s (docs/security.md).
+  auto& transport = qos.transport();
+  if (transport.use_builtin_transports) {
+    transport.use_builtin_transports = false;
+    transport.user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  }
+  auto& user = transport.user_transports;
+  user.erase(std::remove_if(user.begin(), user.end(),
+                            [](const auto& t) {
+                              return dynamic_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor*>(t.get()) !=
+                                     nullptr;
+                            }),
+             user.end());
 }
 
 class FastDdsBus;
