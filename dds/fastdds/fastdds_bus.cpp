@@ -126,8 +126,8 @@ void applySecurity(const SecurityFiles& files, f::DomainParticipantQos& qos) {
   p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", file(files.permissions));
   p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
   // UDP only: with Fast DDS 2.9's shared-memory transport, one to three pairs of pursuers of a secure
-  // 13-process run never heard each other within 60 s (8 of 9 tries, on a loaded 2-core host); over UDP
-  // alone every try started within 10 s (docs/security.md).
+  // 13-process run never heard each other within 30-60 s (11 of 13 tries, on a loaded 2-core host); over
+  // UDP alone every try started within 10 s (docs/security.md).
   auto& transport = qos.transport();
   if (transport.use_builtin_transports) {
     transport.use_builtin_transports = false;
