@@ -104,7 +104,9 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  d::DdsOptions options{domain, "pursuit inject", {}, {}};
+  d::DdsOptions options;
+  options.domain = domain;
+  options.name = "pursuit inject";
   options.topics.add(d::Topic::kState).add(d::Topic::kMap);
   options.check_writes = false;
   auto bus = d::makeDdsBus(options);
