@@ -182,8 +182,9 @@ sign() {
 }
 sign "$out/governance"
 agent_topics="pursuit/agent/intent pursuit/agent/status pursuit/coalition/advert pursuit/coalition/proposal pursuit/coalition/commit"
-# The world alone publishes the map and the states; it reads what the agents write.
-permissions world "pursuit/world/map pursuit/world/state" "$agent_topics"
+# The world alone publishes the map and the states; it reads what the agents write, and the map topic (a map
+# it reads is another world's: reported, docs/reliability.md).
+permissions world "pursuit/world/map pursuit/world/state" "$agent_topics pursuit/world/map"
 # A viewer only reads the world's topics.
 permissions view "" "pursuit/world/map pursuit/world/state"
 # Agents publish the agent and coalition topics (never the world's) and read the others' (not the intents).
