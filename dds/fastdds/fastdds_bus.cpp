@@ -20,6 +20,7 @@
 #include <array>
 
 #include "../src/inbox.hpp"
+#include "checked_type.hpp"
 #include "convert.hpp"
 #if PURSUIT_FASTDDS_TID_CACHE
 #include "tid_cache.hpp"
@@ -209,7 +210,7 @@ class FastDdsBus final : public Bus {
   template <typename Wire, typename PubSub>
   std::optional<std::string> add(Topic t, const DdsOptions& options, const eprosima::fastrtps::rtps::GuidPrefix_t& self) {
     const auto i = static_cast<std::size_t>(t);
-    f::TypeSupport type(new PubSub());
+    f::TypeSupport type(new fastdds::CheckedType<PubSub>());  // a malformed sample is dropped, not thrown
     if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK)
       return "Fast DDS refused to register type " + type.get_type_name();
     const std::string name(topicName(t));
