@@ -53,7 +53,7 @@ Result<coordinator::CoalitionProblem> parseCoalitionProblem(const std::string& t
   json doc;
   try {
     doc = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number too large for a double
     return Error{std::string("input is not JSON: ") + e.what()};
   }
   try {

@@ -51,6 +51,14 @@ TEST(SolveInput, RequiredAboveWhatIsLeftIsNotAnError) {
   EXPECT_TRUE(cli::parseCoalitionProblem(doc.dump()).ok());
 }
 
+// Found by tests/fuzz (regressions/solve): nlohmann::json throws out_of_range, not parse_error, for a number
+// that overflows a double, and the solve command ended in std::terminate.
+TEST(SolveInput, ANumberTooLargeForADoubleIsAnErrorNotACrash) {
+  const auto parsed = cli::parseCoalitionProblem(R"({"grid": {"width": 1e999, "height": 8}})");
+  ASSERT_FALSE(parsed.ok());
+  EXPECT_NE(parsed.error().message.find("input is not JSON"), std::string::npos) << parsed.error().message;
+}
+
 TEST(SolveInput, RefusesBadInstances) {
   EXPECT_FALSE(cli::parseCoalitionProblem("{not json").ok());
   EXPECT_NE(cli::parseCoalitionProblem("{not json").error().message.find("not JSON"), std::string::npos);
