@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # pursuit — build and run. `./run.sh demo` runs the paper experiment over DDS; `./run.sh test` runs every
-# test in both vendors' build trees. Installs the Debian packages the project needs when one is missing
+# test in both vendors' build trees, then the fuzz smoke runs and the sanitizer trees. Installs the Debian packages the project needs when one is missing
 # (idempotent, silent when all are there).
 set -euo pipefail
 cd "$(dirname "$0")"
 
 PACKAGES=(cmake g++ make python3 iproute2 nftables util-linux docker-compose libeigen3-dev libspdlog-dev libyaml-cpp-dev nlohmann-json3-dev
           libcli11-dev libgtest-dev libbenchmark-dev gnuplot-nox
-          libfastrtps-dev fastddsgen fastdds-tools cyclonedds-dev cyclonedds-tools)
+          libfastrtps-dev fastddsgen fastdds-tools cyclonedds-dev cyclonedds-tools
+          clang-14 libclang-rt-14-dev llvm-14)  # libFuzzer, the sanitizers' runtimes, llvm-symbolizer
 VENDORS=(fastdds cyclonedds)
 JOBS=$(nproc 2>/dev/null || echo 2)
 
@@ -17,7 +18,10 @@ usage: ./run.sh COMMAND
   demo    the paper experiment over DDS: the world and 12 agent processes, 40 fixed-start episodes of
           YAMAM with Q-learning, then 40 of AGR with shortest (the paper's pairing), one Table 1 beside the
           paper's values, and the figures (pursuit report) in out/demo
-  test    build both vendors (build/fastdds, build/cyclonedds) and run the whole ctest in each
+  test    build both vendors (build/fastdds, build/cyclonedds) and run the whole ctest in each; then, with
+          clang, each fuzz target for a few seconds (build/fuzz), the unit tests under AddressSanitizer and
+          UndefinedBehaviorSanitizer (build/asan), the bus and runtime tests and one DDS run under
+          ThreadSanitizer (build/tsan): docs/reliability.md
   build   configure and build both vendors only
   bench   build and run the micro-benchmarks (Fast DDS tree)
 TXT
@@ -45,6 +49,49 @@ build() {
       -DPURSUIT_OTHER_EXE="$PWD/build/$(other "$v")/cli/pursuit" >/dev/null
   done
   for v in "${VENDORS[@]}"; do cmake --build "build/$v" -j "$JOBS" >/dev/null; done
+}
+
+# The clang trees of `test` (docs/reliability.md): assertions on (-O1 -g, no NDEBUG), our code instrumented,
+# only the targets their tests need built.
+CLANG_TREE=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g"
+            "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g" -DPURSUIT_BUILD_BENCH=OFF)
+clang_tree() {  # clang_tree DIR CMAKE_ARGS... -- TARGETS...
+  local dir="$1" args=() targets=()
+  shift
+  while [ $# -gt 0 ] && [ "$1" != -- ]; do args+=("$1"); shift; done
+  shift
+  targets=("$@")
+  CC=clang-14 CXX=clang++-14 cmake -S . -B "build/$dir" "${CLANG_TREE[@]}" "${args[@]}" >/dev/null
+  cmake --build "build/$dir" -j "$JOBS" --target "${targets[@]}" >/dev/null
+}
+# A sanitizer finding fails its test; a report names its source lines.
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:halt_on_error=1"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/tests/tsan.supp"
+
+fuzz_and_sanitizers() {  # every stage runs; fails when one failed
+  local rc=0
+  echo "== fuzz smoke runs (build/fuzz, libFuzzer + ASan + UBSan)"
+  clang_tree fuzz -DPURSUIT_DDS=fastdds -DPURSUIT_FUZZ=ON -DPURSUIT_BUILD_TESTS=OFF -- fuzz_scenario fuzz_solve fuzz_wire &&
+    ctest --test-dir build/fuzz --output-on-failure -L fuzz || rc=1
+  echo "== unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (build/asan)"
+  # The unit label but the agreement mutants (17 more builds of the protocol tests, which test the tests),
+  # cli.report (gnuplot's plotting), docker.compose_config (no code of ours) and the two largest exhaustive
+  # explorations of the agreement (more than half of the tests' time under ASan; the three others and the
+  # schedules run the same code).
+  clang_tree asan -DPURSUIT_DDS=cyclonedds -DPURSUIT_SANITIZE=address,undefined -- \
+    world_tests coordinator_tests agents_tests runtime_tests bus_tests cli_tests pursuit &&
+    ctest --test-dir build/asan --output-on-failure -j "$JOBS" -L unit \
+    -E '(_NOT_BUILT$|^coordinator[.]agreement_mutant_|^cli[.]report$|^docker[.]|^AgreementExhaustive[.](ACrashAndAFalseSuspicionAnywhere|AFalseSuspicionAndEarlyTimeouts)$)' ||
+    rc=1
+  echo "== bus, runtime and DDS tests under ThreadSanitizer (build/tsan)"
+  # The unit tests of the two executables built there (the others' placeholders end in _NOT_BUILT), then two
+  # DDS runs, the world and 12 agent processes each instrumented: a plain one, and one with a hostile
+  # participant. Cyclone DDS: its threads' own atomics are invisible to TSan (tests/tsan.supp).
+  clang_tree tsan -DPURSUIT_DDS=cyclonedds -DPURSUIT_SANITIZE=thread -- runtime_tests bus_tests pursuit pursuit_inject &&
+    ctest --test-dir build/tsan --output-on-failure -j "$JOBS" -L unit -E '(_NOT_BUILT$|^(coordinator|cli|docker)[.])' &&
+    ctest --test-dir build/tsan --output-on-failure -R '^dds[.](fixed_start|hostile_messages)$' || rc=1
+  return $rc
 }
 
 # Runs "$@" where DDS traffic cannot leave this machine: in a private network namespace when we may create
@@ -80,6 +127,7 @@ case "${1:-}" in
       echo "== ctest: $v"
       ctest --test-dir "build/$v" --output-on-failure -j "$JOBS" 2>&1 | tee -a "$log" || status=1
     done
+    fuzz_and_sanitizers 2>&1 | tee -a "$log" || status=1
     # A skipped test is not a passed one: say how many, and why they skipped (their own messages above).
     skipped=$(grep -c '(Skipped)' "$log" || true)
     rm -f "$log"

@@ -87,6 +87,8 @@ pursuit_unit_test(runtime_tests
   runtime/lost_agents_test.cpp
   runtime/world_timing_test.cpp
 )
+# The memory bus and the DDS backends' Inbox with writers on other threads (ThreadSanitizer in build/tsan).
+pursuit_unit_test(bus_tests dds/bus_threads_test.cpp)
 pursuit_unit_test(cli_tests
   cli/solve_command_test.cpp
   cli/simulation_test.cpp
