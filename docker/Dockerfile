@@ -40,7 +40,7 @@ COPY dds/ dds/
 COPY runtime/ runtime/
 COPY cli/ cli/
 RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DPURSUIT_DDS="$PURSUIT_DDS" \
-      -DPURSUIT_BUILD_TESTS=OFF -DPURSUIT_BUILD_BENCH=OFF \
+      -DPURSUIT_BUILD_TESTS=OFF -DPURSUIT_FUZZ=OFF -DPURSUIT_BUILD_BENCH=OFF \
  && cmake --build build --target pursuit -j "$(nproc)" \
  && strip build/cli/pursuit \
  && build/cli/pursuit --version

@@ -79,9 +79,6 @@ pursuit_unit_test(agents_tests
   agents/capture_slots_test.cpp
   agents/planner_test.cpp
 )
-pursuit_unit_test(bus_tests
-  dds/validate_test.cpp
-)
 pursuit_unit_test(runtime_tests
   runtime/untrusted_messages_test.cpp
   runtime/refusal_log_test.cpp
@@ -91,8 +88,9 @@ pursuit_unit_test(runtime_tests
   runtime/lost_agents_test.cpp
   runtime/world_timing_test.cpp
 )
-# The memory bus and the DDS backends' Inbox with writers on other threads (ThreadSanitizer in build/tsan).
-pursuit_unit_test(bus_tests dds/bus_threads_test.cpp)
+# What a sample must be to be read (refusalOf); the memory bus and the DDS backends' Inbox with writers on
+# other threads (ThreadSanitizer in build/tsan).
+pursuit_unit_test(bus_tests dds/validate_test.cpp dds/bus_threads_test.cpp)
 pursuit_unit_test(cli_tests
   cli/solve_command_test.cpp
   cli/simulation_test.cpp

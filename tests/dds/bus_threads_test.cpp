@@ -27,9 +27,10 @@ d::MoveIntentMsg intent(std::uint32_t agent, std::uint32_t tick) {
 }
 
 // Every intent of every writer, each writer's in the order it wrote them.
-void expectEveryIntentInOrder(const std::vector<d::Message>& received) {
+void expectEveryIntentInOrder(const std::vector<d::Delivery>& received) {
   std::map<std::uint32_t, std::uint32_t> next;  // writer -> the tick expected next
-  for (const d::Message& m : received) {
+  for (const d::Delivery& delivery : received) {
+    const d::Message& m = delivery.message;
     const auto& i = std::get<d::MoveIntentMsg>(m);
     ASSERT_EQ(i.tick, next[i.agent_id]) << "writer " << i.agent_id;
     ++next[i.agent_id];
@@ -51,7 +52,7 @@ TEST(MemoryBusThreads, DeliversEveryMessageOfConcurrentWritersInTheirOrder) {
     threads.emplace_back([&, w] {
       for (std::uint32_t t = 0; t < kPerWriter; ++t) writers[w]->publish(intent(w, t));
     });
-  std::vector<d::Message> received;
+  std::vector<d::Delivery> received;
   const auto deadline = d::Clock::now() + seconds(30);
   while (received.size() < kWriters * kPerWriter && d::Clock::now() < deadline)
     reader->receiveAll(deadline, received);
@@ -77,7 +78,7 @@ TEST(MemoryBusThreads, EndpointsThatJoinAndLeaveWhileOthersPublishGetTheHistory)
     auto late = hub.connect(d::TopicSet{}.add(d::Topic::kState));
     const auto m = late->receive(d::Clock::now() + seconds(10));
     ASSERT_TRUE(m.has_value());
-    EXPECT_TRUE(std::holds_alternative<d::WorldStateMsg>(*m));
+    EXPECT_TRUE(std::holds_alternative<d::WorldStateMsg>(m->message));
   }
   stop = true;
   publisher.join();
@@ -88,14 +89,14 @@ TEST(InboxThreads, ThePopOfTheOwnersLoopGetsEveryBatchOfTheListenerThreads) {
   std::vector<std::thread> listeners;
   for (std::uint32_t w = 0; w < kWriters; ++w)
     listeners.emplace_back([&, w] {
-      std::vector<d::Message> batch;
+      std::vector<d::Delivery> batch;
       for (std::uint32_t t = 0; t < kPerWriter; ++t) {
-        batch.push_back(d::Message(intent(w, t)));
+        batch.push_back({d::Message(intent(w, t)), {}});
         if (batch.size() == 7) inbox.pushAll(batch);  // a listener's whole take, then one wake-up
       }
       inbox.pushAll(batch);
     });
-  std::vector<d::Message> received;
+  std::vector<d::Delivery> received;
   const auto deadline = d::Clock::now() + seconds(30);
   while (received.size() < kWriters * kPerWriter && d::Clock::now() < deadline) {
     if (received.size() % 2 == 0) {
