@@ -118,12 +118,14 @@ case "$case" in
     grep -q "max_ticks: 150" "$work/paper150.yaml" || { echo "run_case.sh: cannot shorten $scenario" >&2; exit 1; }
     scenario="$work/paper150.yaml" episodes=1
     net=(--interface eth0) ;;
-  partition)  # the world (and the evaders) on host 1 reach both sides; a paced world (25 ticks/s, 60-tick
+  partition)  # the world (and the evaders) on host 1 reach both sides; a paced world (12.5 ticks/s, 60-tick
     # episodes) keeps the partition short (DDS's own participant leases stay whole) and leaves time to look
     sed 's/max_ticks: 1000/max_ticks: 60/' "$scenario" > "$work/paper60.yaml"
     grep -q "max_ticks: 60" "$work/paper60.yaml" || { echo "run_case.sh: cannot shorten $scenario" >&2; exit 1; }
     scenario="$work/paper60.yaml" episodes=3
-    net=(--interface eth0) world_net_extra=(--min-tick-ms 40)
+    # (At 25 ticks/s the epoch of episode 2 ended by a capture 2.2 s in, before the healed sides had
+    # rediscovered each other, once pursuers learnt from each other's moves and caught sooner.)
+    net=(--interface eth0) world_net_extra=(--min-tick-ms 80)
     agent_host() { if [ "$1" -ge 100 ]; then echo 1; elif [ "$1" -le 5 ]; then echo 2; else echo 3; fi; } ;;
   *) echo "run_case.sh: unknown case '$case'" >&2; exit 2 ;;
 esac
