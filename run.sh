@@ -53,8 +53,9 @@ build() {
 
 # The clang trees of `test` (docs/reliability.md): assertions on (-O1 -g, no NDEBUG), our code instrumented,
 # only the targets their tests need built.
-CLANG_TREE=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g"
-            "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g" -DPURSUIT_BUILD_BENCH=OFF)
+# Line tables only (file:line in every report), not full debug information: a third of the build time.
+CLANG_TREE=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only"
+            "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" -DPURSUIT_BUILD_BENCH=OFF)
 clang_tree() {  # clang_tree DIR CMAKE_ARGS... -- TARGETS...
   local dir="$1" args=() targets=()
   shift

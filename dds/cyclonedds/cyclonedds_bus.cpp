@@ -110,6 +110,9 @@ void applySecurity(const SecurityFiles& files, dds_qos_t* qos) {
 
 class CycloneDdsBus final : public Bus {
  public:
+  CycloneDdsBus() {
+    for (auto& c : contexts_) c.inbox = &inbox_;
+  }
   ~CycloneDdsBus() override {
     if (participant_ > 0) dds_delete(participant_);
     if (domain_ > 0) dds_delete(domain_);
@@ -242,9 +245,7 @@ class CycloneDdsBus final : public Bus {
                (options.security.enabled() ? " (the permissions do not let this identity publish it)" : "");
     }
     if (options.topics.has(t)) {
-      contexts_[i] = std::make_unique<ReaderContext>();
-      contexts_[i]->inbox = &inbox_;
-      dds_listener_t* listener = dds_create_listener(contexts_[i].get());
+      dds_listener_t* listener = dds_create_listener(&contexts_[i]);
       dds_lset_data_available(listener, &CycloneDdsBus::onData<C>);
       dds_qos_t* rq = qosFor(t, true);
       const dds_entity_t reader = dds_create_reader(participant_, topic, rq, listener);
@@ -262,7 +263,10 @@ class CycloneDdsBus final : public Bus {
   std::array<dds_entity_t, kTopicCount> writers_{};
   detail::Inbox inbox_;
   bool check_writes_ = true;
-  std::array<std::unique_ptr<ReaderContext>, kTopicCount> contexts_;  // outlive the readers (deleted first)
+  // Made with the bus, before Cyclone starts its threads (in open()): what the listeners read of them
+  // happens before, through the threads' creation, and not through Cyclone's own (uninstrumented) atomics.
+  // They outlive the readers (the participant is deleted first).
+  std::array<ReaderContext, kTopicCount> contexts_;
 };
 
 }  // namespace

@@ -154,6 +154,25 @@ TEST(UntrustedMessages, ForgedCoalitionMessagesAreRefusedAndChangeNothing) {
   EXPECT_EQ(run.world->result().episodes.at(0).digest, expected);
 }
 
+namespace {
+
+// Plays the run, calling `attack` once for each fifth tick's state (the first 20 of them), however many
+// readers see that state; returns how many ticks were attacked.
+int attackEveryFifthTick(Harness& run, const std::function<void(const d::WorldStateMsg*, d::Bus&)>& attack) {
+  int attacked = 0;
+  std::uint32_t last = 0;
+  run.play([&](const d::Message& m, d::Bus& attacker) {
+    const auto* state = std::get_if<d::WorldStateMsg>(&m);
+    if (!state || state->tick == 0 || state->tick % 5 || state->tick == last || attacked >= 20) return;
+    last = state->tick;
+    ++attacked;
+    attack(state, attacker);
+  });
+  return attacked;
+}
+
+}  // namespace
+
 // World samples from a participant that is not the run's world (DESIGN §7, issue: hostile input): a forged
 // state that moves every pursuer, a forged "run over", and a second world's map and state. Every agent
 // refuses them; the world reports the second world; the run plays as if they had never been sent.
@@ -161,13 +180,7 @@ TEST(UntrustedMessages, WorldSamplesFromAStrangerAreRefusedAndChangeNothing) {
   const w::Scenario s = paper();
   const std::uint64_t expected = cleanDigest(s);
   Harness run(s);
-  int attacked = 0;
-  std::uint32_t last = 0;  // once per attacked tick, however many readers see its state
-  run.play([&](const d::Message& m, d::Bus& attacker) {
-    const auto* state = std::get_if<d::WorldStateMsg>(&m);
-    if (!state || state->tick == 0 || state->tick % 5 || state->tick == last || attacked >= 20) return;
-    last = state->tick;
-    ++attacked;
+  const int attacked = attackEveryFifthTick(run, [&](const d::WorldStateMsg* state, d::Bus& attacker) {
     d::WorldStateMsg forged = *state;
     forged.tick += 1;
     for (auto& a : forged.agents) a.x = static_cast<std::int16_t>(a.x > 0 ? a.x - 1 : a.x + 1);
@@ -210,13 +223,7 @@ TEST(UntrustedMessages, MalformedSamplesAreRefusedNotConverted) {
   const w::Scenario s = paper();
   const std::uint64_t expected = cleanDigest(s);
   Harness run(s);
-  int attacked = 0;
-  std::uint32_t last = 0;  // once per attacked tick, however many readers see its state
-  run.play([&](const d::Message& m, d::Bus& attacker) {
-    const auto* state = std::get_if<d::WorldStateMsg>(&m);
-    if (!state || state->tick == 0 || state->tick % 5 || state->tick == last || attacked >= 20) return;
-    last = state->tick;
-    ++attacked;
+  const int attacked = attackEveryFifthTick(run, [&](const d::WorldStateMsg* state, d::Bus& attacker) {
     d::WorldStateMsg bad = *state;
     bad.phase = static_cast<d::Phase>(7);
     attacker.publish(bad);
