@@ -144,10 +144,12 @@ endif()
 # A hostile participant on the run's domain: every kind of bad message, refused, the digests unchanged.
 add_executable(pursuit_inject integration/inject_main.cpp)
 target_link_libraries(pursuit_inject PRIVATE pursuit::dds)
-pursuit_dds_test(dds.hostile_messages --episodes 2 --inject $<TARGET_FILE:pursuit_inject> --flood 100000)
+# 8 episodes (3-5 s): a stranger of the other vendor, started first, was not discovered before a 2-episode
+# run (1 s) ended once in a CI run, and saw no state to attack.
+pursuit_dds_test(dds.hostile_messages --episodes 8 --inject $<TARGET_FILE:pursuit_inject> --flood 100000)
 if(PURSUIT_OTHER_EXE)  # a stranger of the other vendor: its type support writes what this one's refuses to
   get_filename_component(other_build "${PURSUIT_OTHER_EXE}" DIRECTORY)
-  pursuit_dds_test(dds.hostile_messages_other_vendor --episodes 2 --inject ${other_build}/../tests/pursuit_inject
+  pursuit_dds_test(dds.hostile_messages_other_vendor --episodes 8 --inject ${other_build}/../tests/pursuit_inject
                    --flood 100000)
 endif()
 

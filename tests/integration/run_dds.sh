@@ -87,6 +87,10 @@ if [ -n "$inject" ]; then
   wait || true
   cat "$work/inject.txt"
   grep -q "hostile messages" "$work/inject.txt" || { echo "the injector did not run" >&2; exit 1; }
+  if grep -q " over 0 states" "$work/inject.txt"; then
+    echo "the hostile participant saw no world state (not discovered before the run ended): nothing was tested" >&2
+    exit 1
+  fi
   lines=$(grep -c "refused" "$work/launch.err" || true)
   python3 - "$work/dds/results.json" "$lines" "$flood" "$(wc -c < "$work/launch.err")" <<'PY'
 import json, sys
