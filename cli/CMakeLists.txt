@@ -4,6 +4,7 @@ add_library(pursuit_app
   src/files.cpp
   src/process_commands.cpp
   src/launch_command.cpp
+  src/supervisor.cpp
   src/view_command.cpp
   src/progress.cpp
   src/report_command.cpp

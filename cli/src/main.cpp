@@ -271,6 +271,19 @@ int main(int argc, char** argv) {
                          "[odd=|even=|ID,ID=]PATH: run those agents (all without a selector) from another build");
   launch_cmd->add_option("--timeout", launch.timeout_s, "Stop everything and fail after this many seconds (0: never)");
   launch_cmd->add_flag("--quiet", launch.quiet, "No progress on stderr (the world's is passed --quiet)");
+  std::string restart = "no";
+  launch_cmd->add_option("--restart", restart,
+                         "When an agent's process dies during the run (exits non-zero or is killed): 'no': say so "
+                         "and go on without it (the world declares it lost; results.json lost[]); 'on-failure[:N]': "
+                         "also start it again with the same id and arguments, at most N times per agent (no N: no "
+                         "limit), after 2 x --lease-ms (doubled, up to 30 s, while restarted processes die within "
+                         "10 s); it plays again from the next episode start. Either way an agent that exits 2 (bad "
+                         "arguments, or it refused to join) or cannot be run stops the launch, and so does the "
+                         "world's death");
+  launch_cmd->add_option("--min-tick-ms", launch.min_tick_ms,
+                         "Passed on to the world: publish each state no sooner than this after the previous one "
+                         "(to watch a run live, or for tests); 0: as fast as the agents answer")
+      ->check(CLI::Range(0u, 60000u));
   addLivenessOptions(launch_cmd, launch.liveness);
   launch_cmd->add_option("--startup-ms", launch.startup_ms,
                          "How long the world waits for every agent, and each agent for the world's map (passed on as "
@@ -282,6 +295,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0u, 3600000u));
   addNetworkOptions(launch_cmd, launch.network);
   addSecureOption(launch_cmd, launch.secure);
+  launch_cmd->footer(
+      "Exit status: 0 the run completed (the world exited 0 and wrote results.json; agents lost on the way are in "
+      "its lost[]); 1 the world failed or died, an agent exited 2 or could not be run, --timeout was reached, or "
+      "no results.json; 2 bad arguments; 130 stopped by SIGINT/SIGTERM. Every child is stopped before launch "
+      "exits.");
 
   pursuit::cli::ViewArgs view;
   CLI::App* view_cmd = app.add_subcommand("view", "Watch a running domain: the map, then one line per world state");
@@ -312,6 +330,12 @@ int main(int argc, char** argv) {
     std::error_code ec;
     launch.self = std::filesystem::canonical("/proc/self/exe", ec).string();
     launch.log_level = log_level;
+    auto policy = pursuit::cli::parseRestartPolicy(restart);
+    if (!policy) {
+      std::cerr << "pursuit launch: " << policy.error().message << " (see pursuit launch --help)\n";
+      return kUsageError;
+    }
+    launch.restart = policy.value();
     return pursuit::cli::runLaunch(launch);
   }
   return kUsageError;

@@ -4,11 +4,13 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "pursuit/dds/network.hpp"
 #include "pursuit/dds/security.hpp"
 #include "pursuit/runtime/liveness.hpp"
+#include "pursuit/world/result.hpp"
 
 namespace pursuit::cli {
 
@@ -68,6 +70,16 @@ struct AgentArgs {
   std::string secure;  // --secure DIR (scripts/make-certs.sh): DDS Security with its certificates; empty: none
 };
 
+// `launch --restart` (docs/decisions.md): what launch does when an agent's process dies (exits non-zero or
+// is killed by a signal) while the run goes on. It is reported either way; the world's death ends the launch.
+struct RestartPolicy {
+  bool on_failure = false;                    // false (`no`): the run goes on without the agent
+  std::optional<std::uint32_t> max_restarts;  // per agent, with on_failure; nullopt: no limit
+};
+inline constexpr std::uint32_t kMaxRestartsLimit = 1000000;
+// `no`, `on-failure` or `on-failure:N` (N from 1 to kMaxRestartsLimit); an Error naming `text` otherwise.
+Result<RestartPolicy> parseRestartPolicy(std::string_view text);
+
 struct LaunchArgs {
   std::string scenario;
   std::uint32_t episodes = 1;
@@ -86,6 +98,8 @@ struct LaunchArgs {
   Liveness liveness;                    // passed on to every child
   std::uint32_t world_timeout_ms = kDefaultWorldTimeoutMs;  // passed on to every agent
   std::uint32_t startup_ms = kDefaultStartupMs;             // passed on to the world and every agent
+  std::uint32_t min_tick_ms = 0;                            // passed on to the world (pacing; 0: none)
+  RestartPolicy restart;                                    // for the agents' processes
   dds::NetworkOptions network;          // passed on to every child
   std::string secure;  // --secure DIR (scripts/make-certs.sh): DDS Security with its certificates; empty: none
 };
