@@ -133,6 +133,14 @@ else()
 endif()
 add_test(NAME dds.launch_stops COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/launch_stops.sh --exe $<TARGET_FILE:pursuit>)
 set_tests_properties(dds.launch_stops PROPERTIES LABELS integration TIMEOUT 120 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+# launch as a supervisor (integration/launch_faults.sh): two pursuers killed -9 mid-run, then the run goes
+# on without them (lost) or they are started again and rejoin (restart, --restart on-failure); the world
+# killed (world_dies) and an agent that exits 2 (refused) stop the launch.
+foreach(case lost restart world_dies refused)
+  add_test(NAME dds.launch_agent_${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/launch_faults.sh
+           --exe $<TARGET_FILE:pursuit> --case ${case})
+  set_tests_properties(dds.launch_agent_${case} PROPERTIES LABELS integration TIMEOUT 120 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endforeach()
 add_test(NAME dds.late_observer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/late_observer.sh --exe $<TARGET_FILE:pursuit>)
 set_tests_properties(dds.late_observer PROPERTIES LABELS integration TIMEOUT 120 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 if(PURSUIT_OTHER_EXE)

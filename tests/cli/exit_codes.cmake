@@ -52,6 +52,14 @@ expect_exit(2 "--startup-ms" ${PURSUIT} agent --role pursuer --id 0 --scenario $
 expect_exit(2 "--startup-ms" ${PURSUIT} launch --scenario ${paper} --startup-ms 50)
 expect_exit(0 "3 no world map within --startup-ms, or no world state for --world-timeout-ms" ${PURSUIT} agent --help)
 expect_exit(2 "--min-tick-ms" ${PURSUIT} world --scenario ${paper} --min-tick-ms 70000)
+expect_exit(2 "--min-tick-ms" ${PURSUIT} launch --scenario ${paper} --min-tick-ms 70000)
+# launch --restart (run over DDS in tests/integration/launch_faults.sh): a bad policy is one line, exit 2.
+expect_exit(2 "--restart 'always': expected no, on-failure or on-failure:N" ${PURSUIT} launch --scenario ${paper} --restart always --out ${WORK_DIR}/never)
+foreach(bad "on-failure:0" "on-failure:" "on-failure:-1" "on-failure:two" "on-failure:1000001")
+  expect_exit(2 "--restart '${bad}': N, the restarts per agent, must be a whole number from 1 to 1000000" ${PURSUIT} launch --scenario ${paper} --restart ${bad} --out ${WORK_DIR}/never)
+endforeach()
+expect_exit(0 "on-failure\\[:N\\]" ${PURSUIT} launch --help)
+expect_exit(0 "Exit status: 0 the run completed" ${PURSUIT} launch --help)
 
 # Network options are checked before DDS starts (README, "Run across machines"); the other vendor's
 # profile and what the built vendor cannot do are refused with the reason.

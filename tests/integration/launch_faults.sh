@@ -1,0 +1,262 @@
+#!/usr/bin/env bash
+# Integration tests of `pursuit launch` as a supervisor (docs/decisions.md, "launch supervises"): kill -9 two
+# of the ten pursuer processes of a launch of scenarios/paper.yaml mid-run, in a private network namespace
+# (only its own loopback), with a watchdog. Every wait polls a condition (the world's trace, which it
+# flushes tick by tick, launch's log, launch's end) up to a deadline.
+#
+# usage: launch_faults.sh --exe PURSUIT --case CASE
+#   lost     without --restart: launch says which agents died and how, the run goes on and ends, launch
+#            exits 0; results.json records both lost in episode 1 and every later episode without them
+#   restart  --restart on-failure: both are started again with their ids and the same arguments, the
+#            world hears them again, they are lost once (episode 1) and on the grid again from a later
+#            episode start to the end; launch exits 0
+#   world_dies  (with --restart on-failure) kill -9 the world mid-run: launch says so, stops every agent
+#            and exits 1; nothing is restarted, no process is left
+#   refused  an agent exits 2 (a refusal to join, bad arguments): launch says so and stops the run (exit 1)
+#            at once, instead of the world waiting --startup-ms for it
+# Exit 77 (ctest: skipped) when this machine cannot create a network namespace (not root, no iproute2).
+set -euo pipefail
+root="$(cd "$(dirname "$0")/../.." && pwd)"
+exe="" case_name=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --exe) exe="$2"; shift 2 ;;
+    --case) case_name="$2"; shift 2 ;;
+    *) echo "launch_faults.sh: unknown argument $1" >&2; exit 2 ;;
+  esac
+done
+[ -x "$exe" ] || { echo "launch_faults.sh: --exe '$exe' is not an executable" >&2; exit 2; }
+case "$case_name" in
+  lost|restart|world_dies|refused) ;;
+  *) echo "launch_faults.sh: --case '$case_name': expected lost, restart, world_dies or refused" >&2; exit 2 ;;
+esac
+scenario="$root/scenarios/paper.yaml"
+domain=21
+# 8 episodes paced at 20 ms a tick (~90 ticks, ~2 s an episode): the kill falls in episode 1 on a loaded
+# machine too, and a restarted pursuer (2 s after its death, then discovery: up to ~3 s for a Fast DDS late
+# joiner) has several episode starts left to rejoin at.
+episodes=8
+tick_ms=20
+work="$(mktemp -d "${TMPDIR:-/tmp}/pursuit-launch-$case_name.XXXXXX")"
+ns="pursuit-launch-$$-$RANDOM"
+limit=100  # the watchdog: every process of the namespace is killed after this many seconds
+watchdog=""
+failed=0
+cleanup() {
+  [ -n "$watchdog" ] && kill "$watchdog" 2>/dev/null || true
+  ip netns pids "$ns" 2>/dev/null | xargs -r kill -9 2>/dev/null || true
+  ip netns del "$ns" 2>/dev/null || true
+  if [ "$failed" -ne 0 ] && [ -f "$work/launch.err" ]; then
+    echo "--- launch stderr (last lines):" >&2; tail -n 30 "$work/launch.err" >&2
+  fi
+  if [ -n "${PURSUIT_KEEP_WORK:-}" ]; then echo "launch_faults.sh: kept $work" >&2; else rm -rf "$work"; fi
+}
+trap cleanup EXIT
+if ! ip netns add "$ns" 2>/dev/null; then
+  echo "launch_faults.sh: cannot create a network namespace (needs root and iproute2): skipped" >&2
+  exit 77
+fi
+ip netns exec "$ns" ip link set lo up
+( trap 'kill "$sleeper" 2>/dev/null; exit 0' TERM
+  sleep "$limit" & sleeper=$!
+  wait "$sleeper"
+  echo "launch_faults.sh: watchdog: $case_name still running after $limit s; killing it" >&2
+  ip netns pids "$ns" 2>/dev/null | xargs -r kill -9 2>/dev/null ) > /dev/null &
+watchdog=$!
+
+fail() { failed=1; echo "launch_faults.sh: $case_name FAILED: $*" >&2; exit 1; }
+check() { echo "  ok: $*"; }
+now_ms() { echo $(( $(date +%s%N) / 1000000 )); }
+# Fast DDS over UDP through 127.0.0.1 only, as in faults.sh: a process restarted after SIGKILL in place of
+# one that used shared memory was seen deaf (docs/decisions.md).
+cat > "$work/fastdds-udp.xml" <<'XML'
+<?xml version="1.0" encoding="UTF-8" ?>
+<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <transport_descriptors>
+    <transport_descriptor>
+      <transport_id>pursuit_udp</transport_id>
+      <type>UDPv4</type>
+      <maxInitialPeersRange>64</maxInitialPeersRange>
+    </transport_descriptor>
+  </transport_descriptors>
+  <participant profile_name="pursuit_localhost_udp" is_default_profile="true">
+    <rtps>
+      <userTransports><transport_id>pursuit_udp</transport_id></userTransports>
+      <useBuiltinTransports>false</useBuiltinTransports>
+      <builtin>
+        <initialPeersList><locator><udpv4><address>127.0.0.1</address></udpv4></locator></initialPeersList>
+      </builtin>
+    </rtps>
+  </participant>
+</profiles>
+XML
+
+# wait_until SECONDS COMMAND...: polls COMMAND every 50 ms; false when SECONDS pass first.
+wait_until() {
+  local deadline=$(( $(now_ms) + $1 * 1000 )); shift
+  until "$@"; do
+    [ "$(now_ms)" -gt "$deadline" ] && return 1
+    sleep 0.05
+  done
+}
+launch_status=""
+launch_ended() {  # collects launch's exit status once it has ended
+  [ -n "$launch_status" ] && return 0
+  kill -0 "$launch_pid" 2>/dev/null && return 1
+  local rc=0; wait "$launch_pid" || rc=$?
+  launch_status=$rc
+}
+# The world's last complete trace line as "EPISODE TICK P P ...": its pursuers in groups (role 0, group
+# >= 0); nothing before the first line.
+trace_now() {
+  local line ids
+  line="$(tail -n 2 "$work/out/trace.jsonl.tmp" 2>/dev/null | grep '}$' | tail -n 1)" || true
+  [[ "$line" =~ ^\{\"episode\":([0-9]+),\"tick\":([0-9]+), ]] || return 0
+  ids="$(grep -oE '\[[0-9]+,0,[0-9]+,[0-9]+,[0-9]+\]' <<< "$line" | cut -d, -f1 | tr -d '[' | tr '\n' ' ')" || true
+  echo "${BASH_REMATCH[1]} ${BASH_REMATCH[2]} $ids"
+}
+at_tick_5() {
+  local e t; read -r e t _ <<< "$(trace_now)"
+  [ -n "$e" ] && { [ "$e" -gt 1 ] || [ "$t" -ge 5 ]; }
+}
+log_has() { grep -q -- "$1" "$work/launch.err"; }
+# The pid of launch's child playing pursuer ID (its command line: ... agent --role pursuer --id ID ...).
+pursuer_pid() {
+  local pid
+  for pid in $(ps -o pid= --ppid "$launch_pid"); do
+    tr '\0' ' ' < "/proc/$pid/cmdline" 2>/dev/null | grep -q -- " agent --role pursuer --id $1 " && { echo "$pid"; return 0; }
+  done
+  return 1
+}
+cmdline() { tr '\0' ' ' < "/proc/$1/cmdline"; }
+
+start_launch() {  # start_launch [ARGS...]: launch with these options too, in the background
+  local args=(--log-level warn launch --scenario "$scenario" --episodes "$episodes" --domain "$domain"
+              --out "$work/out" --min-tick-ms "$tick_ms" --timeout 80 --quiet "$@")
+  # `exec`s all the way down, so that $! is launch itself.
+  ( exec ip netns exec "$ns" env FASTRTPS_DEFAULT_PROFILES_FILE="$work/fastdds-udp.xml" \
+      CYCLONEDDS_URI="file://$root/config/cyclonedds/localhost.xml" "$exe" "${args[@]}" ) \
+    > "$work/launch.out" 2> "$work/launch.err" &
+  launch_pid=$!
+}
+reach_tick_5() {
+  wait_until 60 at_tick_5 || fail "the world did not reach tick 5 of episode 1 within 60 s (trace: '$(trace_now)')"
+  read -r episode tick grouped <<< "$(trace_now)"
+  [ "$episode" -eq 1 ] || fail "the run outpaced the test: the world was at tick $tick of episode $episode"
+}
+no_process_left() {
+  [ -z "$(ip netns pids "$ns" 2>/dev/null)" ] || fail "processes left in the namespace after launch ended: $(ip netns pids "$ns" | tr '\n' ' ')"
+  check "no process left behind"
+}
+
+case "$case_name" in
+  world_dies)
+    start_launch --restart on-failure
+    reach_tick_5
+    world_pid="$(ps -o pid=,args= --ppid "$launch_pid" | awk '/ world --scenario /{print $1}')"
+    [ -n "$world_pid" ] && [ "$(cat "/proc/$world_pid/comm")" = pursuit ] || fail "no world among launch's children"
+    kill -9 "$world_pid"
+    echo "killed the world (pid $world_pid) at tick $tick of episode 1"
+    wait_until 15 launch_ended || fail "launch did not end within 15 s of the world's death"
+    [ "$launch_status" -eq 1 ] || fail "launch exited with $launch_status, not 1"
+    log_has "launch: the world (pid $world_pid) was killed by signal 9 (Killed): the run cannot go on; stopping every agent" \
+      || fail "launch did not say that the world died"
+    ! log_has "starting it again" || fail "launch restarted an agent after the world's death"
+    check "launch exited 1: $(grep 'launch: the world' "$work/launch.err")"
+    no_process_left
+    echo "launch_faults.sh: $case_name passed"
+    exit 0
+    ;;
+  refused)
+    printf '#!/usr/bin/env bash\necho "refuser: refusing to join" >&2\nexit 2\n' > "$work/refuser"
+    chmod +x "$work/refuser"
+    started=$(now_ms)
+    start_launch --restart on-failure --agent-exe "3=$work/refuser"
+    wait_until 20 launch_ended || fail "launch did not end within 20 s of an agent's refusal"
+    [ "$launch_status" -eq 1 ] || fail "launch exited with $launch_status, not 1"
+    log_has "launch: pursuer 3 ($work/refuser) (pid [0-9]*) exited with status 2 (bad arguments, or it refused to join the world: see its message); stopping the run" \
+      || fail "launch did not name the agent that refused"
+    ! log_has "starting it again" || fail "launch restarted an agent that exited 2"
+    check "launch exited 1 after $(( $(now_ms) - started )) ms: $(grep 'launch: pursuer 3' "$work/launch.err")"
+    no_process_left
+    echo "launch_faults.sh: $case_name passed"
+    exit 0
+    ;;
+esac
+
+# lost, restart: two pursuers killed at tick >= 5 of episode 1.
+if [ "$case_name" = restart ]; then start_launch --restart on-failure; else start_launch; fi
+reach_tick_5
+set -- $grouped
+[ $# -ge 2 ] || set -- 3 7  # in groups if possible, which makes the survivors re-coalesce
+victims=("$1" "$2")
+declare -A old_pid old_cmdline
+for v in "${victims[@]}"; do
+  old_pid[$v]="$(pursuer_pid "$v")" || fail "no child of launch plays pursuer $v"
+  [ "$(cat "/proc/${old_pid[$v]}/comm")" = pursuit ] || fail "pid ${old_pid[$v]} of pursuer $v is not a pursuit process"
+  old_cmdline[$v]="$(cmdline "${old_pid[$v]}")"
+done
+for v in "${victims[@]}"; do kill -9 "${old_pid[$v]}"; done
+echo "killed pursuers ${victims[0]} and ${victims[1]} (pids ${old_pid[${victims[0]}]} and ${old_pid[${victims[1]}]}) at tick $tick of episode $episode"
+
+for v in "${victims[@]}"; do
+  wait_until 5 log_has "launch: pursuer $v (pid ${old_pid[$v]}) was killed by signal 9" \
+    || fail "launch did not report the death of pursuer $v (pid ${old_pid[$v]}) within 5 s"
+  check "$(grep -- "launch: pursuer $v (pid" "$work/launch.err" | head -n 1)"
+  wait_until 10 log_has "world: pursuer $v lost" || fail "the world did not declare pursuer $v lost within 10 s"
+done
+check "the world declared ${victims[*]} lost"
+if [ "$case_name" = restart ]; then
+  for v in "${victims[@]}"; do
+    wait_until 10 log_has "launch: pursuer $v started again (pid" || fail "launch did not start pursuer $v again within 10 s"
+    new="$(pursuer_pid "$v")" || fail "no child of launch plays pursuer $v after its restart"
+    [ "$new" != "${old_pid[$v]}" ] || fail "pursuer $v has its old pid $new"
+    [ "$(cmdline "$new")" = "${old_cmdline[$v]}" ] || fail "pursuer $v restarted as '$(cmdline "$new")', not '${old_cmdline[$v]}'"
+    check "pursuer $v started again as pid $new with the same command line"
+    wait_until 20 log_has "world: pursuer $v is heard again" || fail "the world did not hear the restarted pursuer $v within 20 s"
+  done
+  check "the world heard ${victims[*]} again"
+fi
+
+started=$(now_ms)
+wait_until 70 launch_ended || fail "launch did not end within 70 s (trace: '$(trace_now)')"
+[ "$launch_status" -eq 0 ] || fail "launch exited with $launch_status, not 0"
+check "launch exited 0, $(( $(now_ms) - started )) ms after the checks above"
+no_process_left
+if [ "$case_name" = lost ]; then
+  ! log_has "started again" || fail "launch restarted an agent without --restart"
+  log_has "the run completed; agents died during it: .*pursuer ${victims[0]} was killed by signal 9" || fail "launch's summary does not name the dead agents"
+fi
+
+python3 - "$work/out/results.json" "$work/out/trace.jsonl" "$case_name" "$episodes" "${victims[@]}" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+trace = [json.loads(l) for l in open(sys.argv[2])]
+case, episodes, victims = sys.argv[3], int(sys.argv[4]), sorted(int(v) for v in sys.argv[5:])
+def fail(why): sys.exit(f"launch_faults.sh: {case} FAILED: {why}")
+if len(r["episodes"]) != episodes:
+    fail(f"{len(r['episodes'])} episodes in results.json, not {episodes}")
+print(f"  ok: {episodes} episodes played")
+def on_grid_at_start(episode, v):
+    return any(a[0] == v for t in trace if t["episode"] == episode and t["tick"] == 0 for a in t["agents"])
+for v in victims:
+    lost = [l for l in r["lost"] if l["agent"] == v]
+    if [l["episode"] for l in lost] != [1]:
+        fail(f"pursuer {v} should be lost once, in episode 1: lost = {r['lost']}")
+    absent = [e["episode"] for e in r["episodes"] if v in e["absent"]]
+    present = [e for e in range(1, episodes + 1) if on_grid_at_start(e, v)]
+    if case == "lost":
+        if absent != list(range(2, episodes + 1)) or present != [1]:
+            fail(f"pursuer {v} should be absent from episode 2 on: absent in {absent}, on the grid at the start of {present}")
+        print(f"  ok: pursuer {v} lost at tick {lost[0]['tick']} of episode 1, absent from episodes 2-{episodes}")
+    else:
+        back = min((e for e in present if e > 1), default=None)
+        if back is None:
+            fail(f"pursuer {v} never back on the grid after its loss: absent in {absent}")
+        if absent != list(range(2, back)) or present != [1] + list(range(back, episodes + 1)):
+            fail(f"pursuer {v} should be absent until it is back, then present to the end: absent in {absent}, "
+                 f"on the grid at the start of {present}")
+        print(f"  ok: pursuer {v} lost at tick {lost[0]['tick']} of episode 1, absent in {absent}, "
+              f"back from episode {back} to {episodes}")
+PY
+echo "launch_faults.sh: $case_name passed"
