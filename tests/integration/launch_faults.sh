@@ -14,6 +14,9 @@
 #            and exits 1; nothing is restarted, no process is left
 #   refused  an agent exits 2 (a refusal to join, bad arguments): launch says so and stops the run (exit 1)
 #            at once, instead of the world waiting --startup-ms for it
+#   crash_loop  --restart on-failure:2 and an agent that exits 1 at once: started again twice with the same
+#            arguments, 2 s then 4 s later (the backoff), then left out; the world refuses the run without
+#            it after --startup-ms, and launch exits 1 saying so
 # Exit 77 (ctest: skipped) when this machine cannot create a network namespace (not root, no iproute2).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -27,8 +30,8 @@ while [ $# -gt 0 ]; do
 done
 [ -x "$exe" ] || { echo "launch_faults.sh: --exe '$exe' is not an executable" >&2; exit 2; }
 case "$case_name" in
-  lost|restart|world_dies|refused) ;;
-  *) echo "launch_faults.sh: --case '$case_name': expected lost, restart, world_dies or refused" >&2; exit 2 ;;
+  lost|restart|world_dies|refused|crash_loop) ;;
+  *) echo "launch_faults.sh: --case '$case_name': expected lost, restart, world_dies, refused or crash_loop" >&2; exit 2 ;;
 esac
 scenario="$root/scenarios/paper.yaml"
 domain=21
@@ -178,6 +181,26 @@ case "$case_name" in
       || fail "launch did not name the agent that refused"
     ! log_has "starting it again" || fail "launch restarted an agent that exited 2"
     check "launch exited 1 after $(( $(now_ms) - started )) ms: $(grep 'launch: pursuer 3' "$work/launch.err")"
+    no_process_left
+    echo "launch_faults.sh: $case_name passed"
+    exit 0
+    ;;
+  crash_loop)
+    printf '#!/usr/bin/env bash\necho "$*" >> "%s/crasher.args"\nexit 1\n' "$work" > "$work/crasher"
+    chmod +x "$work/crasher"
+    start_launch --restart on-failure:2 --startup-ms 10000 --agent-exe "3=$work/crasher"
+    wait_until 40 launch_ended || fail "launch did not end within 40 s"
+    [ "$launch_status" -eq 1 ] || fail "launch exited with $launch_status, not 1"
+    who="launch: pursuer 3 ($work/crasher) (pid [0-9]*) exited with status 1"
+    log_has "$who; starting it again with the same id in 2000 ms (restart 1 of 2)" || fail "no first restart after 2 s"
+    log_has "$who; starting it again with the same id in 4000 ms (restart 2 of 2)" || fail "no second restart after 4 s"
+    log_has "$who; the run goes on without it (.*--restart on-failure:2 used up)" || fail "no word of the restarts used up"
+    [ "$(grep -c "started again" "$work/launch.err")" -eq 2 ] || fail "not started again exactly twice"
+    [ "$(wc -l < "$work/crasher.args")" -eq 3 ] || fail "the crasher ran $(wc -l < "$work/crasher.args") times, not 3"
+    [ "$(sort -u "$work/crasher.args" | wc -l)" -eq 1 ] || fail "the restarts had other arguments: $(cat "$work/crasher.args")"
+    grep -q -- "--role pursuer --id 3 " "$work/crasher.args" || fail "the crasher was not pursuer 3: $(head -n 1 "$work/crasher.args")"
+    log_has "launch: the world (pid [0-9]*) exited with status 1: the run cannot go on" || fail "launch did not report the world's refusal"
+    check "pursuer 3 ran 3 times with the same arguments, restarts 2 s and 4 s apart, then the world refused the run"
     no_process_left
     echo "launch_faults.sh: $case_name passed"
     exit 0
