@@ -13,7 +13,7 @@ ARG PURSUIT_DDS=fastdds
 FROM debian:bookworm AS build
 ARG PURSUIT_DDS
 # The tests and the benchmarks are not built here (PURSUIT_BUILD_TESTS/BENCH=OFF below), so neither GoogleTest,
-# Google Benchmark nor the tests/ and bench/ folders are needed. fastddsgen is a Java program: the JRE comes
+# Google Benchmark nor the tests/ and bench/ folders are needed. OpenSSL checks the --secure files (dds/). fastddsgen is a Java program: the JRE comes
 # through its dependencies, default-jre-headless is named so that it does not depend on them.
 RUN set -eux; \
     case "$PURSUIT_DDS" in \
@@ -23,7 +23,7 @@ RUN set -eux; \
     esac; \
     apt-get update; \
     DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
-      cmake g++ make libeigen3-dev libspdlog-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev $vendor; \
+      cmake g++ make libeigen3-dev libspdlog-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libssl-dev $vendor; \
     rm -rf /var/lib/apt/lists/*
 
 WORKDIR /src
@@ -72,8 +72,13 @@ COPY scenarios/ /opt/pursuit/scenarios/
 # Fails the build when a shared library is missing rather than at the first `docker run`.
 RUN if ldd /usr/local/bin/pursuit | grep 'not found'; then exit 1; fi; pursuit --version
 
+# The project's version (the root CMakeLists.txt's project(VERSION)); declared here, after the apt step, so
+# that a new version does not invalidate its cache.
+ARG PURSUIT_VERSION=unknown
 LABEL org.opencontainers.image.title="pursuit" \
-      org.opencontainers.image.description="Decentralized multi-agent pursuit-evasion over DDS (${PURSUIT_DDS})"
+      org.opencontainers.image.description="Decentralized multi-agent pursuit-evasion over DDS (${PURSUIT_DDS})" \
+      org.opencontainers.image.version="${PURSUIT_VERSION}" \
+      io.pursuit.dds="${PURSUIT_DDS}"
 ENV PURSUIT_DDS=${PURSUIT_DDS}
 USER pursuit
 WORKDIR /data

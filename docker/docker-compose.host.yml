@@ -28,17 +28,18 @@ services:
   world:
     network_mode: host
     command: ["--log-level", "info", "world", "--scenario", "/opt/pursuit/scenarios/paper.yaml",
-              "--episodes", "40", "--domain", "0", "--out", "/data/results", "--startup-ms", "120000",
+              "--episodes", "${PURSUIT_EPISODES:-40}", "--domain", "0", "--out", "/data/results",
+              "--startup-ms", "${PURSUIT_STARTUP_MS:-120000}", "--min-tick-ms", "${PURSUIT_MIN_TICK_MS:-0}",
               "--dds-profile", "/opt/pursuit/config/${PURSUIT_DDS:-fastdds}/udp-only.xml"]
 
   pursuer:
     network_mode: host
-    command: ["agent", "--role", "pursuer", "--id", "auto", "--scenario", "/opt/pursuit/scenarios/paper.yaml",
+    command: ["--log-level", "info", "agent", "--role", "pursuer", "--id", "auto", "--scenario", "/opt/pursuit/scenarios/paper.yaml",
               "--domain", "0", "--dds-profile", "/opt/pursuit/config/${PURSUIT_DDS:-fastdds}/udp-only.xml"]
 
   evader:
     network_mode: host
-    command: ["agent", "--role", "evader", "--id", "auto", "--scenario", "/opt/pursuit/scenarios/paper.yaml",
+    command: ["--log-level", "info", "agent", "--role", "evader", "--id", "auto", "--scenario", "/opt/pursuit/scenarios/paper.yaml",
               "--domain", "0", "--dds-profile", "/opt/pursuit/config/${PURSUIT_DDS:-fastdds}/udp-only.xml"]
 
   viewer:

@@ -41,13 +41,14 @@ services:
   world:
     <<: *pursuit
     command: ["--log-level", "info", "world", "--scenario", "/opt/pursuit/scenarios/paper.yaml",
-              "--episodes", "40", "--domain", "0", "--out", "/data/results", "--startup-ms", "120000"]
+              "--episodes", "${PURSUIT_EPISODES:-40}", "--domain", "0", "--out", "/data/results",
+              "--startup-ms", "${PURSUIT_STARTUP_MS:-120000}", "--min-tick-ms", "${PURSUIT_MIN_TICK_MS:-0}"]
     volumes:
       - results:/data
 
   pursuer:
     <<: *pursuit
-    command: ["agent", "--role", "pursuer", "--id", "auto", "--scenario", "/opt/pursuit/scenarios/paper.yaml",
+    command: ["--log-level", "info", "agent", "--role", "pursuer", "--id", "auto", "--scenario", "/opt/pursuit/scenarios/paper.yaml",
               "--domain", "0"]
     scale: 10
     depends_on: [world]
@@ -58,7 +59,7 @@ services:
 
   evader:
     <<: *pursuit
-    command: ["agent", "--role", "evader", "--id", "auto", "--scenario", "/opt/pursuit/scenarios/paper.yaml",
+    command: ["--log-level", "info", "agent", "--role", "evader", "--id", "auto", "--scenario", "/opt/pursuit/scenarios/paper.yaml",
               "--domain", "0"]
     scale: 2
     depends_on: [world]

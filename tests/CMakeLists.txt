@@ -208,3 +208,29 @@ endif()
 # docker/: the compose files are valid for both vendors, the Dockerfile names only files that exist.
 add_test(NAME docker.compose_config COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker/check_docker.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(docker.compose_config PROPERTIES LABELS unit TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+# docker/ on a real Docker engine (scripts/docker-engine.sh): the images of both vendors are built once (the
+# second tree's builds are the engine's cache), then every compose case runs on them (tests/docker/compose_run.sh).
+# One engine: the cases take it in turn (RESOURCE_LOCK), in build mode for the images and in a network
+# namespace of each case's own for compose.
+set(PURSUIT_OTHER_DDS cyclonedds)
+if(PURSUIT_DDS STREQUAL "cyclonedds")
+  set(PURSUIT_OTHER_DDS fastdds)
+endif()
+function(pursuit_docker_test name)  # pursuit_docker_test(NAME ARGS... [FIXTURE_SETUP]): docker.NAME
+  cmake_parse_arguments(PARSE_ARGV 1 arg "FIXTURE_SETUP" "" "")
+  add_test(NAME docker.${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker/compose_run.sh
+           --exe $<TARGET_FILE:pursuit> ${arg_UNPARSED_ARGUMENTS})
+  set_tests_properties(docker.${name} PROPERTIES LABELS docker TIMEOUT 1800 SKIP_RETURN_CODE 77
+                       RESOURCE_LOCK docker_engine)
+  if(arg_FIXTURE_SETUP)
+    set_tests_properties(docker.${name} PROPERTIES FIXTURES_SETUP docker_images)
+  else()
+    set_tests_properties(docker.${name} PROPERTIES FIXTURES_REQUIRED docker_images TIMEOUT 300)
+  endif()
+endfunction()
+pursuit_docker_test(image --vendor ${PURSUIT_DDS} --case image FIXTURE_SETUP)
+pursuit_docker_test(image_other_vendor --vendor ${PURSUIT_OTHER_DDS} --case image FIXTURE_SETUP)
+foreach(case bridge host scale kill mixed)
+  pursuit_docker_test(compose_${case} --vendor ${PURSUIT_DDS} --case ${case})
+endforeach()
