@@ -25,6 +25,7 @@ message(STATUS "pursuit: DDS vendor ${PURSUIT_DDS} ${PURSUIT_DDS_VERSION}")
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(PursuitIdl)
 include(PursuitSanitizers)
+include(PursuitInstall)
 
 option(PURSUIT_BUILD_TESTS "Build the GoogleTest suites" ON)
 # Fast DDS only: answer syscall(SYS_gettid) from a per-thread cache by defining `syscall` in the process
@@ -47,6 +48,7 @@ add_subdirectory(agents)
 add_subdirectory(dds)
 add_subdirectory(runtime)
 add_subdirectory(cli)
+pursuit_install_package()
 
 if(PURSUIT_BUILD_TESTS)
   enable_testing()

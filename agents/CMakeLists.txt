@@ -5,5 +5,6 @@ add_library(pursuit_agents
   src/agents.cpp
 )
 add_library(pursuit::agents ALIAS pursuit_agents)
-target_include_directories(pursuit_agents PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(pursuit_agents PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(pursuit_agents PUBLIC pursuit::coordinator pursuit::world Eigen3::Eigen)
+pursuit_export_module(pursuit_agents)

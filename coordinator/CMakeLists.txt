@@ -11,5 +11,6 @@ add_library(pursuit_coordinator
   src/agreement_inputs.cpp
 )
 add_library(pursuit::coordinator ALIAS pursuit_coordinator)
-target_include_directories(pursuit_coordinator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(pursuit_coordinator PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(pursuit_coordinator PUBLIC pursuit::world)
+pursuit_export_module(pursuit_coordinator)

@@ -3,8 +3,9 @@ add_library(pursuit_bus
   src/validate.cpp
 )
 add_library(pursuit::bus ALIAS pursuit_bus)
-target_include_directories(pursuit_bus PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(pursuit_bus PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(pursuit_bus PUBLIC pursuit::coordinator)
+pursuit_export_module(pursuit_bus)
 
 # The wire types and the backend of the vendor chosen by PURSUIT_DDS; nothing else includes a vendor header.
 pursuit_idl_library(pursuit_idl "${PROJECT_SOURCE_DIR}/idl/pursuit.idl")
@@ -26,7 +27,11 @@ else()
   endif()
 endif()
 add_library(pursuit::dds ALIAS pursuit_dds)
-target_include_directories(pursuit_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(pursuit_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 # OpenSSL checks the --secure files before DDS starts (security.hpp).
 find_package(OpenSSL REQUIRED)
 target_link_libraries(pursuit_dds PUBLIC pursuit::bus PRIVATE pursuit_idl spdlog::spdlog OpenSSL::Crypto)
+pursuit_export_module(pursuit_dds)
+# The generated wire types are static and private to pursuit::dds, so a program that links the installed
+# pursuit::dds links them too: they are installed in the export set (pursuit::idl), without headers.
+pursuit_export_module(pursuit_idl NO_HEADERS)

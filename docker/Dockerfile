@@ -39,6 +39,10 @@ COPY agents/ agents/
 COPY dds/ dds/
 COPY runtime/ runtime/
 COPY cli/ cli/
+# Named by the install rules (cmake/PursuitInstall.cmake), which this build does not run (the runtime stage
+# copies them from the context); copied so that the build stage holds every folder the CMake files name.
+COPY scenarios/ scenarios/
+COPY config/ config/
 RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DPURSUIT_DDS="$PURSUIT_DDS" \
       -DPURSUIT_BUILD_TESTS=OFF -DPURSUIT_FUZZ=OFF -DPURSUIT_BUILD_BENCH=OFF \
  && cmake --build build --target pursuit -j "$(nproc)" \

@@ -8,6 +8,7 @@ add_library(pursuit_runtime
   src/joining.cpp
 )
 add_library(pursuit::runtime ALIAS pursuit_runtime)
-target_include_directories(pursuit_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(pursuit_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(pursuit_runtime PUBLIC pursuit::bus pursuit::agents pursuit::coordinator pursuit::world
                       nlohmann_json::nlohmann_json PRIVATE spdlog::spdlog)
+pursuit_export_module(pursuit_runtime)

@@ -199,3 +199,13 @@ endif()
 # docker/: the compose files are valid for both vendors, the Dockerfile names only files that exist.
 add_test(NAME docker.compose_config COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker/check_docker.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(docker.compose_config PROPERTIES LABELS unit TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+# The installed library (DESIGN §8): this tree installed into a temporary prefix, and examples/solve_coalition
+# built against it with find_package(pursuit CONFIG) and run. Label `integration`: it builds a program against
+# every installed library, which in a sanitizer tree would also need the sanitizers' runtime.
+add_test(NAME install.find_package COMMAND ${CMAKE_COMMAND}
+         -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVENDOR=${PURSUIT_DDS}
+         -DCXX=${CMAKE_CXX_COMPILER} -DLIBDIR=${CMAKE_INSTALL_LIBDIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/find_package
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/install/find_package.cmake)
+set_tests_properties(install.find_package PROPERTIES LABELS integration TIMEOUT 300)
+
