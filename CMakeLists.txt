@@ -49,6 +49,7 @@ add_subdirectory(dds)
 add_subdirectory(runtime)
 add_subdirectory(cli)
 pursuit_install_package()
+include(PursuitPackage)
 
 if(PURSUIT_BUILD_TESTS)
   enable_testing()

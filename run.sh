@@ -8,7 +8,8 @@ cd "$(dirname "$0")"
 PACKAGES=(cmake g++ make python3 iproute2 nftables util-linux docker-compose libeigen3-dev libspdlog-dev libyaml-cpp-dev nlohmann-json3-dev
           libcli11-dev libgtest-dev libbenchmark-dev gnuplot-nox
           libfastrtps-dev fastddsgen fastdds-tools cyclonedds-dev cyclonedds-tools openssl libssl-dev
-          clang-14 libclang-rt-14-dev llvm-14)  # libFuzzer, the sanitizers' runtimes, llvm-symbolizer
+          clang-14 libclang-rt-14-dev llvm-14  # libFuzzer, the sanitizers' runtimes, llvm-symbolizer
+          dpkg-dev file)  # package: dpkg-shlibdeps computes the Depends, CPack finds the ELF files with file
 VENDORS=(fastdds cyclonedds)
 JOBS=$(nproc 2>/dev/null || echo 2)
 
@@ -23,6 +24,9 @@ usage: ./run.sh COMMAND
           UndefinedBehaviorSanitizer (build/asan), the bus and runtime tests and one DDS run under
           ThreadSanitizer (build/tsan): docs/reliability.md
   build   configure and build both vendors only
+  package build both vendors, then the Debian packages of each with CPack: pursuit-fastdds, pursuit-cyclonedds
+          (the executable, scenarios, DDS profiles, IDL) and their -dev packages (libraries, headers, the
+          CMake package), in out/package
   bench   build and run the micro-benchmarks (Fast DDS tree)
 TXT
 }
@@ -141,6 +145,20 @@ case "${1:-}" in
     ;;
   build)
     build
+    ;;
+  package)
+    build
+    rm -rf out/package
+    mkdir -p out/package
+    for v in "${VENDORS[@]}"; do
+      work="$(mktemp -d)"
+      (cd "build/$v" && cpack -G DEB -B "$work") >"$work.log" 2>&1 || { cat "$work.log" >&2; exit 1; }
+      mv "$work"/*.deb out/package/
+      rm -rf "$work" "$work.log"
+    done
+    for deb in out/package/*.deb; do
+      printf '%s  %s bytes  Depends: %s\n' "$deb" "$(stat -c %s "$deb")" "$(dpkg-deb -f "$deb" Depends)"
+    done
     ;;
   bench)
     build

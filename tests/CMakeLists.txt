@@ -209,3 +209,16 @@ add_test(NAME install.find_package COMMAND ${CMAKE_COMMAND}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/install/find_package.cmake)
 set_tests_properties(install.find_package PROPERTIES LABELS integration TIMEOUT 300)
 
+# The Debian packages of this tree (DESIGN §8, docker/package_install.sh): made with cpack, their Depends and
+# contents checked, then installed with apt into a clean debian:bookworm container on the engine of
+# scripts/docker-engine.sh, where `pursuit --version` and `pursuit sim` on the installed scenario run, and
+# examples/solve_coalition builds against the -dev package.
+# Exit 77 (skipped) only when the engine cannot start because this is not root.
+set(package_plugin "")
+if(PURSUIT_DDS STREQUAL "cyclonedds" AND PURSUIT_CYCLONE_SECURITY_AUTH)
+  set(package_plugin --plugin ${PURSUIT_CYCLONE_SECURITY_AUTH})  # dlopened: the package must depend on its owner
+endif()
+add_test(NAME docker.package_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker/package_install.sh
+         --build-dir ${PROJECT_BINARY_DIR} --vendor ${PURSUIT_DDS} --engine ${PROJECT_SOURCE_DIR}/scripts/docker-engine.sh
+         --example ${PROJECT_SOURCE_DIR}/examples/solve_coalition --work ${CMAKE_CURRENT_BINARY_DIR}/package_install ${package_plugin})
+set_tests_properties(docker.package_install PROPERTIES LABELS docker TIMEOUT 1200 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
