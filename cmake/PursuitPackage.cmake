@@ -60,7 +60,6 @@ endfunction()
 set(CPACK_PACKAGE_NAME pursuit)
 set(CPACK_PACKAGE_VERSION "${PROJECT_VERSION}")
 set(CPACK_PACKAGE_CONTACT "${PURSUIT_PACKAGE_CONTACT}")
-set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Decentralized multi-agent pursuit-evasion over DDS (${PURSUIT_DDS})")
 set(CPACK_GENERATOR DEB)
 set(CPACK_STRIP_FILES ON)
 set(CPACK_DEB_COMPONENT_INSTALL ON)
@@ -70,11 +69,13 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)  # dpkg-shlibdeps (dpkg-dev)
 
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_NAME "pursuit-${PURSUIT_DDS}")
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_SECTION science)
+# The first line of a description is its synopsis (no CPACK_PACKAGE_DESCRIPTION_SUMMARY, which CPack would
+# put before every component's); CPack indents the others.
 set(CPACK_DEBIAN_RUNTIME_DESCRIPTION
     "Decentralized multi-agent pursuit-evasion over DDS (${PURSUIT_DDS} ${PURSUIT_DDS_VERSION})
- The pursuit executable (world, agents, launch, view, sim, solve, report, ...),
- the scenarios of /usr/share/pursuit/scenarios, the DDS profiles of
- /usr/share/pursuit/config and the wire types /usr/share/pursuit/idl/pursuit.idl.")
+The pursuit executable (world, agents, launch, view, sim, solve, report, ...),
+the scenarios of /usr/share/pursuit/scenarios, the DDS profiles of
+/usr/share/pursuit/config and the wire types /usr/share/pursuit/idl/pursuit.idl.")
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_PROVIDES pursuit)
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_CONFLICTS pursuit)
 set(CPACK_DEBIAN_RUNTIME_PACKAGE_REPLACES pursuit)
@@ -93,9 +94,9 @@ set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_NAME "pursuit-${PURSUIT_DDS}-dev")
 set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_SECTION libdevel)
 set(CPACK_DEBIAN_DEVELOPMENT_DESCRIPTION
     "pursuit libraries and headers for C++ (${PURSUIT_DDS} ${PURSUIT_DDS_VERSION})
- Static libraries, public headers and the CMake package of pursuit:
- find_package(pursuit CONFIG) gives pursuit::world, pursuit::coordinator,
- pursuit::agents, pursuit::bus, pursuit::dds and pursuit::runtime.")
+Static libraries, public headers and the CMake package of pursuit:
+find_package(pursuit CONFIG) gives pursuit::world, pursuit::coordinator,
+pursuit::agents, pursuit::bus, pursuit::dds and pursuit::runtime.")
 set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_PROVIDES pursuit-dev)
 set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_CONFLICTS pursuit-dev)
 set(CPACK_DEBIAN_DEVELOPMENT_PACKAGE_REPLACES pursuit-dev)

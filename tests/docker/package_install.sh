@@ -133,7 +133,9 @@ set +e
 engine_out=$(bash "$ENGINE" up)
 engine_rc=$?
 set -e
-if [ "$engine_rc" -eq 77 ]; then
+if [ "$engine_rc" -eq 77 ] && [ "$(id -u)" -eq 0 ]; then
+  fail "$ENGINE up exited 77 (not root) although this runs as root"
+elif [ "$engine_rc" -eq 77 ]; then
   echo "package_install: SKIPPED the container step: the Docker engine needs root ($ENGINE up exited 77)" >&2
   exit 77
 fi
