@@ -102,6 +102,9 @@ stop_engine() {
     fi
   fi
   rm -f "$STATE/dockerd.pid" "$SOCKET"
+  # What a stopped dockerd may leave mounted: the bind mounts of network namespaces in its exec root.
+  awk -v root="$STATE/exec/" 'index($2, root) == 1 { print $2 }' /proc/mounts | sort -r |
+    while read -r m; do umount -l "$m" 2>/dev/null || true; done
   if [ -f "$STATE/netns-made" ]; then
     local ns
     ns=$(cat "$STATE/netns-made")
