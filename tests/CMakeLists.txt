@@ -136,8 +136,9 @@ set_tests_properties(dds.launch_stops PROPERTIES LABELS integration TIMEOUT 120 
 # launch as a supervisor (integration/launch_faults.sh): two pursuers killed -9 mid-run, then the run goes
 # on without them (lost) or they are started again and rejoin (restart, --restart on-failure); the world
 # killed (world_dies) and an agent that exits 2 (refused) stop the launch; an agent that keeps dying is
-# started again at most N times (crash_loop, --restart on-failure:2).
-foreach(case lost restart world_dies refused crash_loop)
+# started again at most N times (crash_loop, --restart on-failure:2); launch killed -9 leaves no child
+# running (launch_killed).
+foreach(case lost restart world_dies refused crash_loop launch_killed)
   add_test(NAME dds.launch_agent_${case} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/launch_faults.sh
            --exe $<TARGET_FILE:pursuit> --case ${case})
   set_tests_properties(dds.launch_agent_${case} PROPERTIES LABELS integration TIMEOUT 120 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

@@ -1,6 +1,7 @@
 // launch's supervision of its children (supervisor.hpp): fork/exec, waitpid, restarts, SIGTERM then SIGKILL.
 #include "supervisor.hpp"
 
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -20,13 +21,18 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 // A new process running argv (argv[0] a path); -1 when fork failed (errno says why). A failed exec ends
-// the child with status 127, after a line naming the executable.
+// the child with status 127, after a line naming the executable. The child gets SIGTERM when launch dies
+// (PR_SET_PDEATHSIG; launch is single-threaded, so its thread's death is its own), a kill -9 of launch
+// included; one whose parent is already gone when it asks for that exits 1 at once.
 pid_t spawn(const std::vector<std::string>& argv) {
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid == 0) {
+    // Async-signal-safe calls only until exec. Launch dead before prctl: the signal would never come.
+    if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || getppid() != parent) _exit(1);
     execv(args[0], args.data());
     std::cerr << "pursuit launch: cannot run " << argv[0] << ": " << std::strerror(errno) << "\n";
     _exit(127);

@@ -17,6 +17,9 @@
 #   crash_loop  --restart on-failure:2 and an agent that exits 1 at once: started again twice with the same
 #            arguments, 2 s then 4 s later (the backoff), then left out; the world refuses the run without
 #            it after --startup-ms, and launch exits 1 saying so
+#   launch_killed  kill -9 launch itself mid-run: every child it had (the world and the 12 agents, their
+#            pids and start times recorded before the kill) ends within 15 s (SIGTERM from the kernel,
+#            PR_SET_PDEATHSIG)
 # Exit 77 (ctest: skipped) when this machine cannot create a network namespace (not root, no iproute2).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -30,8 +33,8 @@ while [ $# -gt 0 ]; do
 done
 [ -x "$exe" ] || { echo "launch_faults.sh: --exe '$exe' is not an executable" >&2; exit 2; }
 case "$case_name" in
-  lost|restart|world_dies|refused|crash_loop) ;;
-  *) echo "launch_faults.sh: --case '$case_name': expected lost, restart, world_dies, refused or crash_loop" >&2; exit 2 ;;
+  lost|restart|world_dies|refused|crash_loop|launch_killed) ;;
+  *) echo "launch_faults.sh: --case '$case_name': expected lost, restart, world_dies, refused, crash_loop or launch_killed" >&2; exit 2 ;;
 esac
 scenario="$root/scenarios/paper.yaml"
 domain=21
@@ -106,7 +109,7 @@ launch_status=""
 launch_ended() {  # collects launch's exit status once it has ended
   [ -n "$launch_status" ] && return 0
   kill -0 "$launch_pid" 2>/dev/null && return 1
-  local rc=0; wait "$launch_pid" || rc=$?
+  local rc=0; wait "$launch_pid" 2>/dev/null || rc=$?  # no "Killed" line of the shell for launch_killed
   launch_status=$rc
 }
 # The world's last complete trace line as "EPISODE TICK P P ...": its pursuers in groups (role 0, group
@@ -152,7 +155,45 @@ no_process_left() {
   check "no process left behind"
 }
 
+# A process is gone once /proc has no such pid, or a zombie (its new parent may never reap it), or another
+# process with that pid (its start time, field 22 of /proc/PID/stat, differs from the one recorded).
+start_time() { sed 's/^.*) //' "/proc/$1/stat" 2>/dev/null | cut -d' ' -f20 || true; }
+gone() {
+  local pid=$1 stat
+  stat="$(sed 's/^.*) //' "/proc/$pid/stat" 2>/dev/null)" || return 0
+  [ -z "$stat" ] || [ "${stat%% *}" = Z ] || [ "$(cut -d' ' -f20 <<< "$stat")" != "${child_start[$pid]}" ]
+}
+all_gone() {
+  local pid
+  for pid in "${!child_start[@]}"; do gone "$pid" || return 1; done
+}
+alive() {
+  local pid left=()
+  for pid in "${!child_start[@]}"; do gone "$pid" || left+=("$pid ($(cmdline "$pid" | cut -c1-80))"); done
+  echo "${left[*]}"
+}
+
 case "$case_name" in
+  launch_killed)
+    start_launch
+    reach_tick_5
+    declare -A child_start
+    for pid in $(ps -o pid= --ppid "$launch_pid"); do
+      if [ "$(cat "/proc/$pid/comm" 2>/dev/null)" = pursuit ]; then child_start[$pid]="$(start_time "$pid")"; fi
+    done
+    agents=$(grep -cE '^\s*- *\{id:' "$scenario")
+    [ "${#child_start[@]}" -eq $(( agents + 1 )) ] \
+      || fail "launch had ${#child_start[@]} pursuit children, not the world and $agents agents: ${!child_start[*]}"
+    kill -9 "$launch_pid"
+    killed=$(now_ms)
+    echo "killed launch (pid $launch_pid) at tick $tick of episode 1; its children: ${!child_start[*]}"
+    wait_until 5 launch_ended || fail "launch (pid $launch_pid) did not end within 5 s of its SIGKILL"
+    [ "$launch_status" -eq 137 ] || fail "launch ended with $launch_status, not 137 (SIGKILL)"
+    wait_until 15 all_gone || fail "children of launch still running 15 s after launch was killed: $(alive)"
+    check "the world and $agents agents ended $(( $(now_ms) - killed )) ms after launch was killed -9"
+    echo "launch_faults.sh: $case_name passed"
+    exit 0
+    ;;
   world_dies)
     start_launch --restart on-failure
     reach_tick_5
