@@ -224,6 +224,9 @@ int main(int argc, char** argv) {
   addLeaseOption(world_cmd, world.liveness);
   addNetworkOptions(world_cmd, world.network);
   addSecureOption(world_cmd, world.secure);
+  world_cmd->add_option("--begun-fd", world.begun_fd, "For launch: a descriptor told when the first episode begins")
+      ->check(CLI::Range(0, 1 << 20))
+      ->group("");  // hidden: an interface between launch and its world
 
   pursuit::cli::AgentArgs agent;
   CLI::App* agent_cmd = app.add_subcommand("agent", "Run one agent (pursuer or evader) as a DDS process");
@@ -274,7 +277,8 @@ int main(int argc, char** argv) {
   std::string restart = "no";
   launch_cmd->add_option("--restart", restart,
                          "When an agent's process dies during the run (exits non-zero or is killed): 'no': say so "
-                         "and go on without it (the world declares it lost; results.json lost[]); 'on-failure[:N]': "
+                         "and go on without it (the world declares it lost; results.json lost[]; before the run began, "
+                         "the world refuses the run at --startup-ms instead); 'on-failure[:N]': "
                          "also start it again with the same id and arguments, at most N times per agent (no N: no "
                          "limit), after 2 x --lease-ms (doubled, up to 30 s, while restarted processes die within "
                          "10 s); it plays again from the next episode start. Either way an agent that exits 2 (bad "

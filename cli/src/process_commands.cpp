@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <unistd.h>
+
 #include <csignal>
 #include <cstdlib>
 #include <deque>
@@ -163,6 +165,7 @@ int runWorld(const WorldArgs& args) {
     return finished_ticks + world.currentTick();
   };
   std::vector<dds::Delivery> batch;  // every sample pending at a wake-up, handled before one tick()
+  int begun_fd = args.begun_fd;
   while (!world.finished() && !stopRequested()) {
     const auto now = dds::Clock::now();
     batch.clear();
@@ -170,6 +173,11 @@ int runWorld(const WorldArgs& args) {
     const auto arrived = dds::Clock::now();
     for (const dds::Delivery& d : batch) world.handle(d, arrived);
     world.tick(dds::Clock::now());
+    if (begun_fd >= 0 && world.episode() > 0) {  // launch's supervisor: the run has begun
+      [[maybe_unused]] const auto written = write(begun_fd, "1", 1);
+      close(begun_fd);
+      begun_fd = -1;
+    }
     progress.update(world.episode(), static_cast<std::uint32_t>(world.result().episodes.size()), world.currentTick(),
                     ticksPlayed(), std::chrono::steady_clock::now());
   }

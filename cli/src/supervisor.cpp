@@ -1,6 +1,7 @@
 // launch's supervision of its children (supervisor.hpp): fork/exec, waitpid, restarts, SIGTERM then SIGKILL.
 #include "supervisor.hpp"
 
+#include <fcntl.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -23,8 +24,9 @@ using Clock = std::chrono::steady_clock;
 // A new process running argv (argv[0] a path); -1 when fork failed (errno says why). A failed exec ends
 // the child with status 127, after a line naming the executable. The child gets SIGTERM when launch dies
 // (PR_SET_PDEATHSIG; launch is single-threaded, so its thread's death is its own), a kill -9 of launch
-// included; one whose parent is already gone when it asks for that exits 1 at once.
-pid_t spawn(const std::vector<std::string>& argv) {
+// included; one whose parent is already gone when it asks for that exits 1 at once. `inherit`: a
+// descriptor opened close-on-exec that this child keeps (-1: none).
+pid_t spawn(const std::vector<std::string>& argv, int inherit = -1) {
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
@@ -33,6 +35,7 @@ pid_t spawn(const std::vector<std::string>& argv) {
   if (pid == 0) {
     // Async-signal-safe calls only until exec. Launch dead before prctl: the signal would never come.
     if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || getppid() != parent) _exit(1);
+    if (inherit >= 0 && fcntl(inherit, F_SETFD, 0) != 0) _exit(1);
     execv(args[0], args.data());
     std::cerr << "pursuit launch: cannot run " << argv[0] << ": " << std::strerror(errno) << "\n";
     _exit(127);
@@ -45,6 +48,7 @@ constexpr auto kAfterWorld = std::chrono::seconds(10);  // agents still running 
 constexpr auto kQuickDeath = std::chrono::seconds(10);  // a restarted agent dead sooner doubles the delay
 constexpr auto kMaxRestartDelay = std::chrono::seconds(30);  // the doubling's cap
 constexpr auto kPoll = std::chrono::milliseconds(20);
+constexpr auto kVerdictSlack = std::chrono::milliseconds(250);  // after a lease: the world has missed a dead agent
 
 // One process of the run, started again with the same argv when the restart policy says so.
 struct Child {
@@ -58,6 +62,9 @@ struct Child {
   std::uint32_t restarts = 0;                   // how often it was started again
   std::uint32_t quick_deaths = 0;               // restarted processes in a row that died within kQuickDeath
   std::optional<std::string> died;              // how it last died during the run (for the summary)
+  // Its death without a restart while the run had not begun, said once the consequence is known
+  // (Supervisor::reportPending): the line's beginning and when to say it at the latest.
+  std::optional<std::pair<std::string, Clock::time_point>> pending_report;
 };
 
 // "exited with status 3", "was killed by signal 9 (Killed)".
@@ -83,8 +90,17 @@ class Supervisor {
   // completed: the world exited 0 and nothing made the launch fail.
   bool run() {
     const auto begin = Clock::now();
+    int begun[2];  // the world writes a byte to [1] when the run begins (its hidden --begun-fd)
+    if (pipe2(begun, O_CLOEXEC | O_NONBLOCK) != 0) {
+      std::cerr << "launch: cannot create a pipe to the world: " << std::strerror(errno) << "\n";
+      return false;
+    }
+    begun_fd_ = begun[0];
+    world().argv.insert(world().argv.end(), {"--begun-fd", std::to_string(begun[1])});
+    start(world(), begin, begun[1]);
+    close(begun[1]);
     for (Child& c : children_)
-      if (!failed_) start(c, begin);
+      if (!failed_ && &c != &world()) start(c, begin);
     if (!args_.quiet && !failed_)
       std::cerr << "launch: world and " << children_.size() - 1 << " agents started on domain "
                 << args_.domain
@@ -99,11 +115,14 @@ class Supervisor {
         continue;
       }
       const auto now = Clock::now();
+      reportPending(now);
       if (!stopping_) checkRun(now, begin);
       if (!stopping_) restartDue(now);
       killStragglers(now);
       std::this_thread::sleep_for(kPoll);
     }
+    reportPending(Clock::now());
+    if (begun_fd_ >= 0) close(begun_fd_);
     summarize();
     return !failed_ && world_status_ && WIFEXITED(*world_status_) && WEXITSTATUS(*world_status_) == 0;
   }
@@ -120,8 +139,8 @@ class Supervisor {
                        [](const Child& c) { return c.restart_at.has_value(); });
   }
 
-  void start(Child& c, Clock::time_point now) {
-    c.pid = spawn(c.argv);
+  void start(Child& c, Clock::time_point now, int inherit = -1) {
+    c.pid = spawn(c.argv, inherit);
     c.started = now;
     if (c.pid > 0) return;
     std::cerr << "launch: cannot start " << c.name << ": fork: " << std::strerror(errno) << "\n";
@@ -169,12 +188,11 @@ class Supervisor {
     c.died = how;
     const RestartPolicy& policy = args_.restart;
     if (!policy.on_failure || (policy.max_restarts && c.restarts >= *policy.max_restarts)) {
-      std::cerr << "launch: " << c.name << " (pid " << pid << ") " << how
-                << "; the run goes on without it (the world declares it lost after --lease-ms"
-                << (policy.on_failure
-                        ? "; --restart on-failure:" + std::to_string(*policy.max_restarts) + " used up"
-                        : "")
-                << ")\n";
+      // Said at once when the run has begun; otherwise once it is known whether the world began the run
+      // before it missed this agent (one lease after the death, it cannot any more).
+      c.pending_report = {"launch: " + c.name + " (pid " + std::to_string(pid) + ") " + how,
+                          now + std::chrono::milliseconds(args_.liveness.lease_ms) + kVerdictSlack};
+      reportPending(now);
       return;
     }
     c.quick_deaths = c.restarts > 0 && now - c.started < kQuickDeath ? c.quick_deaths + 1 : 0;
@@ -184,6 +202,43 @@ class Supervisor {
               << "; starting it again with the same id in "
               << std::chrono::duration_cast<std::chrono::milliseconds>(delay).count() << " ms ("
               << restartCount(c.restarts + 1, policy) << ")\n";
+  }
+
+  // Whether the world has begun the run (it wrote to --begun-fd); once its end of the pipe is closed, final.
+  bool begun() {
+    if (begun_fd_ < 0) return begun_;
+    char byte = 0;
+    const ssize_t n = read(begun_fd_, &byte, 1);
+    if (n < 0 && (errno == EAGAIN || errno == EINTR)) return false;
+    begun_ = n == 1;
+    close(begun_fd_);
+    begun_fd_ = -1;
+    return begun_;
+  }
+
+  // The deaths of agents that are not started again, once their consequence is known: after the run began,
+  // the world declares the agent lost and plays on; before, it waits for every agent and, without this one,
+  // refuses the run at --startup-ms.
+  void reportPending(Clock::time_point now) {
+    for (Child& c : children_) {
+      if (!c.pending_report) continue;
+      const auto& [head, due] = *c.pending_report;
+      const std::string used_up =
+          args_.restart.on_failure ? "--restart on-failure:" + std::to_string(*args_.restart.max_restarts) + " used up"
+                                   : "";
+      if (begun())
+        std::cerr << head << "; the run goes on without it (the world declares it lost after --lease-ms"
+                  << (used_up.empty() ? "" : "; " + used_up) << ")\n";
+      else if (now >= due)
+        std::cerr << head << " before the run began; the world, which waits for every agent, refuses the run "
+                  << "without it at --startup-ms, " << args_.startup_ms << " ms after its start"
+                  << (used_up.empty() ? "" : " (" + used_up + ")") << "\n";
+      else if (world_status_ || stopping_)
+        std::cerr << head << " before the run began" << (used_up.empty() ? "" : " (" + used_up + ")") << "\n";
+      else
+        continue;
+      c.pending_report.reset();
+    }
   }
 
   // Twice the lease, so that the world has declared the dead process lost before its successor speaks
@@ -265,6 +320,8 @@ class Supervisor {
   std::optional<int> world_status_;  // its wait status, once it ended
   std::optional<Clock::time_point> world_ended_, stop_began_;
   bool failed_ = false, stopping_ = false, killed_ = false;
+  int begun_fd_ = -1;   // launch's end of the world's --begun-fd pipe, until it is read or closed
+  bool begun_ = false;  // the world said that the run has begun
 };
 
 }  // namespace

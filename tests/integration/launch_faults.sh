@@ -15,8 +15,9 @@
 #   refused  an agent exits 2 (a refusal to join, bad arguments): launch says so and stops the run (exit 1)
 #            at once, instead of the world waiting --startup-ms for it
 #   crash_loop  --restart on-failure:2 and an agent that exits 1 at once: started again twice with the same
-#            arguments, 2 s then 4 s later (the backoff), then left out; the world refuses the run without
-#            it after --startup-ms, and launch exits 1 saying so
+#            arguments, 2 s then 4 s later (the backoff), then left out: launch says that the run has not
+#            begun and that the world refuses it without that agent at --startup-ms (not that the world
+#            declares it lost); the world does so, and launch exits 1 saying so
 #   launch_killed  kill -9 launch itself mid-run: every child it had (the world and the 12 agents, their
 #            pids and start times recorded before the kill) ends within 15 s (SIGTERM from the kernel,
 #            PR_SET_PDEATHSIG)
@@ -235,7 +236,9 @@ case "$case_name" in
     who="launch: pursuer 3 ($work/crasher) (pid [0-9]*) exited with status 1"
     log_has "$who; starting it again with the same id in 2000 ms (restart 1 of 2)" || fail "no first restart after 2 s"
     log_has "$who; starting it again with the same id in 4000 ms (restart 2 of 2)" || fail "no second restart after 4 s"
-    log_has "$who; the run goes on without it (.*--restart on-failure:2 used up)" || fail "no word of the restarts used up"
+    log_has "$who before the run began; the world, which waits for every agent, refuses the run without it at --startup-ms, 10000 ms after its start (--restart on-failure:2 used up)" \
+      || fail "no word of the restarts used up before the run began, and of the world's refusal"
+    ! log_has "the run goes on without it" || fail "launch said that the run goes on without pursuer 3, which the world never saw"
     [ "$(grep -c "started again" "$work/launch.err")" -eq 2 ] || fail "not started again exactly twice"
     [ "$(wc -l < "$work/crasher.args")" -eq 3 ] || fail "the crasher ran $(wc -l < "$work/crasher.args") times, not 3"
     [ "$(sort -u "$work/crasher.args" | wc -l)" -eq 1 ] || fail "the restarts had other arguments: $(cat "$work/crasher.args")"
@@ -290,6 +293,10 @@ no_process_left
 if [ "$case_name" = lost ]; then
   ! log_has "started again" || fail "launch restarted an agent without --restart"
   log_has "the run completed; agents died during it: .*pursuer ${victims[0]} was killed by signal 9" || fail "launch's summary does not name the dead agents"
+  for v in "${victims[@]}"; do  # the run had begun: the world declares them lost (not: refuses the run)
+    log_has "launch: pursuer $v (pid ${old_pid[$v]}) was killed by signal 9 (Killed); the run goes on without it (the world declares it lost after --lease-ms)" \
+      || fail "launch did not say that the run goes on without pursuer $v: $(grep -- "launch: pursuer $v (pid" "$work/launch.err")"
+  done
 fi
 
 python3 - "$work/out/results.json" "$work/out/trace.jsonl" "$case_name" "$episodes" "${victims[@]}" <<'PY'

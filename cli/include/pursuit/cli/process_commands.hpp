@@ -48,6 +48,9 @@ struct WorldArgs {
   Liveness liveness;  // the world uses the lease only
   dds::NetworkOptions network;
   std::string secure;  // --secure DIR (scripts/make-certs.sh): DDS Security with its certificates; empty: none
+  // --begun-fd N (hidden; launch's supervisor): one byte written to this inherited descriptor, which is then
+  // closed, when the first episode begins; -1: none. Its closing without the byte: the run never began.
+  int begun_fd = -1;
 };
 
 // `pursuit agent` exits with this status when it gets no world map within --startup-ms, or hears no world
