@@ -50,10 +50,25 @@ rss_watch() {  # RSS (kB) of the agent processes, twice a second, while a launch
   done
 }
 
+# lost_agents RESULTS: nothing when results.json lost no agent; otherwise which, e.g. "pursuer 3 (episode 1,
+# tick 57, lease)". launch exits 0 when agents died during the run (they are in lost[]).
+lost_agents() {
+  python3 - "$1" <<'PY'
+import json, sys
+lost = json.load(open(sys.argv[1])).get("lost", [])
+print(", ".join(f"{l['role']} {l['agent']} (episode {l['episode']}, tick {l['tick']}, {l['reason']})" for l in lost))
+PY
+}
+
 launch() {  # vendor scenario out
   in_ns "$root/build/$1/cli/pursuit" --log-level error launch --scenario "$2" --episodes "$episodes" --domain 21 \
     --out "$3" --timeout 600 --world-timeout-ms 120000 > /dev/null 2> "$3.err" ||
     { echo "dds_bench.sh: launch of $2 on $1 failed:" >&2; tail -n 5 "$3.err" >&2; return 1; }
+  # A lost agent changes what is measured (fewer processes, reopened agreements, episodes without it).
+  local lost; lost="$(lost_agents "$3/results.json")"
+  [ -z "$lost" ] || { echo "dds_bench.sh: launch of $2 on $1 lost agents during the run: $lost;" \
+    "its figures would not be those of $(basename "$2" .yaml) with every agent, so the benchmark fails:" >&2
+    grep '^launch: ' "$3.err" | tail -n 5 >&2; return 1; }
 }
 
 rows="$work/rows.jsonl"

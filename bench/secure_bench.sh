@@ -18,6 +18,16 @@ ip netns add "$ns"
 ip netns exec "$ns" ip link set lo up
 "$root/scripts/make-certs.sh" --out "$work/certs" > /dev/null
 
+# lost_agents RESULTS: nothing when results.json lost no agent; otherwise which, e.g. "pursuer 3 (episode 1,
+# tick 57, lease)".
+lost_agents() {
+  python3 - "$1" <<'PY'
+import json, sys
+lost = json.load(open(sys.argv[1])).get("lost", [])
+print(", ".join(f"{l['role']} {l['agent']} (episode {l['episode']}, tick {l['tick']}, {l['reason']})" for l in lost))
+PY
+}
+
 rows="$work/rows.jsonl"
 for ((run = 1; run <= runs; run++)); do
   for v in $vendors; do
@@ -30,6 +40,14 @@ for ((run = 1; run <= runs; run++)); do
           launch --scenario "$root/scenarios/paper.yaml" --episodes "$episodes" --domain 23 --out "$out" --timeout 240 \
           "${secure[@]}" > /dev/null 2> "$out.err"; then
         echo "secure_bench.sh: $v $mode run $run failed: $(grep -m1 -E 'refusing|exited' "$out.err" || tail -n1 "$out.err")" >&2
+        echo "{\"vendor\": \"$v\", \"mode\": \"$mode\", \"run\": $run, \"failed\": true}" >> "$rows"
+        continue
+      fi
+      # launch exits 0 when agents died during the run; their losses (in lost[]) make the run another one.
+      lost="$(lost_agents "$out/results.json")"
+      if [ -n "$lost" ]; then
+        echo "secure_bench.sh: $v $mode run $run lost agents during the run: $lost; counted as a failed launch" \
+          "(its figures are not those of the paper scenario with every agent)" >&2
         echo "{\"vendor\": \"$v\", \"mode\": \"$mode\", \"run\": $run, \"failed\": true}" >> "$rows"
         continue
       fi

@@ -69,6 +69,10 @@ trap 'status=$?; [ $status -ne 0 ] && [ -f "$work/launch.err" ] && show_logs; cl
 python3 - "$work/sim/results.json" "$work/dds/results.json" <<'PY'
 import json, sys
 sim, dds = (json.load(open(p)) for p in sys.argv[1:3])
+# launch exits 0 when agents died during the run; then the run is not the one sim played.
+if dds["lost"]:
+    sys.exit("agents lost during the DDS run (launch exited 0 with them in results.json lost[]), so its digests "
+             f"cannot be those of pursuit sim: {dds['lost']}")
 a = [e["digest"] for e in sim["episodes"]]
 b = [e["digest"] for e in dds["episodes"]]
 print("sim digests:", a)

@@ -86,6 +86,10 @@ case "$case" in
     python3 - "$work/sim/results.json" "$work/dds/results.json" <<'PY'
 import json, sys
 sim, dds = (json.load(open(p)) for p in sys.argv[1:3])
+# launch exits 0 when agents died during the run; then the run is not the one sim played.
+if dds["lost"]:
+    sys.exit("agents lost during the secure run (launch exited 0 with them in results.json lost[]), so its "
+             f"digests cannot be those of pursuit sim: {dds['lost']}")
 a = [e["digest"] for e in sim["episodes"]]
 b = [e["digest"] for e in dds["episodes"]]
 print("sim digests:   ", a)
