@@ -25,21 +25,38 @@ using Clock = std::chrono::steady_clock;
 // the child with status 127, after a line naming the executable. The child gets SIGTERM when launch dies
 // (PR_SET_PDEATHSIG; launch is single-threaded, so its thread's death is its own), a kill -9 of launch
 // included; one whose parent is already gone when it asks for that exits 1 at once. `inherit`: a
-// descriptor opened close-on-exec that this child keeps (-1: none).
+// descriptor opened close-on-exec that this child keeps (-1: none). SIGINT and SIGTERM are blocked across
+// the fork and the child gets their default actions back before it unblocks them: with launch's handlers
+// (which only set a flag, lost at exec) a stop or launch's death signalled before the exec was swallowed,
+// and the child ran on until launch's SIGKILL 5 s later, or for good.
 pid_t spawn(const std::vector<std::string>& argv, int inherit = -1) {
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  sigset_t stop_signals, before;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  sigprocmask(SIG_BLOCK, &stop_signals, &before);
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid == 0) {
     // Async-signal-safe calls only until exec. Launch dead before prctl: the signal would never come.
+    struct sigaction default_action {};
+    default_action.sa_handler = SIG_DFL;
+    sigemptyset(&default_action.sa_mask);
+    sigaction(SIGINT, &default_action, nullptr);
+    sigaction(SIGTERM, &default_action, nullptr);
+    sigprocmask(SIG_SETMASK, &before, nullptr);  // a stop already pending ends the child here
     if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || getppid() != parent) _exit(1);
     if (inherit >= 0 && fcntl(inherit, F_SETFD, 0) != 0) _exit(1);
     execv(args[0], args.data());
     std::cerr << "pursuit launch: cannot run " << argv[0] << ": " << std::strerror(errno) << "\n";
     _exit(127);
   }
+  const int fork_error = errno;
+  sigprocmask(SIG_SETMASK, &before, nullptr);  // launch's own pending stop, if any, is handled now
+  errno = fork_error;
   return pid;
 }
 

@@ -13,7 +13,8 @@
 #   world_dies  (with --restart on-failure) kill -9 the world mid-run: launch says so, stops every agent
 #            and exits 1; nothing is restarted, no process is left
 #   refused  an agent exits 2 (a refusal to join, bad arguments): launch says so and stops the run (exit 1)
-#            at once, instead of the world waiting --startup-ms for it
+#            at once, instead of the world waiting --startup-ms for it; its SIGTERM ends even the agents
+#            still starting (none is killed 5 s later)
 #   crash_loop  --restart on-failure:2 and an agent that exits 1 at once: started again twice with the same
 #            arguments, 2 s then 4 s later (the backoff), then left out: launch says that the run has not
 #            begun and that the world refuses it without that agent at --startup-ms (not that the world
@@ -222,6 +223,8 @@ case "$case_name" in
     log_has "launch: pursuer 3 ($work/refuser) (pid [0-9]*) exited with status 2 (bad arguments, or it refused to join the world: see its message); stopping the run" \
       || fail "launch did not name the agent that refused"
     ! log_has "starting it again" || fail "launch restarted an agent that exited 2"
+    ! log_has "still running 5 s after SIGTERM; killed" \
+      || fail "agents outlived launch's SIGTERM (sent while they were still starting): $(grep -c 'after SIGTERM; killed' "$work/launch.err") killed 5 s later"
     check "launch exited 1 after $(( $(now_ms) - started )) ms: $(grep 'launch: pursuer 3' "$work/launch.err")"
     no_process_left
     echo "launch_faults.sh: $case_name passed"
