@@ -13,10 +13,15 @@
 #   world_dies  (with --restart on-failure) kill -9 the world mid-run: launch says so, stops every agent
 #            and exits 1; nothing is restarted, no process is left
 #   refused  an agent exits 2 (a refusal to join, bad arguments): launch says so and stops the run (exit 1)
-#            at once, instead of the world waiting --startup-ms for it
+#            at once, instead of the world waiting --startup-ms for it; its SIGTERM ends even the agents
+#            still starting (none is killed 5 s later)
 #   crash_loop  --restart on-failure:2 and an agent that exits 1 at once: started again twice with the same
-#            arguments, 2 s then 4 s later (the backoff), then left out; the world refuses the run without
-#            it after --startup-ms, and launch exits 1 saying so
+#            arguments, 2 s then 4 s later (the backoff), then left out: launch says that the run has not
+#            begun and that the world refuses it without that agent at --startup-ms (not that the world
+#            declares it lost); the world does so, and launch exits 1 saying so
+#   launch_killed  kill -9 launch itself mid-run: every child it had (the world and the 12 agents, their
+#            pids and start times recorded before the kill) ends within 15 s (SIGTERM from the kernel,
+#            PR_SET_PDEATHSIG)
 # Exit 77 (ctest: skipped) when this machine cannot create a network namespace (not root, no iproute2).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -30,8 +35,8 @@ while [ $# -gt 0 ]; do
 done
 [ -x "$exe" ] || { echo "launch_faults.sh: --exe '$exe' is not an executable" >&2; exit 2; }
 case "$case_name" in
-  lost|restart|world_dies|refused|crash_loop) ;;
-  *) echo "launch_faults.sh: --case '$case_name': expected lost, restart, world_dies, refused or crash_loop" >&2; exit 2 ;;
+  lost|restart|world_dies|refused|crash_loop|launch_killed) ;;
+  *) echo "launch_faults.sh: --case '$case_name': expected lost, restart, world_dies, refused, crash_loop or launch_killed" >&2; exit 2 ;;
 esac
 scenario="$root/scenarios/paper.yaml"
 domain=21
@@ -106,7 +111,7 @@ launch_status=""
 launch_ended() {  # collects launch's exit status once it has ended
   [ -n "$launch_status" ] && return 0
   kill -0 "$launch_pid" 2>/dev/null && return 1
-  local rc=0; wait "$launch_pid" || rc=$?
+  local rc=0; wait "$launch_pid" 2>/dev/null || rc=$?  # no "Killed" line of the shell for launch_killed
   launch_status=$rc
 }
 # The world's last complete trace line as "EPISODE TICK P P ...": its pursuers in groups (role 0, group
@@ -152,7 +157,45 @@ no_process_left() {
   check "no process left behind"
 }
 
+# A process is gone once /proc has no such pid, or a zombie (its new parent may never reap it), or another
+# process with that pid (its start time, field 22 of /proc/PID/stat, differs from the one recorded).
+start_time() { sed 's/^.*) //' "/proc/$1/stat" 2>/dev/null | cut -d' ' -f20 || true; }
+gone() {
+  local pid=$1 stat
+  stat="$(sed 's/^.*) //' "/proc/$pid/stat" 2>/dev/null)" || return 0
+  [ -z "$stat" ] || [ "${stat%% *}" = Z ] || [ "$(cut -d' ' -f20 <<< "$stat")" != "${child_start[$pid]}" ]
+}
+all_gone() {
+  local pid
+  for pid in "${!child_start[@]}"; do gone "$pid" || return 1; done
+}
+alive() {
+  local pid left=()
+  for pid in "${!child_start[@]}"; do gone "$pid" || left+=("$pid ($(cmdline "$pid" | cut -c1-80))"); done
+  echo "${left[*]}"
+}
+
 case "$case_name" in
+  launch_killed)
+    start_launch
+    reach_tick_5
+    declare -A child_start
+    for pid in $(ps -o pid= --ppid "$launch_pid"); do
+      if [ "$(cat "/proc/$pid/comm" 2>/dev/null)" = pursuit ]; then child_start[$pid]="$(start_time "$pid")"; fi
+    done
+    agents=$(grep -cE '^\s*- *\{id:' "$scenario")
+    [ "${#child_start[@]}" -eq $(( agents + 1 )) ] \
+      || fail "launch had ${#child_start[@]} pursuit children, not the world and $agents agents: ${!child_start[*]}"
+    kill -9 "$launch_pid"
+    killed=$(now_ms)
+    echo "killed launch (pid $launch_pid) at tick $tick of episode 1; its children: ${!child_start[*]}"
+    wait_until 5 launch_ended || fail "launch (pid $launch_pid) did not end within 5 s of its SIGKILL"
+    [ "$launch_status" -eq 137 ] || fail "launch ended with $launch_status, not 137 (SIGKILL)"
+    wait_until 15 all_gone || fail "children of launch still running 15 s after launch was killed: $(alive)"
+    check "the world and $agents agents ended $(( $(now_ms) - killed )) ms after launch was killed -9"
+    echo "launch_faults.sh: $case_name passed"
+    exit 0
+    ;;
   world_dies)
     start_launch --restart on-failure
     reach_tick_5
@@ -180,6 +223,8 @@ case "$case_name" in
     log_has "launch: pursuer 3 ($work/refuser) (pid [0-9]*) exited with status 2 (bad arguments, or it refused to join the world: see its message); stopping the run" \
       || fail "launch did not name the agent that refused"
     ! log_has "starting it again" || fail "launch restarted an agent that exited 2"
+    ! log_has "still running 5 s after SIGTERM; killed" \
+      || fail "agents outlived launch's SIGTERM (sent while they were still starting): $(grep -c 'after SIGTERM; killed' "$work/launch.err") killed 5 s later"
     check "launch exited 1 after $(( $(now_ms) - started )) ms: $(grep 'launch: pursuer 3' "$work/launch.err")"
     no_process_left
     echo "launch_faults.sh: $case_name passed"
@@ -194,7 +239,9 @@ case "$case_name" in
     who="launch: pursuer 3 ($work/crasher) (pid [0-9]*) exited with status 1"
     log_has "$who; starting it again with the same id in 2000 ms (restart 1 of 2)" || fail "no first restart after 2 s"
     log_has "$who; starting it again with the same id in 4000 ms (restart 2 of 2)" || fail "no second restart after 4 s"
-    log_has "$who; the run goes on without it (.*--restart on-failure:2 used up)" || fail "no word of the restarts used up"
+    log_has "$who before the run began; the world, which waits for every agent, refuses the run without it at --startup-ms, 10000 ms after its start (--restart on-failure:2 used up)" \
+      || fail "no word of the restarts used up before the run began, and of the world's refusal"
+    ! log_has "the run goes on without it" || fail "launch said that the run goes on without pursuer 3, which the world never saw"
     [ "$(grep -c "started again" "$work/launch.err")" -eq 2 ] || fail "not started again exactly twice"
     [ "$(wc -l < "$work/crasher.args")" -eq 3 ] || fail "the crasher ran $(wc -l < "$work/crasher.args") times, not 3"
     [ "$(sort -u "$work/crasher.args" | wc -l)" -eq 1 ] || fail "the restarts had other arguments: $(cat "$work/crasher.args")"
@@ -249,6 +296,10 @@ no_process_left
 if [ "$case_name" = lost ]; then
   ! log_has "started again" || fail "launch restarted an agent without --restart"
   log_has "the run completed; agents died during it: .*pursuer ${victims[0]} was killed by signal 9" || fail "launch's summary does not name the dead agents"
+  for v in "${victims[@]}"; do  # the run had begun: the world declares them lost (not: refuses the run)
+    log_has "launch: pursuer $v (pid ${old_pid[$v]}) was killed by signal 9 (Killed); the run goes on without it (the world declares it lost after --lease-ms)" \
+      || fail "launch did not say that the run goes on without pursuer $v: $(grep -- "launch: pursuer $v (pid" "$work/launch.err")"
+  done
 fi
 
 python3 - "$work/out/results.json" "$work/out/trace.jsonl" "$case_name" "$episodes" "${victims[@]}" <<'PY'
