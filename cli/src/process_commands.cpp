@@ -326,6 +326,8 @@ int runAgent(const AgentArgs& args) {
         for (dds::Delivery& d : batch) {
           if (auto* st = std::get_if<dds::AgentStatusMsg>(&d.message); st && !dds::refusalOf(d.message))
             claim.handle(*st, now);
+          if (auto* ws = std::get_if<dds::WorldStateMsg>(&d.message); ws && !dds::refusalOf(d.message))
+            claim.handle(*ws);
           keep(std::move(d));
         }
         if (auto announcement = claim.poll(dds::Clock::now())) bus.publish(*announcement);

@@ -54,6 +54,12 @@ void IdClaim::handle(const dds::AgentStatusMsg& m, Clock::time_point now) {
   }
 }
 
+void IdClaim::handle(const dds::WorldStateMsg& state) {
+  on_grid_.clear();
+  for (const dds::AgentPoseMsg& a : state.agents)
+    if (a.role == static_cast<std::uint8_t>(role_)) on_grid_.insert(a.agent_id);
+}
+
 void IdClaim::exclude(std::uint32_t id) { excluded_.insert(id); }
 
 std::optional<dds::AgentStatusMsg> IdClaim::poll(Clock::time_point now) {
@@ -62,7 +68,8 @@ std::optional<dds::AgentStatusMsg> IdClaim::poll(Clock::time_point now) {
     auto recent = [&](Clock::time_point seen) { return now - seen <= options_.lease; };
     std::vector<std::uint32_t> free;
     for (std::uint32_t id : ids_)
-      if (!excluded_.count(id) && (!taken_.count(id) || !recent(taken_.at(id)))) free.push_back(id);
+      if (!excluded_.count(id) && !on_grid_.count(id) && (!taken_.count(id) || !recent(taken_.at(id))))
+        free.push_back(id);
     std::size_t rank = 0;  // claimers of the role with a lower nonce
     for (const auto& [nonce, seen] : rivals_) rank += nonce < nonce_ && recent(seen);
     if (rank < free.size()) {

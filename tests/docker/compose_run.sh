@@ -128,7 +128,34 @@ state_of() { docker inspect -f '{{.State.Status}}' "$1" 2>/dev/null; }
 world_exited() { [ "$(state_of "$world")" = exited ]; }
 
 started=$(now_ms)
-compose up -d --no-build "${scale[@]}" > "$work/up.log" 2>&1 || { cat "$work/up.log" >&2; fail "docker-compose up failed"; }
+if [ "$case_name" = scale ]; then
+  # As a user runs a finite experiment: in the foreground, everything stopped when the world ends, with the
+  # world's exit status. The watchdog: --startup-ms plus a margin.
+  set +e
+  timeout -k 5 $(( PURSUIT_STARTUP_MS / 1000 + 60 )) docker-compose -p "$project" "${compose_files[@]}" \
+    up --no-build "${scale[@]}" --exit-code-from world > "$work/up.log" 2>&1
+  up_rc=$?
+  set -e
+  total=$(( $(now_ms) - started ))
+  [ $up_rc -ne 124 ] && [ $up_rc -ne 137 ] || fail "docker-compose up still ran $(( total / 1000 )) s after its start (--startup-ms $PURSUIT_STARTUP_MS)"
+  world="$(container world)"
+  docker logs "$world" > "$work/world.log" 2>&1 || true
+  world_rc="$(docker inspect -f '{{.State.ExitCode}}' "$world")"
+  [ "$world_rc" -ne 0 ] || fail "the world exited 0 with 9 pursuers for a scenario of 10"
+  [ "$up_rc" -eq "$world_rc" ] || fail "docker-compose up --exit-code-from world exited $up_rc, the world $world_rc"
+  grep -q "refusing to start the run: not every agent reached every other" "$work/world.log" ||
+    fail "the world's log gives no reason for ending: $(tail -n 3 "$work/world.log")"
+  grep -q "pursuer 9: the world hears nothing from it" "$work/world.log" || fail "the refusal does not name the missing pursuer 9"
+  check "the world refused the run (exit $world_rc), naming the missing pursuer 9: $(grep -m1 "refusing" "$work/world.log" | sed 's/^\[[^]]*\] //')"
+  running="$(compose ps -q | xargs -r docker inspect -f '{{.Name}} {{.State.Status}}' | grep -v ' exited$' || true)"
+  [ -z "$running" ] || fail "containers not stopped after the world's end: $running"
+  limit_ms=$(( PURSUIT_STARTUP_MS + 30000 ))
+  [ $total -le $limit_ms ] || fail "docker-compose up returned after $total ms, more than --startup-ms + 30 s"
+  check "docker-compose up returned $up_rc after $total ms (--startup-ms $PURSUIT_STARTUP_MS) with every container stopped"
+  echo "compose_run.sh: scale ($vendor) passed"
+  exit 0
+fi
+compose up -d --no-build > "$work/up.log" 2>&1 || { cat "$work/up.log" >&2; fail "docker-compose up failed"; }
 world="$(container world)"
 [ -n "$world" ] || fail "docker-compose up started no world container"
 
@@ -151,6 +178,9 @@ if [ "$case_name" = kill ]; then
   check "the restart policy started the crashed pursuer again (RestartCount $(docker inspect -f '{{.RestartCount}}' "$crashed"))"
   [ "$(state_of "$stopped")" = exited ] || fail "the pursuer stopped by docker kill is $(state_of "$stopped"), not exited"
   [ "$(docker inspect -f '{{.RestartCount}}' "$stopped")" = 0 ] || fail "the restart policy restarted a container stopped by docker kill"
+  wait_until 30 bash -c "[ \"\$(docker inspect -f '{{.State.Health.Status}}' '$world')\" = healthy ]" ||
+    fail "the world's health check never said healthy during the run: $(docker inspect -f '{{json .State.Health}}' "$world")"
+  check "the world's health check: healthy during the run"
 fi
 
 # The watchdog: the run (with its --startup-ms) plus a margin; nothing may outlive it.
@@ -159,21 +189,6 @@ wait_until "$limit" world_exited || fail "the world still runs after $limit s"
 world_rc="$(docker inspect -f '{{.State.ExitCode}}' "$world")"
 elapsed=$(( $(now_ms) - started ))
 docker logs "$world" > "$work/world.log" 2>&1 || true
-
-if [ "$case_name" = scale ]; then
-  [ "$world_rc" -ne 0 ] || fail "the world exited 0 with 9 pursuers for a scenario of 10"
-  grep -qi "refus" "$work/world.log" || fail "the world's log gives no reason for ending: $(tail -n 3 "$work/world.log")"
-  check "the world refused the run (exit $world_rc) after $elapsed ms: $(grep -i "refus" "$work/world.log" | head -n 1)"
-  # Every other container ends too (the agents hear the refusal or lose the world; the viewer exits 1).
-  wait_until 30 bash -c "[ -z \"\$(docker-compose -p '$project' ${compose_files[*]} ps -q | xargs -r docker inspect -f '{{.State.Status}}' | grep -v exited)\" ]" ||
-    fail "containers still run 30 s after the world refused: $(compose ps)"
-  limit_ms=$(( PURSUIT_STARTUP_MS + 30000 ))
-  total=$(( $(now_ms) - started ))
-  [ $total -le $limit_ms ] || fail "everything ended after $total ms, more than --startup-ms + 30 s"
-  check "every container ended $total ms after up (--startup-ms $PURSUIT_STARTUP_MS)"
-  echo "compose_run.sh: scale ($vendor) passed"
-  exit 0
-fi
 
 [ "$world_rc" -eq 0 ] || fail "the world exited $world_rc: $(tail -n 3 "$work/world.log")"
 docker cp "$world:/data/results" "$work/results" || fail "no /data/results in the world's volume"
@@ -189,10 +204,12 @@ grep -q "^episode $episodes tick " "$work/viewer.log" || fail "the viewer did no
 check "the viewer showed the map and $(grep -c '^episode ' "$work/viewer.log") states, to episode $episodes, then exited 0"
 
 if [ "$case_name" = kill ]; then
-  python3 - "$work/results/results.json" "$episodes" "$crashed_id" "$stopped_id" <<'PY'
+  rejoined_id="$(id_of "$crashed")"
+  [ -n "$rejoined_id" ] || fail "the restarted pursuer's log has no 'took pursuer id' line"
+  python3 - "$work/results/results.json" "$episodes" "$crashed_id" "$stopped_id" "$rejoined_id" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
-episodes, crashed, stopped = int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
+episodes, crashed, stopped, rejoined = (int(x) for x in sys.argv[2:6])
 def fail(why): sys.exit(f"compose_run.sh: kill FAILED: {why}")
 eps = r["episodes"]
 if len(eps) != episodes: fail(f"{len(eps)} episodes played, not {episodes}")
@@ -200,16 +217,19 @@ for e in eps:  # paper.yaml: two evaders
     if e["captured"] != 2: fail(f"episode {e['episode']}: {e['captured']} of 2 evaders captured in {e['ticks']} ticks")
 def lost_in(v): return [l["episode"] for l in r["lost"] if l["agent"] == v]
 def absent_in(v): return [e["episode"] for e in eps if v in e["absent"]]
-if lost_in(crashed) != [2]: fail(f"the crashed pursuer {crashed} should be lost once, in episode 2: lost = {r['lost']}")
-if lost_in(stopped) != [2]: fail(f"the stopped pursuer {stopped} should be lost once, in episode 2: lost = {r['lost']}")
-if absent_in(stopped) != list(range(3, episodes + 1)):
-    fail(f"the pursuer stopped by docker kill should be absent from episode 3 on: absent in {absent_in(stopped)}")
-a = absent_in(crashed)
+for v in (crashed, stopped):
+    if lost_in(v) != [2]: fail(f"pursuer {v} should be lost once, in episode 2: lost = {r['lost']}")
+# The restarted container claims a free id (--id auto): one of the two lost ones.
+if rejoined not in (crashed, stopped): fail(f"the restarted pursuer took id {rejoined}, not a free one ({crashed} or {stopped})")
+gone = stopped if rejoined == crashed else crashed
+if absent_in(gone) != list(range(3, episodes + 1)):
+    fail(f"pursuer {gone}, whose container stays stopped, should be absent from episode 3 on: absent in {absent_in(gone)}")
+a = absent_in(rejoined)
 back = next((n for n in range(3, episodes + 1) if n not in a), None)
-if back is None: fail(f"the restarted pursuer {crashed} never played again: absent in {a}")
-if a != list(range(3, back)): fail(f"the restarted pursuer {crashed} should be absent only until it is back: absent in {a}")
-print(f"  ok: {episodes} episodes, every evader captured in each; pursuer {crashed} lost in episode 2 and back from "
-      f"episode {back}; pursuer {stopped} lost in episode 2 and absent to the end")
+if back is None: fail(f"the restarted pursuer (id {rejoined}) never played again: absent in {a}")
+if a != list(range(3, back)): fail(f"the restarted pursuer (id {rejoined}) should be absent only until it is back: absent in {a}")
+print(f"  ok: {episodes} episodes, every evader captured in each; pursuers {crashed} and {stopped} lost in episode 2; "
+      f"the restarted container plays as pursuer {rejoined} from episode {back}; pursuer {gone} absent to the end")
 PY
   echo "compose_run.sh: kill ($vendor) passed in $elapsed ms"
   exit 0

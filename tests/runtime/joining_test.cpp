@@ -207,3 +207,30 @@ TEST(IdClaim, AnExcludedIdIsNeverTakenAgain) {
   EXPECT_FALSE(none.id());
   EXPECT_NE(none.error().find("no free evader id: the scenario has 2, 2 are taken"), std::string::npos) << none.error();
 }
+
+// A claimer that joins a running world (a restarted container): the agents send no status during a run,
+// and the ids on the grid in the world's latest state are taken; an id that left the grid (a lost agent)
+// is free again.
+TEST(IdClaim, IdsOnTheGridOfTheLatestWorldStateAreTaken) {
+  const w::Scenario s = paper();
+  const r::Clock::time_point t0{};
+  auto stateWith = [](std::vector<std::uint32_t> pursuers) {
+    d::WorldStateMsg st;
+    for (std::uint32_t id : pursuers) st.agents.push_back({id, 0, 1, 1, -1});
+    st.agents.push_back({0, 1, 2, 2, -1});  // an evader with a pursuer's number does not count
+    return st;
+  };
+  r::IdClaim claim(s, w::Role::kPursuer, 7, {}, t0);
+  claim.handle(stateWith({0, 1, 2, 3, 4, 5, 6, 7, 8, 9}));
+  claim.handle(stateWith({0, 1, 3, 4, 5, 6, 7, 8}));  // 2 and 9 lost: only the latest state counts
+  claim.poll(t0 + milliseconds(2000));
+  ASSERT_TRUE(claim.id());
+  EXPECT_EQ(*claim.id(), 2u);
+
+  r::IdClaim full(s, w::Role::kPursuer, 7, {}, t0);
+  full.handle(stateWith({0, 1, 2, 3, 4, 5, 6, 7, 8, 9}));
+  full.poll(t0 + milliseconds(2000));
+  EXPECT_FALSE(full.id());
+  EXPECT_NE(full.error().find("no free pursuer id: the scenario has 10, 10 are taken"), std::string::npos)
+      << full.error();
+}

@@ -45,7 +45,8 @@ struct IdClaimOptions {
 // `--id auto`: a free id of `role` in the scenario, without a central allocator. A claimer announces
 // itself (AgentStatus, stage claiming, key kClaimKey, its random nonce) and listens for `settle`. Ids heard
 // from agents that already have one are taken; the claimers of the same role, sorted by nonce, take the
-// free ids in ascending order (the k-th lowest nonce the k-th free id). Every claimer that heard the same
+// free ids in ascending order (the k-th lowest nonce the k-th free id); so are the ids on the grid in the
+// latest world state. Every claimer that heard the same
 // announcements computes the same assignment; a collision left over (claimers that never heard each
 // other) is settled later by AgentNode: the lower nonce keeps the id; the other process, before the run
 // starts, claims again with that id excluded (exclude()), and stops once the run has started.
@@ -55,6 +56,10 @@ class IdClaim {
           Clock::time_point now);
 
   void handle(const dds::AgentStatusMsg& status, Clock::time_point now);
+  // The agents on the grid in the latest world state hold their ids: during a run, agents send no status
+  // (their intents and the world's states are their liveness), so this is how a claimer that joins a
+  // running world (a restarted container) learns them.
+  void handle(const dds::WorldStateMsg& state);
   // `id` is not to be taken whatever is heard: this process gave it up to another one that holds it.
   void exclude(std::uint32_t id);
   // The announcement to publish now, if one is due; decides once `settle` has passed.
@@ -72,6 +77,7 @@ class IdClaim {
   std::map<std::uint64_t, Clock::time_point> rivals_;  // nonces of other claimers of the role → last heard
   std::set<std::uint64_t> settled_;                    // nonces heard under an id: no longer claimers
   std::set<std::uint32_t> excluded_;                   // given up by this process: taken for good
+  std::set<std::uint32_t> on_grid_;                    // of the role, in the latest world state
   std::optional<std::uint32_t> id_;
   std::string error_;
 };
