@@ -64,6 +64,7 @@ RUN set -eux; \
     apt-get update; \
     DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libspdlog1.10 libfmt9 libyaml-cpp0.7 $vendor; \
+    apt-get clean; \
     rm -rf /var/lib/apt/lists/*; \
     groupadd --system pursuit; \
     useradd --system --gid pursuit --home-dir /data --shell /usr/sbin/nologin pursuit; \
@@ -84,6 +85,9 @@ LABEL org.opencontainers.image.title="pursuit" \
       org.opencontainers.image.version="${PURSUIT_VERSION}" \
       io.pursuit.dds="${PURSUIT_DDS}"
 ENV PURSUIT_DDS=${PURSUIT_DDS}
+# No HEALTHCHECK here: the image runs every subcommand (sim, solve, world, agent, view), and "healthy" means
+# something only for a world's run: docker/docker-compose.yml checks that the world's trace grows. An agent
+# or a viewer ends on its own with a status that says why (`pursuit agent --help`), which restart policies use.
 USER pursuit
 WORKDIR /data
 ENTRYPOINT ["pursuit"]

@@ -45,11 +45,12 @@ services:
               "--startup-ms", "${PURSUIT_STARTUP_MS:-120000}", "--min-tick-ms", "${PURSUIT_MIN_TICK_MS:-0}"]
     volumes:
       - results:/data
-    # Healthy while the run makes progress: the trace gains a line per tick (through a buffer: every few
-    # ticks). Unhealthy when no tick has been written for 30 s after the start period, which covers the
-    # world's wait for its agents (PURSUIT_STARTUP_MS; the run is refused at its end anyway).
+    # Healthy while the run makes progress: the trace (trace.jsonl.tmp until the run ends) gains a line per
+    # tick, through a buffer: every few ticks. Unhealthy when no tick has been written for 30 s after the
+    # start period, which covers the world's wait for its agents (PURSUIT_STARTUP_MS: the run is refused
+    # at its end anyway).
     healthcheck:
-      test: ["CMD-SHELL", "test $$(( $$(date +%s) - $$(stat -c %Y /data/results/trace.jsonl) )) -lt 30"]
+      test: ["CMD-SHELL", "test $$(( $$(date +%s) - $$(stat -c %Y /data/results/trace.jsonl.tmp 2>/dev/null || echo 0) )) -lt 30"]
       interval: 5s
       timeout: 3s
       retries: 3

@@ -37,7 +37,8 @@ commands:
                     \$PURSUIT_DEBIAN_MIRROR, default $MIRROR, and \$PURSUIT_DEBIAN_SECURITY_MIRROR),
                     and debian:bookworm-slim from it as Debian's slim images are made: no manuals,
                     documentation but the copyright files, info pages or translations, also in the
-                    packages installed on it later (/etc/dpkg/dpkg.cfg.d/pursuit-slim)
+                    packages installed on it later (/etc/dpkg/dpkg.cfg.d/pursuit-slim), and apt's
+                    downloads and caches deleted after each use (/etc/apt/apt.conf.d/docker-clean)
   status            say whether it runs, in which mode, and which images it holds
   env               print DOCKER_HOST=unix://$SOCKET (for: export "\$($prog env)")
 
@@ -160,6 +161,12 @@ path-include=/usr/share/doc/*/copyright
 path-exclude=/usr/share/info/*
 path-exclude=/usr/share/locale/*
 path-exclude=/usr/share/lintian/*'
+SLIM_RECIPE=2  # raise it when the recipe below changes
+# And apt keeps neither the packages it downloaded nor its binary caches (as in Debian's images).
+SLIM_APT_CFG='DPkg::Post-Invoke { "rm -f /var/cache/apt/archives/*.deb /var/cache/apt/archives/partial/*.deb /var/cache/apt/*.bin || true"; };
+APT::Update::Post-Invoke { "rm -f /var/cache/apt/archives/*.deb /var/cache/apt/archives/partial/*.deb /var/cache/apt/*.bin || true"; };
+Dir::Cache::pkgcache "";
+Dir::Cache::srcpkgcache "";'
 
 make_base() {
   local tmp
@@ -177,22 +184,26 @@ make_base() {
       { rm -rf "$tmp"; fail "docker import of the base image failed"; }
     rm -rf "$tmp"
   fi
-  if ! docker_cli image inspect debian:bookworm-slim >/dev/null 2>&1; then
+  # The label says which recipe made it: a slim base of an older recipe is made again.
+  if [ "$(docker_cli image inspect -f '{{index .Config.Labels "io.pursuit.slim"}}' debian:bookworm-slim 2>/dev/null)" \
+       != "$SLIM_RECIPE" ]; then
     say "making debian:bookworm-slim from debian:bookworm"
     local id
     id=$(docker_cli create --network none debian:bookworm bash -c "
       set -e
       printf '%s\n' \"\$1\" > /etc/dpkg/dpkg.cfg.d/pursuit-slim
+      printf '%s\n' \"\$2\" > /etc/apt/apt.conf.d/docker-clean
       find /usr/share/doc -mindepth 1 -not -name copyright -not -type d -delete
       find /usr/share/doc -mindepth 1 -type d -empty -delete
       rm -rf /usr/share/man/* /usr/share/info/* /usr/share/locale/* /usr/share/lintian/* /var/cache/apt/*.bin
-    " slim "$SLIM_DPKG_CFG") || fail "docker create of the slim base failed"
+    " slim "$SLIM_DPKG_CFG" "$SLIM_APT_CFG") || fail "docker create of the slim base failed"
     if ! docker_cli start -a "$id" >&2; then
       docker_cli rm -f "$id" >/dev/null 2>&1 || true
       fail "slimming the base image failed"
     fi
     # export | import: one layer, so what was deleted is gone from the image, not only hidden.
-    docker_cli export "$id" | docker_cli import --change 'CMD ["bash"]' - debian:bookworm-slim >/dev/null ||
+    docker_cli export "$id" |
+      docker_cli import --change 'CMD ["bash"]' --change "LABEL io.pursuit.slim=$SLIM_RECIPE" - debian:bookworm-slim >/dev/null ||
       { docker_cli rm -f "$id" >/dev/null 2>&1; fail "docker import of the slim base failed"; }
     docker_cli rm -f "$id" >/dev/null
   fi

@@ -212,8 +212,8 @@ set_tests_properties(docker.compose_config PROPERTIES LABELS unit TIMEOUT 120 SK
 
 # docker/ on a real Docker engine (scripts/docker-engine.sh): the images of both vendors are built once (the
 # second tree's builds are the engine's cache), then every compose case runs on them (tests/docker/compose_run.sh).
-# One engine: the cases take it in turn (RESOURCE_LOCK), in build mode for the images and in a network
-# namespace of each case's own for compose.
+# One engine: the cases take it in turn (RESOURCE_LOCK; docker.package_install too), in build mode for the
+# images and in a network namespace of each case's own for compose.
 set(PURSUIT_OTHER_DDS cyclonedds)
 if(PURSUIT_DDS STREQUAL "cyclonedds")
   set(PURSUIT_OTHER_DDS fastdds)
@@ -222,7 +222,8 @@ function(pursuit_docker_test name)  # pursuit_docker_test(NAME ARGS... [FIXTURE_
   cmake_parse_arguments(PARSE_ARGV 1 arg "FIXTURE_SETUP" "" "")
   add_test(NAME docker.${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker/compose_run.sh
            --exe $<TARGET_FILE:pursuit> ${arg_UNPARSED_ARGUMENTS})
-  set_tests_properties(docker.${name} PROPERTIES LABELS docker TIMEOUT 1800 SKIP_RETURN_CODE 77
+  # RUN_SERIAL: an image build takes both cores, and a compose run is 13 DDS processes with timing of their own.
+  set_tests_properties(docker.${name} PROPERTIES LABELS docker TIMEOUT 1800 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
                        RESOURCE_LOCK docker_engine)
   if(arg_FIXTURE_SETUP)
     set_tests_properties(docker.${name} PROPERTIES FIXTURES_SETUP docker_images)
@@ -258,4 +259,4 @@ add_test(NAME docker.package_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/do
          --build-dir ${PROJECT_BINARY_DIR} --vendor ${PURSUIT_DDS} --engine ${PROJECT_SOURCE_DIR}/scripts/docker-engine.sh
          --example ${PROJECT_SOURCE_DIR}/examples/solve_coalition --work ${CMAKE_CURRENT_BINARY_DIR}/package_install ${package_plugin})
 set_tests_properties(docker.package_install PROPERTIES LABELS docker TIMEOUT 1200 SKIP_RETURN_CODE 77
-                     RESOURCE_LOCK docker_engine)
+                     RUN_SERIAL TRUE RESOURCE_LOCK docker_engine)
