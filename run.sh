@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 
-PACKAGES=(cmake g++ make python3 iproute2 nftables util-linux docker-compose libeigen3-dev libspdlog-dev libyaml-cpp-dev nlohmann-json3-dev
+PACKAGES=(cmake g++ make python3 iproute2 nftables util-linux docker.io docker-compose mmdebstrap libeigen3-dev libspdlog-dev libyaml-cpp-dev nlohmann-json3-dev
           libcli11-dev libgtest-dev libbenchmark-dev gnuplot-nox
           libfastrtps-dev fastddsgen fastdds-tools cyclonedds-dev cyclonedds-tools openssl libssl-dev
           clang-14 libclang-rt-14-dev llvm-14  # libFuzzer, the sanitizers' runtimes, llvm-symbolizer
@@ -19,7 +19,9 @@ usage: ./run.sh COMMAND
   demo    the paper experiment over DDS: the world and 12 agent processes, 40 fixed-start episodes of
           YAMAM with Q-learning, then 40 of AGR with shortest (the paper's pairing), one Table 1 beside the
           paper's values, and the figures (pursuit report) in out/demo
-  test    build both vendors (build/fastdds, build/cyclonedds) and run the whole ctest in each; then, with
+  test    build both vendors (build/fastdds, build/cyclonedds) and run the whole ctest in each (with the
+          label docker: both images built and every compose case run on the engine of
+          scripts/docker-engine.sh, and the Debian packages installed in a container); then, with
           clang, each fuzz target for a few seconds (build/fuzz), the unit tests under AddressSanitizer and
           UndefinedBehaviorSanitizer (build/asan), the bus and runtime tests and one DDS run under
           ThreadSanitizer (build/tsan): docs/reliability.md

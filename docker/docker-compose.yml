@@ -6,6 +6,9 @@
 #   PURSUIT_DDS=cyclonedds docker-compose up --build        # Cyclone DDS image (pursuit:cyclonedds)
 #   docker-compose up --exit-code-from world                # stop everything when the world is done
 #
+# The world's flags from the environment: PURSUIT_EPISODES (default 40), PURSUIT_STARTUP_MS (how long it
+# waits for every agent before it refuses the run; 120000) and PURSUIT_MIN_TICK_MS (its pace; 0).
+#
 # The results (results.json, trace.jsonl) go to the named volume `results`, mounted at /data:
 #   docker cp "$(docker-compose ps -q world)":/data/results ./out
 # A bind mount (`./out:/data`) works too, but the containers run as the non-root user `pursuit`, so the
@@ -62,9 +65,12 @@ services:
               "--domain", "0"]
     scale: 10
     depends_on: [world]
-    # exit 1: the claimed id collided with another agent's, or the world refused the run; worth a new
-    # start. 2 (bad arguments, a scenario that differs from the world's) is not, but on-failure cannot tell
-    # them apart, hence the bound. (An agent that hears no world waits, warning every 10 s.)
+    # A container whose process dies (a crash, the OOM killer, exit 1: its id collided with another
+    # agent's; 3: no world) is started again; its agent takes a free id and joins at the next episode.
+    # 2 (bad arguments, a scenario that differs from the world's) is not worth it, but on-failure cannot
+    # tell them apart, hence the bound. `docker kill` and `docker stop` are manual stops: Docker does not
+    # restart those. After the world refused the run its agents exit 1 and are restarted in vain: run a
+    # finite experiment with `docker-compose up --exit-code-from world`, which stops them with the world.
     restart: on-failure:5
 
   evader:
