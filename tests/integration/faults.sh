@@ -41,61 +41,10 @@ limit=90  # the watchdog: every process of the namespace is killed after this ma
 # it did not always once Q-learning caught faster (episode 1 ends ~40 ticks after the kill): 50 ms.
 tick_ms=10
 [ "$case_name" = rejoin ] && tick_ms=50
-watchdog=""
-failed=0
-cleanup() {
-  [ -n "$watchdog" ] && kill "$watchdog" 2>/dev/null || true
-  ip netns pids "$ns" 2>/dev/null | xargs -r kill -9 2>/dev/null || true
-  ip netns del "$ns" 2>/dev/null || true
-  if [ "$failed" -ne 0 ] && [ -f "$work/world.err" ]; then
-    echo "--- world stderr (last lines):" >&2; tail -n 25 "$work/world.err" >&2
-  fi
-  if [ -n "${PURSUIT_KEEP_WORK:-}" ]; then echo "faults.sh: kept $work" >&2; else rm -rf "$work"; fi
-}
-trap cleanup EXIT
-if ! ip netns add "$ns" 2>/dev/null; then
-  echo "faults.sh: cannot create a network namespace (needs root and iproute2): skipped" >&2
-  exit 77
-fi
-ip netns exec "$ns" ip link set lo up
-( trap 'kill "$sleeper" 2>/dev/null; exit 0' TERM
-  sleep "$limit" & sleeper=$!
-  wait "$sleeper"
-  echo "faults.sh: watchdog: $case_name still running after $limit s; killing it" >&2
-  ip netns pids "$ns" 2>/dev/null | xargs -r kill -9 2>/dev/null ) > /dev/null &
-watchdog=$!
-
-fail() { failed=1; echo "faults.sh: $case_name FAILED: $*" >&2; exit 1; }
-check() { echo "  ok: $*"; }
-now_ms() { echo $(( $(date +%s%N) / 1000000 )); }
-# Fast DDS as config/fastdds/localhost.xml, without shared memory: a process killed with SIGKILL leaves its
-# shared-memory port behind, and the process restarted in its place (same participant index, same port)
-# was seen deaf for more than 10 s (docs/decisions.md). UDP through 127.0.0.1 only.
-cat > "$work/fastdds-udp.xml" <<'XML'
-<?xml version="1.0" encoding="UTF-8" ?>
-<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
-  <transport_descriptors>
-    <transport_descriptor>
-      <transport_id>pursuit_udp</transport_id>
-      <type>UDPv4</type>
-      <maxInitialPeersRange>64</maxInitialPeersRange>
-    </transport_descriptor>
-  </transport_descriptors>
-  <participant profile_name="pursuit_localhost_udp" is_default_profile="true">
-    <rtps>
-      <userTransports><transport_id>pursuit_udp</transport_id></userTransports>
-      <useBuiltinTransports>false</useBuiltinTransports>
-      <builtin>
-        <initialPeersList><locator><udpv4><address>127.0.0.1</address></udpv4></locator></initialPeersList>
-      </builtin>
-    </rtps>
-  </participant>
-</profiles>
-XML
-# Replaces the (sub)shell by COMMAND in the namespace: `ip netns exec` and `env` exec too, so that in
-# `( on ... ) &` $! is the pid of the pursuit process itself, the one a test kills.
-on() { exec ip netns exec "$ns" env FASTRTPS_DEFAULT_PROFILES_FILE="$work/fastdds-udp.xml" \
-         CYCLONEDDS_URI="file://$root/config/cyclonedds/localhost.xml" "$@"; }
+script=faults.sh fail_log="$work/world.err"
+# The namespace with its watchdog and cleanup, fail, check, now_ms, on, wait_until, trace_now.
+# shellcheck source=harness.sh
+source "$root/tests/integration/harness.sh"
 
 declare -A pid_of   # agent id (or "world") → pid
 declare -A status_of  # → exit status, once collected
@@ -133,14 +82,6 @@ ended() {
   wait "${pid_of[$who]}" || rc=$?
   status_of[$who]=$rc
 }
-# wait_until SECONDS COMMAND...: polls COMMAND every 50 ms; false when SECONDS pass first.
-wait_until() {
-  local deadline=$(( $(now_ms) + $1 * 1000 )); shift
-  until "$@"; do
-    [ "$(now_ms)" -gt "$deadline" ] && return 1
-    sleep 0.05
-  done
-}
 all_ended() { local who; for who in "$@"; do ended "$who" || return 1; done; }
 # The world's last complete trace line as "EPISODE TICK", or nothing before the first (cheap: polled).
 trace_tick() {
@@ -148,15 +89,6 @@ trace_tick() {
   line="$(tail -n 2 "$work/out/trace.jsonl.tmp" 2>/dev/null | grep '}$' | tail -n 1)" || true
   [[ "$line" =~ ^\{\"episode\":([0-9]+),\"tick\":([0-9]+), ]] && echo "${BASH_REMATCH[1]} ${BASH_REMATCH[2]}"
   return 0
-}
-# The world's last complete trace line as "EPISODE TICK P P ...": its pursuers in groups (role 0, group
-# >= 0, from the agents' [id, role, x, y, group]); nothing before the first line.
-trace_now() {
-  local line ids
-  line="$(tail -n 2 "$work/out/trace.jsonl.tmp" 2>/dev/null | grep '}$' | tail -n 1)" || true
-  [[ "$line" =~ ^\{\"episode\":([0-9]+),\"tick\":([0-9]+), ]] || return 0
-  ids="$(grep -oE '\[[0-9]+,0,[0-9]+,[0-9]+,[0-9]+\]' <<< "$line" | cut -d, -f1 | tr -d '[' | tr '\n' ' ')" || true
-  echo "${BASH_REMATCH[1]} ${BASH_REMATCH[2]} $ids"
 }
 at_tick() {  # the trace has reached tick $want_tick of episode $want_episode (or a later episode)
   local line e t; line="$(trace_tick)"

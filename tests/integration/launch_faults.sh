@@ -48,80 +48,17 @@ tick_ms=20
 work="$(mktemp -d "${TMPDIR:-/tmp}/pursuit-launch-$case_name.XXXXXX")"
 ns="pursuit-launch-$$-$RANDOM"
 limit=100  # the watchdog: every process of the namespace is killed after this many seconds
-watchdog=""
-failed=0
-cleanup() {
-  [ -n "$watchdog" ] && kill "$watchdog" 2>/dev/null || true
-  ip netns pids "$ns" 2>/dev/null | xargs -r kill -9 2>/dev/null || true
-  ip netns del "$ns" 2>/dev/null || true
-  if [ "$failed" -ne 0 ] && [ -f "$work/launch.err" ]; then
-    echo "--- launch stderr (last lines):" >&2; tail -n 30 "$work/launch.err" >&2
-  fi
-  if [ -n "${PURSUIT_KEEP_WORK:-}" ]; then echo "launch_faults.sh: kept $work" >&2; else rm -rf "$work"; fi
-}
-trap cleanup EXIT
-if ! ip netns add "$ns" 2>/dev/null; then
-  echo "launch_faults.sh: cannot create a network namespace (needs root and iproute2): skipped" >&2
-  exit 77
-fi
-ip netns exec "$ns" ip link set lo up
-( trap 'kill "$sleeper" 2>/dev/null; exit 0' TERM
-  sleep "$limit" & sleeper=$!
-  wait "$sleeper"
-  echo "launch_faults.sh: watchdog: $case_name still running after $limit s; killing it" >&2
-  ip netns pids "$ns" 2>/dev/null | xargs -r kill -9 2>/dev/null ) > /dev/null &
-watchdog=$!
+script=launch_faults.sh fail_log="$work/launch.err"
+# The namespace with its watchdog and cleanup, fail, check, now_ms, on, wait_until, trace_now.
+# shellcheck source=harness.sh
+source "$root/tests/integration/harness.sh"
 
-fail() { failed=1; echo "launch_faults.sh: $case_name FAILED: $*" >&2; exit 1; }
-check() { echo "  ok: $*"; }
-now_ms() { echo $(( $(date +%s%N) / 1000000 )); }
-# Fast DDS over UDP through 127.0.0.1 only, as in faults.sh: a process restarted after SIGKILL in place of
-# one that used shared memory was seen deaf (docs/decisions.md).
-cat > "$work/fastdds-udp.xml" <<'XML'
-<?xml version="1.0" encoding="UTF-8" ?>
-<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
-  <transport_descriptors>
-    <transport_descriptor>
-      <transport_id>pursuit_udp</transport_id>
-      <type>UDPv4</type>
-      <maxInitialPeersRange>64</maxInitialPeersRange>
-    </transport_descriptor>
-  </transport_descriptors>
-  <participant profile_name="pursuit_localhost_udp" is_default_profile="true">
-    <rtps>
-      <userTransports><transport_id>pursuit_udp</transport_id></userTransports>
-      <useBuiltinTransports>false</useBuiltinTransports>
-      <builtin>
-        <initialPeersList><locator><udpv4><address>127.0.0.1</address></udpv4></locator></initialPeersList>
-      </builtin>
-    </rtps>
-  </participant>
-</profiles>
-XML
-
-# wait_until SECONDS COMMAND...: polls COMMAND every 50 ms; false when SECONDS pass first.
-wait_until() {
-  local deadline=$(( $(now_ms) + $1 * 1000 )); shift
-  until "$@"; do
-    [ "$(now_ms)" -gt "$deadline" ] && return 1
-    sleep 0.05
-  done
-}
 launch_status=""
 launch_ended() {  # collects launch's exit status once it has ended
   [ -n "$launch_status" ] && return 0
   kill -0 "$launch_pid" 2>/dev/null && return 1
   local rc=0; wait "$launch_pid" 2>/dev/null || rc=$?  # no "Killed" line of the shell for launch_killed
   launch_status=$rc
-}
-# The world's last complete trace line as "EPISODE TICK P P ...": its pursuers in groups (role 0, group
-# >= 0); nothing before the first line.
-trace_now() {
-  local line ids
-  line="$(tail -n 2 "$work/out/trace.jsonl.tmp" 2>/dev/null | grep '}$' | tail -n 1)" || true
-  [[ "$line" =~ ^\{\"episode\":([0-9]+),\"tick\":([0-9]+), ]] || return 0
-  ids="$(grep -oE '\[[0-9]+,0,[0-9]+,[0-9]+,[0-9]+\]' <<< "$line" | cut -d, -f1 | tr -d '[' | tr '\n' ' ')" || true
-  echo "${BASH_REMATCH[1]} ${BASH_REMATCH[2]} $ids"
 }
 at_tick_5() {
   local e t; read -r e t _ <<< "$(trace_now)"
@@ -141,10 +78,8 @@ cmdline() { tr '\0' ' ' < "/proc/$1/cmdline"; }
 start_launch() {  # start_launch [ARGS...]: launch with these options too, in the background
   local args=(--log-level warn launch --scenario "$scenario" --episodes "$episodes" --domain "$domain"
               --out "$work/out" --min-tick-ms "$tick_ms" --timeout 80 --quiet "$@")
-  # `exec`s all the way down, so that $! is launch itself.
-  ( exec ip netns exec "$ns" env FASTRTPS_DEFAULT_PROFILES_FILE="$work/fastdds-udp.xml" \
-      CYCLONEDDS_URI="file://$root/config/cyclonedds/localhost.xml" "$exe" "${args[@]}" ) \
-    > "$work/launch.out" 2> "$work/launch.err" &
+  # `exec`s all the way down (on), so that $! is launch itself.
+  ( on "$exe" "${args[@]}" ) > "$work/launch.out" 2> "$work/launch.err" &
   launch_pid=$!
 }
 reach_tick_5() {
