@@ -139,7 +139,7 @@ start_engine() {  # start_engine MODE (host | netns:NS)
   # setsid: the engine outlives the shell that started it (and its Ctrl-C); the log keeps its reasons.
   # 9>&-: it must not inherit the lock of this command.
   setsid "${prefix[@]}" dockerd "${args[@]}" >"$STATE/dockerd.log" 2>&1 < /dev/null 9>&- &
-  echo "$mode" > "$STATE/mode"
+  echo "$mode $DATA" > "$STATE/mode"
   for ((i = 0; i < START_TIMEOUT * 10; i++)); do
     answers && return 0
     if [ $i -gt 20 ] && ! running_pid >/dev/null && ! pgrep -f -- "--pidfile $STATE/dockerd.pid" >/dev/null; then
@@ -230,7 +230,8 @@ case "$cmd" in
     need_root
     install_missing
     locked
-    if running_pid >/dev/null && [ "$(cat "$STATE/mode" 2>/dev/null)" = "$want" ] && answers; then
+    # The same mode on the same data root: nothing to do.
+    if running_pid >/dev/null && [ "$(cat "$STATE/mode" 2>/dev/null)" = "$want $DATA" ] && answers; then
       :
     else
       stop_engine
@@ -252,7 +253,8 @@ case "$cmd" in
     ;;
   status)
     if pid=$(running_pid) && answers; then
-      echo "running: pid $pid, mode $(cat "$STATE/mode" 2>/dev/null), socket unix://$SOCKET, data $DATA"
+      read -r mode data < "$STATE/mode" || true
+      echo "running: pid $pid, mode $mode, socket unix://$SOCKET, data ${data:-?}"
       docker_cli image ls --format '  {{.Repository}}:{{.Tag}} {{.Size}}'
     else
       echo "not running (socket unix://$SOCKET, data $DATA)"
