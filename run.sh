@@ -125,14 +125,12 @@ case "${1:-}" in
         --coalition "$method" --domain 11 --out "out/demo/$method" --timeout 600 > /dev/null
       # launch exits 0 when agents died during the run (results.json lost[]); Table 1 is the paper's
       # experiment with all 12 agents only.
-      python3 - "out/demo/$method/results.json" "$method" <<'PY'
-import json, sys
-lost = json.load(open(sys.argv[1])).get("lost", [])
-if lost:
-    who = ", ".join(f"{l['role']} {l['agent']} (episode {l['episode']}, tick {l['tick']}, {l['reason']})" for l in lost)
-    sys.exit(f"run.sh: the {sys.argv[2]} run lost agents: {who}; its episodes were not played by all 12 "
-             f"agents, so its Table 1 would not be the paper's experiment: demo failed (see {sys.argv[1]})")
-PY
+      lost="$(python3 bench/lost_agents.py "out/demo/$method/results.json")"
+      if [ -n "$lost" ]; then
+        echo "run.sh: the $method run lost agents: $lost; its episodes were not played by all 12 agents, so its" \
+          "Table 1 would not be the paper's experiment: demo failed (see out/demo/$method/results.json)" >&2
+        exit 1
+      fi
     done
     build/fastdds/cli/pursuit report --run out/demo --scenario scenarios/paper.yaml
     ;;

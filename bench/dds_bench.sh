@@ -50,15 +50,7 @@ rss_watch() {  # RSS (kB) of the agent processes, twice a second, while a launch
   done
 }
 
-# lost_agents RESULTS: nothing when results.json lost no agent; otherwise which, e.g. "pursuer 3 (episode 1,
-# tick 57, lease)". launch exits 0 when agents died during the run (they are in lost[]).
-lost_agents() {
-  python3 - "$1" <<'PY'
-import json, sys
-lost = json.load(open(sys.argv[1])).get("lost", [])
-print(", ".join(f"{l['role']} {l['agent']} (episode {l['episode']}, tick {l['tick']}, {l['reason']})" for l in lost))
-PY
-}
+lost_agents() { python3 "$root/bench/lost_agents.py" "$1"; }  # RESULTS: empty, or which agents the run lost
 
 launch() {  # vendor scenario out
   in_ns "$root/build/$1/cli/pursuit" --log-level error launch --scenario "$2" --episodes "$episodes" --domain 21 \

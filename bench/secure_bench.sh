@@ -18,15 +18,7 @@ ip netns add "$ns"
 ip netns exec "$ns" ip link set lo up
 "$root/scripts/make-certs.sh" --out "$work/certs" > /dev/null
 
-# lost_agents RESULTS: nothing when results.json lost no agent; otherwise which, e.g. "pursuer 3 (episode 1,
-# tick 57, lease)".
-lost_agents() {
-  python3 - "$1" <<'PY'
-import json, sys
-lost = json.load(open(sys.argv[1])).get("lost", [])
-print(", ".join(f"{l['role']} {l['agent']} (episode {l['episode']}, tick {l['tick']}, {l['reason']})" for l in lost))
-PY
-}
+lost_agents() { python3 "$root/bench/lost_agents.py" "$1"; }  # RESULTS: empty, or which agents the run lost
 
 rows="$work/rows.jsonl"
 for ((run = 1; run <= runs; run++)); do

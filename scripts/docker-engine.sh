@@ -87,6 +87,8 @@ running_pid() {  # prints dockerd's pid when the one this script started still r
   echo "$pid"
 }
 
+alive() { [ -r "/proc/$1/stat" ] && [ "$(awk '{ print $3 }' "/proc/$1/stat")" != Z ]; }  # not a zombie
+
 answers() { docker_cli version --format '{{.Server.Version}}' >/dev/null 2>&1; }
 
 stop_engine() {
@@ -139,15 +141,15 @@ start_engine() {  # start_engine MODE (host | netns:NS)
   # setsid: the engine outlives the shell that started it (and its Ctrl-C); the log keeps its reasons.
   # 9>&-: it must not inherit the lock of this command.
   setsid "${prefix[@]}" dockerd "${args[@]}" >"$STATE/dockerd.log" 2>&1 < /dev/null 9>&- &
+  # A background job is no group leader, so setsid does not fork and nsenter execs: this is dockerd's pid.
+  pid=$!
   echo "$mode $DATA" > "$STATE/mode"
   for ((i = 0; i < START_TIMEOUT * 10; i++)); do
     answers && return 0
-    if [ $i -gt 20 ] && ! running_pid >/dev/null && ! pgrep -f -- "--pidfile $STATE/dockerd.pid" >/dev/null; then
-      break
-    fi
+    alive "$pid" || break  # it stopped: its log says why
     sleep 0.1
   done
-  say "dockerd did not answer on $SOCKET within ${START_TIMEOUT} s; the end of its log ($STATE/dockerd.log):"
+  say "dockerd stopped, or did not answer on $SOCKET within ${START_TIMEOUT} s; the end of its log ($STATE/dockerd.log):"
   tail -n 15 "$STATE/dockerd.log" >&2 || true
   stop_engine
   exit 1

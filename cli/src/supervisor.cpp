@@ -240,9 +240,9 @@ class Supervisor {
     for (Child& c : children_) {
       if (!c.pending_report) continue;
       const auto& [head, due] = *c.pending_report;
+      const auto& limit = args_.restart.max_restarts;  // set whenever an on-failure agent gets here
       const std::string used_up =
-          args_.restart.on_failure ? "--restart on-failure:" + std::to_string(*args_.restart.max_restarts) + " used up"
-                                   : "";
+          args_.restart.on_failure && limit ? "--restart on-failure:" + std::to_string(*limit) + " used up" : "";
       if (begun())
         std::cerr << head << "; the run goes on without it (the world declares it lost after --lease-ms"
                   << (used_up.empty() ? "" : "; " + used_up) << ")\n";
