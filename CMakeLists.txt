@@ -42,7 +42,9 @@ find_package(CLI11 REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+add_subdirectory(core)
 add_subdirectory(world)
+add_subdirectory(protocol)
 add_subdirectory(coordinator)
 add_subdirectory(agents)
 add_subdirectory(dds)

@@ -8,6 +8,7 @@
 #include "pursuit/coordinator/coalition.hpp"
 #include "pursuit/world/rng.hpp"
 
+namespace proto = pursuit::protocol;
 namespace c = pursuit::coordinator;
 
 namespace {
@@ -69,7 +70,7 @@ void addTiedGroups(c::CoalitionProblem& p, int groups, bool near) {
       std::swap(candidates[k], candidates[k + rng.below(static_cast<std::uint32_t>(candidates.size()) - k)]);
     std::vector<std::uint32_t> members(candidates.begin(), candidates.begin() + e.required);
     std::sort(members.begin(), members.end());
-    const bool listed = std::any_of(p.tying.begin(), p.tying.end(), [&](const c::TyingEntry& t) {
+    const bool listed = std::any_of(p.tying.begin(), p.tying.end(), [&](const proto::TyingEntry& t) {
       return t.evader == e.id && t.pursuers == members;
     });
     if (!listed) p.tying.push_back({e.id, members, 0.3 + 0.7 * rng.uniform()});

@@ -12,5 +12,5 @@ add_library(pursuit_coordinator
 )
 add_library(pursuit::coordinator ALIAS pursuit_coordinator)
 target_include_directories(pursuit_coordinator PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(pursuit_coordinator PUBLIC pursuit::world)
+target_link_libraries(pursuit_coordinator PUBLIC pursuit::protocol pursuit::world)
 pursuit_export_module(pursuit_coordinator)

@@ -4,7 +4,7 @@ add_library(pursuit_bus
 )
 add_library(pursuit::bus ALIAS pursuit_bus)
 target_include_directories(pursuit_bus PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(pursuit_bus PUBLIC pursuit::coordinator)
+target_link_libraries(pursuit_bus PUBLIC pursuit::protocol)
 pursuit_export_module(pursuit_bus)
 
 # The wire types and the backend of the vendor chosen by PURSUIT_DDS; nothing else includes a vendor header.

@@ -9,5 +9,5 @@ add_library(pursuit_world
 )
 add_library(pursuit::world ALIAS pursuit_world)
 target_include_directories(pursuit_world PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(pursuit_world PRIVATE yaml-cpp)
+target_link_libraries(pursuit_world PUBLIC pursuit::core PRIVATE yaml-cpp)
 pursuit_export_module(pursuit_world)

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "pursuit/agents/capture_slots.hpp"
+#include "pursuit/core/ids.hpp"
 #include "pursuit/coordinator/skills.hpp"
 
 namespace pursuit::agents {
@@ -30,9 +31,6 @@ void PursuerAgent::setRole(std::int64_t evader, std::vector<std::uint32_t> membe
 }
 
 namespace {
-bool contains(const std::vector<std::uint32_t>& ids, std::uint32_t id) {
-  return std::find(ids.begin(), ids.end(), id) != ids.end();
-}
 // The move that took an agent from `from` to `to` in one tick, if any.
 std::optional<world::Action> moveBetween(world::Cell from, world::Cell to) {
   for (world::Action a : world::kAllActions)
@@ -96,8 +94,8 @@ double PursuerAgent::observe(const world::Game& after, const world::TickReport& 
   const int distance_after = guideTowards(after, now, *target_, distances).distance;
   ++skills_.tasks_affected;
   if (distance_after < distance_before_ || now == *target_) ++skills_.tasks_achieved;
-  const double r = rewardOf(before_, now, *target_, contains(report.refused, id_),
-                            contains(report.captured, static_cast<std::uint32_t>(evader_)), distances);
+  const double r = rewardOf(before_, now, *target_, listedIn(report.refused, id_),
+                            listedIn(report.captured, static_cast<std::uint32_t>(evader_)), distances);
   planner_->reward(r);
   learnFromPeers(after, report, distances);
   return r;
@@ -108,12 +106,12 @@ void PursuerAgent::learnFromPeers(const world::Game& after, const world::TickRep
   for (const PeerSituation& peer : peers_) {
     const int k = after.indexOf(peer.id);
     if (k < 0 || !after.agents()[k].active) continue;  // lost with this tick
-    if (contains(report.refused, peer.id)) continue;   // the move it asked for is not in the state
+    if (listedIn(report.refused, peer.id)) continue;   // the move it asked for is not in the state
     const world::Cell now = after.agents()[k].pos;
     const auto move = moveBetween(peer.input.self, now);
     if (!move) continue;
     const coordinator::Group& group = coalition_[peer.group];
-    const bool captured = contains(report.captured, group.evader);
+    const bool captured = listedIn(report.captured, group.evader);
     ObservedMove seen{peer.input, *move, rewardOf(peer.input.self, now, peer.input.target, false, captured, distances),
                       captured ? std::nullopt : situationOf(after, peer.id, group, distances)};
     planner_->learnFrom(seen);

@@ -127,23 +127,23 @@ int runLaunch(const LaunchArgs& args) {
   auto loaded = world::loadScenarioFile(args.scenario);
   if (!loaded) {
     std::cerr << "pursuit launch: " << loaded.error().message << "\n";
-    return 2;
+    return kUsageError;
   }
   const world::Scenario& scenario = loaded.value();
   for (const std::string& spec : args.agent_exes) {
     const std::string path = spec.substr(spec.find('=') == std::string::npos ? 0 : spec.find('=') + 1);
     if (access(path.c_str(), X_OK) != 0) {
       std::cerr << "pursuit launch: --agent-exe '" << spec << "': " << path << " is not an executable\n";
-      return 2;
+      return kUsageError;
     }
   }
   const std::string out = args.out.empty() ? "out/launch" : args.out;
   if (auto error = checkLiveness(args.liveness)) {
     std::cerr << "pursuit launch: " << *error << "\n";
-    return 2;
+    return kUsageError;
   }
-  if (!resolveNetworkOrSay(args.network, "launch")) return 2;
-  if (!args.secure.empty() && !securityUsable(args, scenario)) return 2;
+  if (!resolveNetworkOrSay(args.network, "launch")) return kUsageError;
+  if (!args.secure.empty() && !securityUsable(args, scenario)) return kUsageError;
   std::vector<std::string> common = {"--lease-ms", std::to_string(args.liveness.lease_ms)};
   if (!args.secure.empty()) common.insert(common.end(), {"--secure", args.secure});
   const auto network = args.network.arguments();

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "pursuit/cli/exit_codes.hpp"
 #include "pursuit/cli/files.hpp"
 #include "pursuit/cli/process_commands.hpp"
 #include "pursuit/cli/progress.hpp"
@@ -18,7 +19,7 @@
 
 namespace {
 
-constexpr int kUsageError = 2;
+using pursuit::cli::kUsageError;
 
 struct SimArgs {
   std::string scenario;

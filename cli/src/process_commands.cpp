@@ -28,7 +28,6 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 void onSignal(int) { g_stop = 1; }
 
-constexpr int kUsageError = 2;
 constexpr auto kPoll = std::chrono::milliseconds(20);
 
 std::optional<world::Scenario> load(const std::string& path, const char* command) {
@@ -140,11 +139,11 @@ int runWorld(const WorldArgs& args) {
     return kUsageError;
   }
   dds::DdsOptions dds_options{args.domain, "pursuit world", {}, *network, *security};
-  dds_options.writes = dds::TopicSet{}.add(dds::Topic::kMap).add(dds::Topic::kState);  // the world's alone
+  dds_options.writes = dds::TopicSet{}.add(protocol::Topic::kMap).add(protocol::Topic::kState);  // the world's alone
   // Adverts and proposals only as signs of life: during an agreement they are all a pursuer writes (DESIGN §7).
   // The map topic: any map read is another world's (its own are not delivered back), reported and refused.
-  for (dds::Topic t : {dds::Topic::kIntent, dds::Topic::kAdvert, dds::Topic::kProposal, dds::Topic::kCommit,
-                       dds::Topic::kStatus, dds::Topic::kMap})
+  for (protocol::Topic t : {protocol::Topic::kIntent, protocol::Topic::kAdvert, protocol::Topic::kProposal, protocol::Topic::kCommit,
+                       protocol::Topic::kStatus, protocol::Topic::kMap})
     dds_options.topics.add(t);
   auto bus = dds::makeDdsBus(dds_options);
   if (!bus) {
@@ -247,7 +246,7 @@ bool agentId(const AgentArgs& args, const world::Scenario& scenario, std::option
 // Messages that arrive before the agent has joined, for the node once it exists: the coalition topics and
 // the states, not the heartbeats (the next one comes soon), and at most a bounded number.
 void keepEarly(std::deque<dds::Delivery>& early, dds::Delivery m) {
-  if (std::holds_alternative<dds::AgentStatusMsg>(m.message)) return;
+  if (std::holds_alternative<protocol::AgentStatusMsg>(m.message)) return;
   if (early.size() >= 4096) early.pop_front();
   early.push_back(std::move(m));
 }
@@ -279,16 +278,16 @@ int runAgent(const AgentArgs& args) {
   const std::string label = fixed_id ? std::to_string(*fixed_id) : std::string("auto");
   dds::DdsOptions dds_options{args.domain, "pursuit agent " + label, {}, *network, *security};
   // Agents write the agent topics, pursuers the coalition topics too; never the world's (DESIGN §7).
-  dds_options.writes = dds::TopicSet{}.add(dds::Topic::kIntent).add(dds::Topic::kStatus);
+  dds_options.writes = dds::TopicSet{}.add(protocol::Topic::kIntent).add(protocol::Topic::kStatus);
   if (pursuer)
-    dds_options.writes.add(dds::Topic::kAdvert).add(dds::Topic::kProposal).add(dds::Topic::kCommit);
+    dds_options.writes.add(protocol::Topic::kAdvert).add(protocol::Topic::kProposal).add(protocol::Topic::kCommit);
   // Evaders read the map and the state only (and the heartbeats while they claim an id); the coalition
   // topics and the peers' heartbeats concern the pursuers, and every sample read costs a wake-up.
-  dds_options.topics.add(dds::Topic::kMap).add(dds::Topic::kState);
+  dds_options.topics.add(protocol::Topic::kMap).add(protocol::Topic::kState);
   if (pursuer)
-    for (dds::Topic t : {dds::Topic::kAdvert, dds::Topic::kProposal, dds::Topic::kCommit, dds::Topic::kStatus})
+    for (protocol::Topic t : {protocol::Topic::kAdvert, protocol::Topic::kProposal, protocol::Topic::kCommit, protocol::Topic::kStatus})
       dds_options.topics.add(t);
-  if (!fixed_id) dds_options.topics.add(dds::Topic::kStatus);
+  if (!fixed_id) dds_options.topics.add(protocol::Topic::kStatus);
   auto made = dds::makeDdsBus(dds_options);
   if (!made) {
     std::cerr << "pursuit agent: " << made.error().message << "\n";
@@ -301,7 +300,7 @@ int runAgent(const AgentArgs& args) {
   // world's (and so does a malformed one).
   std::optional<dds::Delivery> map;
   auto keep = [&](dds::Delivery d) {
-    const bool is_map = std::holds_alternative<dds::GridMapMsg>(d.message);
+    const bool is_map = std::holds_alternative<protocol::GridMapMsg>(d.message);
     if (is_map && !dds::refusalOf(d.message) && (!map || map->sender == d.sender)) map = std::move(d);
     else keepEarly(early, std::move(d));
   };
@@ -324,9 +323,9 @@ int runAgent(const AgentArgs& args) {
         bus.receiveAll(dds::Clock::now() + kPoll, batch);
         const auto now = dds::Clock::now();
         for (dds::Delivery& d : batch) {
-          if (auto* st = std::get_if<dds::AgentStatusMsg>(&d.message); st && !dds::refusalOf(d.message))
+          if (auto* st = std::get_if<protocol::AgentStatusMsg>(&d.message); st && !dds::refusalOf(d.message))
             claim.handle(*st, now);
-          if (auto* ws = std::get_if<dds::WorldStateMsg>(&d.message); ws && !dds::refusalOf(d.message))
+          if (auto* ws = std::get_if<protocol::WorldStateMsg>(&d.message); ws && !dds::refusalOf(d.message))
             claim.handle(*ws);
           keep(std::move(d));
         }
@@ -343,12 +342,12 @@ int runAgent(const AgentArgs& args) {
     }
 
     // The world's map carries the run's configuration; until it comes, heartbeats say so to the world.
-    dds::AgentStatusMsg waiting;
+    protocol::AgentStatusMsg waiting;
     waiting.agent_id = id;
     waiting.role = static_cast<std::uint8_t>(role);
-    waiting.vendor = bus.vendor().substr(0, dds::bounds::kVendorName);
+    waiting.vendor = bus.vendor().substr(0, protocol::bounds::kVendorName);
     waiting.nonce = nonce;
-    waiting.stage = dds::AgentStage::kWaitingForWorld;
+    waiting.stage = protocol::AgentStage::kWaitingForWorld;
     waiting.scenario_digest = digest;
     const auto heartbeat = std::chrono::milliseconds(args.liveness.heartbeat_ms);
     const auto began = dds::Clock::now();
@@ -392,11 +391,11 @@ int runAgent(const AgentArgs& args) {
       }
     }
     if (stopRequested()) return 130;
-    const auto& world_map = std::get<dds::GridMapMsg>(map->message);
+    const auto& world_map = std::get<protocol::GridMapMsg>(map->message);
     auto settings = runtime::settingsFromWorld(*scenario, world_map, args.seed, args.coalition, args.planner);
     if (!settings) {
       std::cerr << "pursuit agent " << id << ": refusing to join the run: " << settings.error().message << "\n";
-      waiting.stage = dds::AgentStage::kRefused;  // so that the world's report names this agent and why
+      waiting.stage = protocol::AgentStage::kRefused;  // so that the world's report names this agent and why
       for (int i = 0; i < 5 && !stopRequested(); ++i) {  // best effort: five heartbeats, a heartbeat apart
         bus.publish(waiting);
         const auto next = dds::Clock::now() + heartbeat;

@@ -32,7 +32,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr int kUsageError = 2;
 
 struct TickRow {
   std::uint32_t episode = 0, tick = 0;

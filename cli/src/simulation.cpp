@@ -19,11 +19,11 @@ struct Simulator::State {
       : scenario(s), distances(scenario.grid) {
     if (scenario.grid.cellCount() <= kPrecomputedCells) distances.precomputeAll();
     dds::TopicSet agent_topics;
-    for (dds::Topic t : {dds::Topic::kMap, dds::Topic::kState, dds::Topic::kAdvert, dds::Topic::kProposal,
-                         dds::Topic::kCommit})
+    for (protocol::Topic t : {protocol::Topic::kMap, protocol::Topic::kState, protocol::Topic::kAdvert, protocol::Topic::kProposal,
+                         protocol::Topic::kCommit})
       agent_topics.add(t);
     dds::TopicSet world_topics;
-    world_topics.add(dds::Topic::kIntent).add(dds::Topic::kCommit);
+    world_topics.add(protocol::Topic::kIntent).add(protocol::Topic::kCommit);
     runtime::AgentNodeOptions agent_options;
     agent_options.coalition = o.coalition;
     agent_options.seed = o.seed;

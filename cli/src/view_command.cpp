@@ -16,7 +16,7 @@ int runView(const ViewArgs& args) {
   auto security = securityOrSay(args.secure, "view", "view");
   if (!security) return 2;
   dds::DdsOptions options{args.domain, "pursuit view", {}, *network, *security};
-  options.topics.add(dds::Topic::kMap).add(dds::Topic::kState);
+  options.topics.add(protocol::Topic::kMap).add(protocol::Topic::kState);
   options.writes = {};  // an observer writes nothing
   auto bus = dds::makeDdsBus(options);
   if (!bus) {
@@ -28,14 +28,14 @@ int runView(const ViewArgs& args) {
   // participant are refused, logged a line a second at most.
   std::optional<dds::Sender> world;
   bool have_map = false;
-  std::map<dds::Sender, dds::WorldStateMsg> before_map;  // each writer's latest state before the map
+  std::map<dds::Sender, protocol::WorldStateMsg> before_map;  // each writer's latest state before the map
   runtime::RefusalLog refusals("view");
   // Prints a state; an exit code when it ends the view (the run is over, or was refused).
-  auto show = [&](const dds::WorldStateMsg& st) -> std::optional<int> {
+  auto show = [&](const protocol::WorldStateMsg& st) -> std::optional<int> {
     std::cout << "episode " << st.episode << " tick " << st.tick << " task_epoch " << st.task_epoch << " agents "
               << st.agents.size() << " phase " << static_cast<int>(st.phase) << std::endl;
-    if (st.phase == dds::Phase::kRunOver && !args.once) return 0;
-    if (st.phase == dds::Phase::kRefused) {
+    if (st.phase == protocol::Phase::kRunOver && !args.once) return 0;
+    if (st.phase == protocol::Phase::kRefused) {
       std::cerr << "pursuit view: the world refused to start the run (its log says which agents cannot reach which)\n";
       return 1;
     }
@@ -44,22 +44,22 @@ int runView(const ViewArgs& args) {
   while (!stopRequested() && dds::Clock::now() < deadline) {
     auto d = bus.value()->receive(std::min(deadline, dds::Clock::now() + std::chrono::milliseconds(100)));
     if (!d) continue;
-    const dds::Message* m = &d->message;
+    const protocol::Message* m = &d->message;
     if (auto why = dds::refusalOf(*m)) {
-      refusals.refuse(d->sender, "a malformed " + std::string(dds::topicName(dds::topicOf(*m))) + " sample", *why,
+      refusals.refuse(d->sender, "a malformed " + std::string(protocol::topicName(protocol::topicOf(*m))) + " sample", *why,
                       dds::Clock::now());
       continue;
     }
-    if (std::holds_alternative<dds::GridMapMsg>(*m) && !world) world = d->sender;
+    if (std::holds_alternative<protocol::GridMapMsg>(*m) && !world) world = d->sender;
     if (world && d->sender != *world) {
-      if (have_map || std::holds_alternative<dds::GridMapMsg>(*m))
+      if (have_map || std::holds_alternative<protocol::GridMapMsg>(*m))
         refusals.refuse(d->sender, "a sample of a participant that is not the run's world",
                         "the view follows participant " + world->text(), dds::Clock::now());
-      else if (auto* early = std::get_if<dds::WorldStateMsg>(m))
+      else if (auto* early = std::get_if<protocol::WorldStateMsg>(m))
         before_map[d->sender] = *early;
       continue;
     }
-    if (auto* map = std::get_if<dds::GridMapMsg>(m)) {
+    if (auto* map = std::get_if<protocol::GridMapMsg>(m)) {
       int obstacles = 0;
       for (auto c : map->cells) obstacles += c;
       std::cout << "map " << map->width << "x" << map->height << " scenario '" << map->scenario << "' obstacles "
@@ -71,7 +71,7 @@ int runView(const ViewArgs& args) {
       if (auto early = before_map.find(*world); early != before_map.end())
         if (auto code = show(early->second)) return *code;
       before_map.clear();
-    } else if (auto* st = std::get_if<dds::WorldStateMsg>(m)) {  // the map first, then the states
+    } else if (auto* st = std::get_if<protocol::WorldStateMsg>(m)) {  // the map first, then the states
       if (!have_map) {
         before_map[d->sender] = *st;
         continue;

@@ -5,38 +5,10 @@
 #include <cstring>
 
 #include "pursuit/coordinator/agreement.hpp"
+#include "pursuit/core/fnv1a.hpp"
+#include "pursuit/core/ids.hpp"
 
 namespace pursuit::coordinator {
-namespace {
-
-class Fnv {
- public:
-  void add(std::uint64_t v) {
-    for (int b = 0; b < 8; ++b) {
-      h_ ^= (v >> (8 * b)) & 0xFF;
-      h_ *= 0x100000001b3ULL;
-    }
-  }
-  void add(double v) {
-    std::uint64_t bits;
-    std::memcpy(&bits, &v, sizeof bits);
-    add(bits);
-  }
-  std::uint64_t value() const { return h_; }
-
- private:
-  std::uint64_t h_ = 0xcbf29ce484222325ULL;
-};
-
-bool contains(const std::vector<std::uint32_t>& sorted, std::uint32_t id) {
-  return std::binary_search(sorted.begin(), sorted.end(), id);
-}
-
-bool sortedSet(const std::vector<std::uint32_t>& ids) {
-  return std::is_sorted(ids.begin(), ids.end()) && std::adjacent_find(ids.begin(), ids.end()) == ids.end();
-}
-
-}  // namespace
 
 CoalitionProblem Agreement::problemOf(const EpochInputs& inputs, const std::vector<SkillAdvertMsg>& adverts) {
   CoalitionProblem p;
@@ -66,29 +38,21 @@ CoalitionProblem Agreement::problemOf(const EpochInputs& inputs, const std::vect
   return p;
 }
 
+// Every list is length-prefixed (Fnv1a::ids, and the counts of adverts and tying entries), so that two
+// different views cannot hash alike by moving ids from one list to the next.
 std::uint64_t Agreement::viewDigest(std::uint32_t epoch, const std::vector<SkillAdvertMsg>& adverts) {
-  Fnv h;
-  h.add(static_cast<std::uint64_t>(epoch));
+  Fnv1a h;
+  h.word(epoch).word(adverts.size());
   for (const auto& a : adverts) {
-    h.add(static_cast<std::uint64_t>(a.agent_id));
-    h.add(static_cast<std::uint64_t>(a.tasks_achieved));
-    h.add(static_cast<std::uint64_t>(a.tasks_affected));
-    for (const auto& t : a.tying) {
-      h.add(static_cast<std::uint64_t>(t.evader));
-      for (std::uint32_t m : t.pursuers) h.add(static_cast<std::uint64_t>(m));
-      h.add(t.value);
-    }
+    h.word(a.agent_id).word(a.tasks_achieved).word(a.tasks_affected).word(a.tying.size());
+    for (const auto& t : a.tying) h.word(t.evader).ids(t.pursuers).real(t.value);
   }
   return h.value();
 }
 
 std::uint64_t Agreement::coalitionDigest(const Coalition& coalition) {
-  Fnv h;
-  for (const Group& g : coalition.groups) {
-    h.add(static_cast<std::uint64_t>(g.evader));
-    h.add(static_cast<std::uint64_t>(g.pursuers.size()));
-    for (std::uint32_t m : g.pursuers) h.add(static_cast<std::uint64_t>(m));
-  }
+  Fnv1a h;
+  for (const Group& g : coalition.groups) h.word(g.evader).ids(g.pursuers);
   return h.value();
 }
 
@@ -108,12 +72,12 @@ std::optional<std::string> Agreement::invalidAdvert(const SkillAdvertMsg& m) con
   if (m.vote_round < -1 || (m.vote_round >= 0 && static_cast<std::uint32_t>(m.vote_round) >= m.round))
     return "vote of round " + std::to_string(m.vote_round) + " is not earlier than its round " + std::to_string(m.round);
   if (m.vote_round == -1 && !m.vote_view.empty()) return "vote view without a vote";
-  if (m.vote_round >= 0 && (m.vote_view.empty() || !sortedSet(m.vote_view) ||
+  if (m.vote_round >= 0 && (m.vote_view.empty() || !isSortedSet(m.vote_view) ||
                             !std::all_of(m.vote_view.begin(), m.vote_view.end(), [&](std::uint32_t id) { return knownPursuer(id); })))
     return "its vote's view is not a set of known pursuers";
   for (const auto& t : m.tying) {
     if (!(t.value >= 0.0 && t.value <= 1.0)) return "tying value outside [0, 1]";
-    if (!sortedSet(t.pursuers)) return "tying group not a sorted set";
+    if (!isSortedSet(t.pursuers)) return "tying group not a sorted set";
     if (!contains(t.pursuers, m.agent_id)) return "tying entry of a group it was not in";
     for (std::uint32_t id : t.pursuers)
       if (!knownPursuer(id)) return "tying group names unknown pursuer " + std::to_string(id);

@@ -8,9 +8,7 @@
 namespace pursuit::coordinator {
 namespace {
 
-double maxDistance(const CoalitionProblem& p) {
-  return std::hypot(static_cast<double>(p.width - 1), static_cast<double>(p.height - 1));
-}
+double maxDistance(const CoalitionProblem& p) { return world::maxDistance(p.width, p.height); }
 
 // The integer score is TSD (eq. 5) split into what each member adds and what the group's Tying adds:
 // Ω (eq. 1) and Dist (eq. 2) are means over the Ψ_j members and eq. (5) is linear in both, so

@@ -6,9 +6,10 @@
 #include <vector>
 
 #include "pursuit.h"
-#include "pursuit/dds/messages.hpp"
+#include "pursuit/protocol/messages.hpp"
 
 namespace pursuit::dds::cyclonedds {
+using namespace protocol;  // NOLINT(google-build-using-namespace): the messages this backend converts
 
 struct GridMapWire {
   pursuit_GridMap sample{};

@@ -17,6 +17,7 @@
 #include "pursuit/dds/validate.hpp"
 
 namespace pursuit::dds {
+using namespace protocol;  // NOLINT(google-build-using-namespace): the messages this backend carries
 namespace {
 
 template <typename C>

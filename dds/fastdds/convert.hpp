@@ -1,10 +1,11 @@
 // Internal to the Fast DDS backend: the generated wire types to and from the bus messages.
 #pragma once
 
-#include "pursuit/dds/messages.hpp"
+#include "pursuit/protocol/messages.hpp"
 #include "pursuitPubSubTypes.h"
 
 namespace pursuit::dds::fastdds {
+using namespace protocol;  // NOLINT(google-build-using-namespace): the messages this backend converts
 
 ::pursuit::GridMap toWire(const GridMapMsg& m);
 ::pursuit::WorldState toWire(const WorldStateMsg& m);

@@ -6,6 +6,7 @@
 #include "pursuit/dds/bus.hpp"
 
 namespace pursuit::dds {
+using namespace protocol;  // NOLINT(google-build-using-namespace): the messages this backend carries
 
 std::string Sender::text() const {
   std::string out;

@@ -16,6 +16,7 @@
 #include "pursuit/coordinator/coalition.hpp"
 #include "pursuit/dds/dds_bus.hpp"
 
+namespace proto = pursuit::protocol;
 namespace c = pursuit::coordinator;
 
 namespace {
@@ -43,7 +44,7 @@ std::string describe(const c::Coalition& coalition) {
   return text + tsd;
 }
 
-using Message = std::variant<c::SkillAdvertMsg, c::RoleProposalMsg, c::RoleCommitMsg>;
+using Message = std::variant<proto::SkillAdvertMsg, proto::RoleProposalMsg, proto::RoleCommitMsg>;
 
 // Every pursuer runs its own Agreement; what one publishes reaches every other one, in order, at once.
 std::vector<c::Agreement> agree(const c::CoalitionProblem& problem) {
@@ -80,9 +81,9 @@ std::vector<c::Agreement> agree(const c::CoalitionProblem& problem) {
       std::visit(
           [&](const auto& m) {
             using M = std::decay_t<decltype(m)>;
-            if constexpr (std::is_same_v<M, c::SkillAdvertMsg>) take(to, agents[to].onAdvert(m, 0));
-            if constexpr (std::is_same_v<M, c::RoleProposalMsg>) take(to, agents[to].onProposal(m, 0));
-            if constexpr (std::is_same_v<M, c::RoleCommitMsg>) take(to, agents[to].onCommit(m, 0));
+            if constexpr (std::is_same_v<M, proto::SkillAdvertMsg>) take(to, agents[to].onAdvert(m, 0));
+            if constexpr (std::is_same_v<M, proto::RoleProposalMsg>) take(to, agents[to].onProposal(m, 0));
+            if constexpr (std::is_same_v<M, proto::RoleCommitMsg>) take(to, agents[to].onCommit(m, 0));
           },
           message);
     }

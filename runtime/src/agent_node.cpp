@@ -76,7 +76,7 @@ struct AgentNode::State {
   std::uint32_t episode = 0;
   std::int64_t last_tick = -1;  // the last state answered (or waiting to be)
   bool acted = false;           // an intent was sent for last_tick
-  std::optional<dds::WorldStateMsg> pending;  // a state to answer once the coalition is committed
+  std::optional<protocol::WorldStateMsg> pending;  // a state to answer once the coalition is committed
   WorldReport pending_report;
   bool done = false;
   std::string failure;  // set once: the map is not the scenario's, another process plays this id
@@ -103,7 +103,7 @@ struct AgentNode::State {
   std::set<std::uint32_t> grid_pursuers;                 // pursuers on the grid in the last world state
   bool agreement_open = false;                           // the agreement is not decided (leases count)
 
-  const world::Game& gameOf(const dds::WorldStateMsg& m) { return games->gameOf(scenario, m); }
+  const world::Game& gameOf(const protocol::WorldStateMsg& m) { return games->gameOf(scenario, m); }
 
   void publish(const coordinator::AgreementOutput& out, Clock::time_point now) {
     for (const auto& why : out.rejected) refuse("a coalition message breaking the agreement's rules", why);
@@ -140,7 +140,7 @@ struct AgentNode::State {
   }
 
   void sendIntent(std::uint32_t tick, world::Action action, const WorldReport& report, Clock::time_point now) {
-    dds::MoveIntentMsg m;
+    protocol::MoveIntentMsg m;
     m.agent_id = id;
     m.episode = episode;
     m.tick = tick;
@@ -154,7 +154,7 @@ struct AgentNode::State {
     last_write = now;
   }
 
-  void startAgreement(const dds::WorldStateMsg& m, Clock::time_point now) {
+  void startAgreement(const protocol::WorldStateMsg& m, Clock::time_point now) {
     coordinator::EpochInputs in;
     in.epoch = m.task_epoch;
     in.width = scenario.grid.width();
@@ -180,8 +180,8 @@ struct AgentNode::State {
     return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::milliseconds>(t.time_since_epoch()).count());
   }
 
-  void onState(const dds::WorldStateMsg& m, Clock::time_point now) {
-    if (m.phase == dds::Phase::kRefused) {
+  void onState(const protocol::WorldStateMsg& m, Clock::time_point now) {
+    if (m.phase == protocol::Phase::kRefused) {
       if (failure.empty()) {
         failure = "the world refused to start the run: not every agent reached every other (its log names them)";
         if (pursuer)
@@ -191,7 +191,7 @@ struct AgentNode::State {
       return;
     }
     if (started_at == Clock::time_point::max()) started_at = now;
-    if (m.phase == dds::Phase::kRunOver) {
+    if (m.phase == protocol::Phase::kRunOver) {
       if (pursuer) pursuer->endRole();
       done = true;
       return;
@@ -224,7 +224,7 @@ struct AgentNode::State {
     last_state = now;
     on_grid = std::any_of(m.agents.begin(), m.agents.end(), [&](auto& a) { return a.agent_id == id; });
     if (!on_grid) return;  // captured, or lost by the world: nothing to answer until the next episode
-    if (m.phase == dds::Phase::kEpisodeOver) {
+    if (m.phase == protocol::Phase::kEpisodeOver) {
       if (pursuer) pursuer->endRole();
       sendIntent(m.tick, world::Action::kStay, report, now);
       acted = true;
@@ -244,7 +244,7 @@ struct AgentNode::State {
 
   // A pursuer of the epoch missing from the world state has been lost by the world (DESIGN §7): a decided
   // member of it reopens the epoch, so that a spare pursuer can take its place.
-  void loseWhoLeftTheGrid(const dds::WorldStateMsg& m, Clock::time_point now) {
+  void loseWhoLeftTheGrid(const protocol::WorldStateMsg& m, Clock::time_point now) {
     std::set<std::uint32_t> grid;
     for (const auto& pose : m.agents)
       if (auto r = roles.find(pose.agent_id); r != roles.end() && r->second == Role::kPursuer) grid.insert(pose.agent_id);
@@ -270,7 +270,7 @@ struct AgentNode::State {
     pending.reset();
   }
 
-  void onMap(const dds::GridMapMsg& m) {
+  void onMap(const protocol::GridMapMsg& m) {
     if (m.width != scenario.grid.width() || m.height != scenario.grid.height() || m.cells != scenario.grid.cells()) {
       if (failure.empty()) {
         failure = "the world's map (" + std::to_string(m.width) + "x" + std::to_string(m.height) +
@@ -283,8 +283,8 @@ struct AgentNode::State {
   // Another process heartbeats under this agent's id: of the two, the one with the lower nonce stays
   // (the same rule on both sides, so exactly one of them stops). A real agent has a non-zero nonce and
   // heartbeats steadily: a stray sample (or a forged one without a nonce) stops nobody.
-  void onRival(const dds::AgentStatusMsg& m) {
-    if (m.nonce == options.nonce || m.stage == dds::AgentStage::kClaiming) return;
+  void onRival(const protocol::AgentStatusMsg& m) {
+    if (m.nonce == options.nonce || m.stage == protocol::AgentStage::kClaiming) return;
     if (m.nonce == 0) return refuse("a heartbeat under this agent's id without a nonce", "nonce 0");
     if (++rivals_heard[m.nonce] != kRivalHeartbeats) return;
     if (m.nonce < options.nonce) {
@@ -300,13 +300,13 @@ struct AgentNode::State {
     }
   }
 
-  void onStatus(const dds::AgentStatusMsg& m, Clock::time_point now) {
+  void onStatus(const protocol::AgentStatusMsg& m, Clock::time_point now) {
     if (m.agent_id == id && options.heartbeats) return onRival(m);
     // Evaders' heartbeats are for the world; they stop here, before any coalition logic.
     auto role = roles.find(m.agent_id);
     if (role == roles.end() || role->second != Role::kPursuer || m.agent_id == id || !pursuer) return;
     // Only an agent that joined the run plays it; one still claiming an id or waiting for the world does not.
-    if (m.stage != dds::AgentStage::kJoined) return;
+    if (m.stage != protocol::AgentStage::kJoined) return;
     heard(m.agent_id, now);
   }
 
@@ -319,17 +319,17 @@ struct AgentNode::State {
     const bool quiet_to_world = now - last_write >= options.heartbeat;
     const bool due = ((pursuer && quiet_to_peers) || quiet_to_world) && (!state_flows || !on_grid);
     if (!due) return;
-    dds::AgentStatusMsg m;
+    protocol::AgentStatusMsg m;
     m.agent_id = id;
     m.role = static_cast<std::uint8_t>(pursuer ? Role::kPursuer : Role::kEvader);
     m.episode = episode;
     m.tick = static_cast<std::uint32_t>(std::max<std::int64_t>(0, last_tick));
     m.epoch = agreement.epoch();
     m.committed = agreement.decision().has_value();
-    m.vendor = bus.vendor().substr(0, dds::bounds::kVendorName);
+    m.vendor = bus.vendor().substr(0, protocol::bounds::kVendorName);
     m.peers = pursuer ? static_cast<std::uint32_t>(live_peers.size()) : 0;
     m.nonce = options.nonce;
-    m.stage = dds::AgentStage::kJoined;
+    m.stage = protocol::AgentStage::kJoined;
     m.scenario_digest = options.scenario_digest;
     m.seed = options.seed;
     if (pursuer) m.heard.assign(live_peers.begin(), live_peers.end());
@@ -354,7 +354,7 @@ struct AgentNode::State {
   }
 };
 
-const world::Game& GameCache::gameOf(const world::Scenario& scenario, const dds::WorldStateMsg& m) {
+const world::Game& GameCache::gameOf(const world::Scenario& scenario, const protocol::WorldStateMsg& m) {
   if (game_ && m.episode == episode_ && m.tick == tick_ && m.digest == digest_) return *game_;
   std::vector<world::Agent> agents;
   for (const auto& p : scenario.pursuers) agents.push_back({p.id, Role::kPursuer, {0, 0}, false});
@@ -379,16 +379,16 @@ AgentNode::~AgentNode() = default;
 
 void AgentNode::handle(const dds::Delivery& delivery, Clock::time_point now) {
   auto& s = *s_;
-  const dds::Message& message = delivery.message;
+  const protocol::Message& message = delivery.message;
   s.from = delivery.sender;
   s.now = now;
   if (auto why = dds::refusalOf(message))
-    return s.refuse("a malformed " + std::string(dds::topicName(dds::topicOf(message))) + " sample", *why);
-  const dds::Topic topic = dds::topicOf(message);
-  if (topic == dds::Topic::kMap || topic == dds::Topic::kState) {
+    return s.refuse("a malformed " + std::string(protocol::topicName(protocol::topicOf(message))) + " sample", *why);
+  const protocol::Topic topic = protocol::topicOf(message);
+  if (topic == protocol::Topic::kMap || topic == protocol::Topic::kState) {
     if (!s.world) s.world = delivery.sender;
     if (delivery.sender != *s.world) {
-      if (auto* other = std::get_if<dds::GridMapMsg>(&message))
+      if (auto* other = std::get_if<protocol::GridMapMsg>(&message))
         return s.refuse("the map of a second world on the domain",
                         "scenario '" + other->scenario + "', run " + std::to_string(other->run_id) +
                             "; this agent plays the run of participant " + s.world->text());
@@ -396,21 +396,21 @@ void AgentNode::handle(const dds::Delivery& delivery, Clock::time_point now) {
                       "this agent plays the run of participant " + s.world->text());
     }
   }
-  if (auto* st = std::get_if<dds::WorldStateMsg>(&message)) {
+  if (auto* st = std::get_if<protocol::WorldStateMsg>(&message)) {
     s.onState(*st, now);
-  } else if (auto* map = std::get_if<dds::GridMapMsg>(&message)) {
+  } else if (auto* map = std::get_if<protocol::GridMapMsg>(&message)) {
     s.onMap(*map);
-  } else if (auto* status = std::get_if<dds::AgentStatusMsg>(&message)) {
+  } else if (auto* status = std::get_if<protocol::AgentStatusMsg>(&message)) {
     s.onStatus(*status, now);
   } else if (s.pursuer) {  // the coalition topics; the agreement keeps those of an epoch it has not begun
-    const std::uint32_t sender = dds::keyOf(message);
+    const std::uint32_t sender = protocol::keyOf(message);
     if (auto r = s.roles.find(sender); r == s.roles.end() || r->second != Role::kPursuer)
       return s.refuse("a coalition message from an id that is not a pursuer of the scenario", "id " + std::to_string(sender));
     if (s.options.heartbeats && sender != s.id) s.heard(sender, now);  // any message renews the lease
     const auto t = State::ms(now);
-    if (auto* a = std::get_if<dds::SkillAdvertMsg>(&message)) s.publish(s.agreement.onAdvert(*a, t), now);
-    else if (auto* p = std::get_if<dds::RoleProposalMsg>(&message)) s.publish(s.agreement.onProposal(*p, t), now);
-    else if (auto* c = std::get_if<dds::RoleCommitMsg>(&message)) s.publish(s.agreement.onCommit(*c, t), now);
+    if (auto* a = std::get_if<protocol::SkillAdvertMsg>(&message)) s.publish(s.agreement.onAdvert(*a, t), now);
+    else if (auto* p = std::get_if<protocol::RoleProposalMsg>(&message)) s.publish(s.agreement.onProposal(*p, t), now);
+    else if (auto* c = std::get_if<protocol::RoleCommitMsg>(&message)) s.publish(s.agreement.onCommit(*c, t), now);
   }
   s.tryAct(now);
 }
@@ -433,8 +433,8 @@ const RefusalLog& AgentNode::refusals() const { return s_->refusals; }
 void AgentNode::flushRefusals() { s_->refusals.flush(); }
 std::optional<dds::Sender> AgentNode::world() const { return s_->world; }
 bool AgentNode::fromRunsWorld(const dds::Delivery& d) const {
-  const dds::Topic t = dds::topicOf(d.message);
-  return (t == dds::Topic::kMap || t == dds::Topic::kState) && (!s_->world || d.sender == *s_->world) &&
+  const protocol::Topic t = protocol::topicOf(d.message);
+  return (t == protocol::Topic::kMap || t == protocol::Topic::kState) && (!s_->world || d.sender == *s_->world) &&
          !dds::refusalOf(d.message);
 }
 coordinator::AgreementPhase AgentNode::agreementPhase() const {

@@ -6,7 +6,7 @@
 
 namespace pursuit::runtime {
 
-Result<RunSettings> settingsFromWorld(const world::Scenario& ours, const dds::GridMapMsg& map,
+Result<RunSettings> settingsFromWorld(const world::Scenario& ours, const protocol::GridMapMsg& map,
                                       std::optional<std::uint64_t> seed, const std::string& coalition,
                                       const std::string& planner) {
   if (map.scenario_digest != world::scenarioDigest(ours)) {
@@ -41,9 +41,9 @@ IdClaim::IdClaim(const world::Scenario& scenario, world::Role role, std::uint64_
   std::sort(ids_.begin(), ids_.end());
 }
 
-void IdClaim::handle(const dds::AgentStatusMsg& m, Clock::time_point now) {
+void IdClaim::handle(const protocol::AgentStatusMsg& m, Clock::time_point now) {
   if (m.nonce == nonce_) return;
-  if (m.stage == dds::AgentStage::kClaiming) {
+  if (m.stage == protocol::AgentStage::kClaiming) {
     // A claim that arrives after its sender's first heartbeat under its id (the vendors deliver per
     // instance, not in writing order) is stale: that claimer holds an id already.
     if (m.role == static_cast<std::uint8_t>(role_) && !settled_.count(m.nonce)) rivals_[m.nonce] = now;
@@ -54,15 +54,15 @@ void IdClaim::handle(const dds::AgentStatusMsg& m, Clock::time_point now) {
   }
 }
 
-void IdClaim::handle(const dds::WorldStateMsg& state) {
+void IdClaim::handle(const protocol::WorldStateMsg& state) {
   on_grid_.clear();
-  for (const dds::AgentPoseMsg& a : state.agents)
+  for (const protocol::AgentPoseMsg& a : state.agents)
     if (a.role == static_cast<std::uint8_t>(role_)) on_grid_.insert(a.agent_id);
 }
 
 void IdClaim::exclude(std::uint32_t id) { excluded_.insert(id); }
 
-std::optional<dds::AgentStatusMsg> IdClaim::poll(Clock::time_point now) {
+std::optional<protocol::AgentStatusMsg> IdClaim::poll(Clock::time_point now) {
   if (id_ || !error_.empty()) return std::nullopt;
   if (now >= deadline_) {
     auto recent = [&](Clock::time_point seen) { return now - seen <= options_.lease; };
@@ -84,11 +84,11 @@ std::optional<dds::AgentStatusMsg> IdClaim::poll(Clock::time_point now) {
   }
   if (now < next_announcement_) return std::nullopt;
   next_announcement_ = now + options_.heartbeat;
-  dds::AgentStatusMsg m;
-  m.agent_id = dds::kClaimKey;
+  protocol::AgentStatusMsg m;
+  m.agent_id = protocol::kClaimKey;
   m.role = static_cast<std::uint8_t>(role_);
   m.nonce = nonce_;
-  m.stage = dds::AgentStage::kClaiming;
+  m.stage = protocol::AgentStage::kClaiming;
   return m;
 }
 

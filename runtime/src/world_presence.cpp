@@ -20,11 +20,11 @@ WorldPresence::WorldPresence(std::map<std::uint32_t, world::Role> roles, std::ui
   for (const auto& [id, role] : roles) agents_[id].role = role;
 }
 
-WorldPresence::News WorldPresence::onHeartbeat(const dds::AgentStatusMsg& m, Clock::time_point now) {
+WorldPresence::News WorldPresence::onHeartbeat(const protocol::AgentStatusMsg& m, Clock::time_point now) {
   Agent& a = agents_.at(m.agent_id);
   News news;
   const std::uint64_t order = ++heartbeats_;
-  if (m.stage != dds::AgentStage::kClaiming) {
+  if (m.stage != protocol::AgentStage::kClaiming) {
     // Two live processes alternate; a restarted one follows its predecessor, which is heard no more.
     if (auto previous = a.processes.find(m.nonce); previous != a.processes.end())
       for (const auto& [nonce, p] : a.processes)
@@ -40,9 +40,9 @@ WorldPresence::News WorldPresence::onHeartbeat(const dds::AgentStatusMsg& m, Clo
   a.scenario_digest = m.scenario_digest;
   a.heard = m.heard;
   a.seen = now;
-  const bool announces = m.stage == dds::AgentStage::kJoined || m.stage == dds::AgentStage::kWaitingForWorld;
+  const bool announces = m.stage == protocol::AgentStage::kJoined || m.stage == protocol::AgentStage::kWaitingForWorld;
   if (announces && a.playing != 0 && m.nonce != a.playing && !a.lost) news.replaced = true;
-  if (m.stage == dds::AgentStage::kJoined && m.scenario_digest == scenario_digest_) {
+  if (m.stage == protocol::AgentStage::kJoined && m.scenario_digest == scenario_digest_) {
     a.joined = true;
     a.life = now;
     news.joined = true;
@@ -126,16 +126,16 @@ std::vector<std::string> WorldPresence::startProblems(Clock::time_point now) con
     }
     if (duplicated(id, now)) lines.push_back(who + ": two processes play it");
     switch (a.stage) {
-      case dds::AgentStage::kClaiming:
+      case protocol::AgentStage::kClaiming:
         lines.push_back(who + ": its heartbeat says it is still claiming an id");
         continue;
-      case dds::AgentStage::kWaitingForWorld:
+      case protocol::AgentStage::kWaitingForWorld:
         lines.push_back(who + ": it does not receive the world's map (the world hears it, it does not hear the world)");
         continue;
-      case dds::AgentStage::kRefused:
+      case protocol::AgentStage::kRefused:
         lines.push_back(who + ": it refused to join (its scenario or flags differ from the world's)");
         continue;
-      case dds::AgentStage::kJoined: break;
+      case protocol::AgentStage::kJoined: break;
     }
     if (a.scenario_digest != scenario_digest_) {
       lines.push_back(who + ": it plays a different scenario");

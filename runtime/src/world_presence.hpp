@@ -29,7 +29,7 @@ class WorldPresence {
     bool replaced = false;   // another process than the one playing this episode announces itself under the id
     bool back = false;       // a lost agent is heard again (once per loss)
   };
-  News onHeartbeat(const dds::AgentStatusMsg& m, dds::Clock::time_point now);
+  News onHeartbeat(const protocol::AgentStatusMsg& m, dds::Clock::time_point now);
   // Any other message of agent `id` (intent, advert, proposal, commit): a sign of life once it joined.
   // True when it is the first since the agent was lost.
   bool renew(std::uint32_t id, dds::Clock::time_point now);
@@ -62,7 +62,7 @@ class WorldPresence {
     world::Role role = world::Role::kPursuer;
     // What the agent said of itself in its last heartbeat, joined or not.
     std::uint64_t nonce = 0;
-    dds::AgentStage stage = dds::AgentStage::kWaitingForWorld;
+    protocol::AgentStage stage = protocol::AgentStage::kWaitingForWorld;
     std::uint64_t scenario_digest = 0;
     std::vector<std::uint32_t> heard;  // pursuers it hears
     std::optional<dds::Clock::time_point> seen;  // its last message of any kind

@@ -55,7 +55,7 @@ struct WorldServer::State {
 
   const std::uint64_t scenario_digest;
   WorldPresence presence;  // who the world hears (with leases only)
-  dds::GridMapMsg map;     // as published, repeated while the world waits for its agents
+  protocol::GridMapMsg map;     // as published, repeated while the world waits for its agents
   Clock::time_point next_map{};
 
   enum class Stage { kWaitingForAgents, kRunning, kEpisodeOver, kRunOver, kRefused } stage = Stage::kWaitingForAgents;
@@ -64,7 +64,7 @@ struct WorldServer::State {
   std::uint32_t task_epoch = 0;
   std::uint32_t epoch_start_tick = 0;
   world::TickReport last_report;
-  std::map<std::uint32_t, dds::MoveIntentMsg> intents;  // for the current tick
+  std::map<std::uint32_t, protocol::MoveIntentMsg> intents;  // for the current tick
   std::map<std::uint32_t, std::int32_t> groups;         // last group each pursuer announced
   Clock::time_point deadline{};
   Clock::time_point startup_deadline{};
@@ -72,7 +72,7 @@ struct WorldServer::State {
   // The state last published, sent again while intents are missing (DESIGN §7): a reader's history can
   // lose it under a flood of other writers' samples on the same topic (keep-last), and the agent would
   // then never answer it.
-  dds::WorldStateMsg last_state;
+  protocol::WorldStateMsg last_state;
   Clock::time_point next_repeat{};
   std::uint64_t repeats = 0;
   std::optional<Clock::time_point> held_until;  // the next state, paced (min_tick), goes out then
@@ -109,7 +109,7 @@ struct WorldServer::State {
   RefusalLog refusals{"world"};
   dds::Sender from;         // the writer of the sample being handled
   Clock::time_point now{};  // when it was received
-  std::map<dds::Sender, dds::GridMapMsg> other_worlds;  // maps of other worlds heard on the domain
+  std::map<dds::Sender, protocol::GridMapMsg> other_worlds;  // maps of other worlds heard on the domain
 
   void reject(std::string_view reason, const std::string& detail) {
     refusals.refuse(from, reason, detail, now);
@@ -125,16 +125,16 @@ struct WorldServer::State {
   }
 
   void publishState(Clock::time_point now) {
-    dds::WorldStateMsg m;
+    protocol::WorldStateMsg m;
     m.episode = episode;
     m.tick = game ? game->tick() : 0;
     m.task_epoch = task_epoch;
     m.digest = game ? game->digest() : 0;
     m.run_id = options.run_id;
-    m.phase = stage == Stage::kRefused       ? dds::Phase::kRefused
-              : stage == Stage::kRunOver     ? dds::Phase::kRunOver
-              : stage == Stage::kEpisodeOver ? dds::Phase::kEpisodeOver
-                                             : dds::Phase::kRunning;
+    m.phase = stage == Stage::kRefused       ? protocol::Phase::kRefused
+              : stage == Stage::kRunOver     ? protocol::Phase::kRunOver
+              : stage == Stage::kEpisodeOver ? protocol::Phase::kEpisodeOver
+                                             : protocol::Phase::kRunning;
     if (game)
       for (const Agent& a : game->agents()) {
         if (!a.active) continue;
@@ -338,7 +338,7 @@ struct WorldServer::State {
     advance(now);
   }
 
-  void onIntent(const dds::MoveIntentMsg& m, Clock::time_point now) {
+  void onIntent(const protocol::MoveIntentMsg& m, Clock::time_point now) {
     auto role = roles.find(m.agent_id);
     if (role == roles.end()) return reject("an intent for an agent not in the scenario", "agent " + std::to_string(m.agent_id));
     signOfLife(m.agent_id, now);
@@ -368,7 +368,7 @@ struct WorldServer::State {
     maybeAdvance(now);
   }
 
-  void onCommit(const dds::RoleCommitMsg& m, Clock::time_point now) {
+  void onCommit(const protocol::RoleCommitMsg& m, Clock::time_point now) {
     if (!roles.count(m.agent_id) || roles.at(m.agent_id) != Role::kPursuer)
       return reject("a commit from an id that is not a pursuer of the scenario", "id " + std::to_string(m.agent_id));
     signOfLife(m.agent_id, now);
@@ -390,7 +390,7 @@ struct WorldServer::State {
   // A map on the domain that this world did not write: another world runs there (a second run on the
   // same domain id, or a forgery). Its agents and ours refuse each other's world samples; reported once per
   // participant as an error, recorded in the results, every later map of it counted as refused.
-  void onOtherWorld(const dds::GridMapMsg& m) {
+  void onOtherWorld(const protocol::GridMapMsg& m) {
     if (other_worlds.emplace(from, m).second) {
       spdlog::error("world: another world writes on this domain: participant {}, scenario '{}', run {}; the agents of "
                     "this run follow this world (the writer of the first map they read) and refuse its samples",
@@ -448,8 +448,8 @@ struct WorldServer::State {
     if (reported.insert({id, kind}).second) spdlog::error("world: {}", what);
   }
 
-  void onStatus(const dds::AgentStatusMsg& m, Clock::time_point now) {
-    if (m.agent_id == dds::kClaimKey) return;  // an agent still claiming an id (`--id auto`)
+  void onStatus(const protocol::AgentStatusMsg& m, Clock::time_point now) {
+    if (m.agent_id == protocol::kClaimKey) return;  // an agent still claiming an id (`--id auto`)
     auto role = roles.find(m.agent_id);
     if (role == roles.end()) return reject("a heartbeat from an agent not in the scenario", "agent " + std::to_string(m.agent_id));
     const std::string name = who(m.agent_id);
@@ -470,9 +470,9 @@ struct WorldServer::State {
       declareLost(m.agent_id, silent, "replaced", m.nonce);
     else if (news.back)
       announceBack(m.agent_id);
-    if (m.stage == dds::AgentStage::kRefused)
+    if (m.stage == protocol::AgentStage::kRefused)
       return reportOnce(m.agent_id, 1, name + " refused to join: its scenario or flags differ from the world's (its log says how)");
-    if (m.stage != dds::AgentStage::kJoined) return;
+    if (m.stage != protocol::AgentStage::kJoined) return;
     if (m.scenario_digest != scenario_digest)
       return reportOnce(m.agent_id, 2, name + " plays a different scenario (digest " + std::to_string(m.scenario_digest) +
                                            ", the world's " + std::to_string(scenario_digest) + "): not counted");
@@ -502,7 +502,7 @@ WorldServer::WorldServer(const world::Scenario& scenario, WorldOptions options, 
 WorldServer::~WorldServer() = default;
 
 void WorldServer::start(Clock::time_point now) {
-  dds::GridMapMsg& map = s_->map;
+  protocol::GridMapMsg& map = s_->map;
   map.width = static_cast<std::uint16_t>(s_->scenario.grid.width());
   map.height = static_cast<std::uint16_t>(s_->scenario.grid.height());
   map.cells = s_->scenario.grid.cells();
@@ -520,17 +520,17 @@ void WorldServer::start(Clock::time_point now) {
 }
 
 void WorldServer::handle(const dds::Delivery& delivery, Clock::time_point now) {
-  const dds::Message& message = delivery.message;
+  const protocol::Message& message = delivery.message;
   s_->from = delivery.sender;
   s_->now = now;
   if (auto why = dds::refusalOf(message))
-    return s_->reject("a malformed " + std::string(dds::topicName(dds::topicOf(message))) + " sample", *why);
-  if (auto* other = std::get_if<dds::GridMapMsg>(&message)) return s_->onOtherWorld(*other);
-  if (auto* in = std::get_if<dds::MoveIntentMsg>(&message)) s_->onIntent(*in, now);
-  else if (auto* c = std::get_if<dds::RoleCommitMsg>(&message)) s_->onCommit(*c, now);
-  else if (auto* st = std::get_if<dds::AgentStatusMsg>(&message)) s_->onStatus(*st, now);
-  else if (std::holds_alternative<dds::SkillAdvertMsg>(message) || std::holds_alternative<dds::RoleProposalMsg>(message))
-    s_->onCoalitionMessage(dds::keyOf(message), now);
+    return s_->reject("a malformed " + std::string(protocol::topicName(protocol::topicOf(message))) + " sample", *why);
+  if (auto* other = std::get_if<protocol::GridMapMsg>(&message)) return s_->onOtherWorld(*other);
+  if (auto* in = std::get_if<protocol::MoveIntentMsg>(&message)) s_->onIntent(*in, now);
+  else if (auto* c = std::get_if<protocol::RoleCommitMsg>(&message)) s_->onCommit(*c, now);
+  else if (auto* st = std::get_if<protocol::AgentStatusMsg>(&message)) s_->onStatus(*st, now);
+  else if (std::holds_alternative<protocol::SkillAdvertMsg>(message) || std::holds_alternative<protocol::RoleProposalMsg>(message))
+    s_->onCoalitionMessage(protocol::keyOf(message), now);
 }
 
 void WorldServer::tick(Clock::time_point now) {

@@ -15,12 +15,13 @@
 #include "pursuit/coordinator/agreement.hpp"
 #include "pursuit/world/rng.hpp"
 
+namespace proto = pursuit::protocol;
 namespace c = pursuit::coordinator;
 namespace w = pursuit::world;
 
 namespace {
 
-using Message = std::variant<c::SkillAdvertMsg, c::RoleProposalMsg, c::RoleCommitMsg>;
+using Message = std::variant<proto::SkillAdvertMsg, proto::RoleProposalMsg, proto::RoleCommitMsg>;
 
 struct Event {
   std::uint64_t time;
@@ -116,17 +117,17 @@ class Schedule {
       c::Agreement& agent = agents_[e.agent];
       if (std::getenv("PURSUIT_AGREEMENT_TRACE")) {  // a readable event log when debugging one seed
         fprintf(stderr, "t=%lu to=%u kind=%d", (unsigned long)now_, ids_[e.agent], (int)e.kind);
-        if (auto* m = std::get_if<c::SkillAdvertMsg>(&e.message)) fprintf(stderr, " advert from %u e%u r%u", m->agent_id, m->epoch, m->round);
-        if (auto* m = std::get_if<c::RoleProposalMsg>(&e.message)) fprintf(stderr, " proposal from %u r%u vd%lx cd%lx", m->agent_id, m->round, (unsigned long)m->view_digest, (unsigned long)m->coalition_digest);
-        if (auto* m = std::get_if<c::RoleCommitMsg>(&e.message)) fprintf(stderr, " commit from %u r%u view%zu cd%lx", m->agent_id, m->round, m->view.size(), (unsigned long)m->coalition_digest);
+        if (auto* m = std::get_if<proto::SkillAdvertMsg>(&e.message)) fprintf(stderr, " advert from %u e%u r%u", m->agent_id, m->epoch, m->round);
+        if (auto* m = std::get_if<proto::RoleProposalMsg>(&e.message)) fprintf(stderr, " proposal from %u r%u vd%lx cd%lx", m->agent_id, m->round, (unsigned long)m->view_digest, (unsigned long)m->coalition_digest);
+        if (auto* m = std::get_if<proto::RoleCommitMsg>(&e.message)) fprintf(stderr, " commit from %u r%u view%zu cd%lx", m->agent_id, m->round, m->view.size(), (unsigned long)m->coalition_digest);
         if (e.kind >= 2) fprintf(stderr, " peer %u", ids_[e.peer]);
         fprintf(stderr, " | agent round %u decided %d\n", agent.round(), (int)agent.decision().has_value());
       }
       switch (e.kind) {
         case Event::kDeliver:
-          if (auto* m = std::get_if<c::SkillAdvertMsg>(&e.message)) handle(e.agent, agent.onAdvert(*m, now_));
-          else if (auto* p = std::get_if<c::RoleProposalMsg>(&e.message)) handle(e.agent, agent.onProposal(*p, now_));
-          else handle(e.agent, agent.onCommit(std::get<c::RoleCommitMsg>(e.message), now_));
+          if (auto* m = std::get_if<proto::SkillAdvertMsg>(&e.message)) handle(e.agent, agent.onAdvert(*m, now_));
+          else if (auto* p = std::get_if<proto::RoleProposalMsg>(&e.message)) handle(e.agent, agent.onProposal(*p, now_));
+          else handle(e.agent, agent.onCommit(std::get<proto::RoleCommitMsg>(e.message), now_));
           break;
         case Event::kTimer: handle(e.agent, agent.onTimer(now_)); break;
         case Event::kLost: handle(e.agent, agent.onPeerLost(ids_[e.peer], now_)); break;

@@ -1,12 +1,14 @@
 // The agreement protocol (DESIGN §5), rule by rule.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <deque>
 #include <variant>
 
 #include "print.hpp"
 #include "pursuit/coordinator/agreement.hpp"
 
+namespace proto = pursuit::protocol;
 namespace c = pursuit::coordinator;
 
 namespace {
@@ -22,7 +24,7 @@ c::EpochInputs inputs(std::uint32_t epoch = 1) {
 
 c::OwnSkills skills(std::uint32_t ts, std::uint32_t ta) { return {ts, ta, {}}; }
 
-using Message = std::variant<c::SkillAdvertMsg, c::RoleProposalMsg, c::RoleCommitMsg>;
+using Message = std::variant<proto::SkillAdvertMsg, proto::RoleProposalMsg, proto::RoleCommitMsg>;
 
 // Agents 1, 2, 3 on an instant, lossless network; `cut` drops what a given agent sends.
 struct Net {
@@ -43,9 +45,9 @@ struct Net {
   }
   void deliver(int to, const Message& m, std::uint64_t now = 0) {
     auto& a = agents[to];
-    if (auto* x = std::get_if<c::SkillAdvertMsg>(&m)) take(to, a.onAdvert(*x, now));
-    else if (auto* y = std::get_if<c::RoleProposalMsg>(&m)) take(to, a.onProposal(*y, now));
-    else take(to, a.onCommit(std::get<c::RoleCommitMsg>(m), now));
+    if (auto* x = std::get_if<proto::SkillAdvertMsg>(&m)) take(to, a.onAdvert(*x, now));
+    else if (auto* y = std::get_if<proto::RoleProposalMsg>(&m)) take(to, a.onProposal(*y, now));
+    else take(to, a.onCommit(std::get<proto::RoleCommitMsg>(m), now));
   }
   void pump(std::uint64_t now = 0) {
     while (!queue.empty()) {
@@ -61,7 +63,7 @@ struct Net {
   }
 };
 
-c::SkillAdvertMsg honestAdvert(std::uint32_t id, std::uint32_t ts, std::uint32_t ta, std::uint32_t epoch = 1) {
+proto::SkillAdvertMsg honestAdvert(std::uint32_t id, std::uint32_t ts, std::uint32_t ta, std::uint32_t epoch = 1) {
   c::Agreement probe(id, {});
   auto out = probe.start(inputs(epoch), skills(ts, ta), {id}, 0);
   return *out.advert;
@@ -137,14 +139,14 @@ TEST(Agreement, LostViewMemberAfterProposalMeansANewRound) {
 TEST(Agreement, RefusesBadAdvertsAndNamesTheSender) {
   c::Agreement a(1, {});
   (void)a.start(inputs(), skills(0, 0), {1, 2, 3}, 0);
-  auto refused = [&](c::SkillAdvertMsg m, const std::string& rule) {
+  auto refused = [&](proto::SkillAdvertMsg m, const std::string& rule) {
     const auto out = a.onAdvert(m, 0);
     ASSERT_EQ(out.rejected.size(), 1u) << rule;
     EXPECT_NE(out.rejected[0].find("agent " + std::to_string(m.agent_id)), std::string::npos) << out.rejected[0];
     EXPECT_NE(out.rejected[0].find(rule), std::string::npos) << out.rejected[0];
     EXPECT_FALSE(out.proposal.has_value());
   };
-  c::SkillAdvertMsg m = honestAdvert(2, 1, 2);
+  proto::SkillAdvertMsg m = honestAdvert(2, 1, 2);
   m.tasks_achieved = 3;
   refused(m, "tasks_achieved exceeds tasks_affected");
   m = honestAdvert(2, 1, 2);
@@ -180,7 +182,7 @@ TEST(Agreement, BadAdvertNeverChangesTheCoalition) {
   honest.pump();
   attacked.startAll();
   // A forged advert for agent 3 arrives first, claiming ω 1 and a distance of 0.
-  c::SkillAdvertMsg forged = honestAdvert(3, 2, 2);
+  proto::SkillAdvertMsg forged = honestAdvert(3, 2, 2);
   forged.distances[0].distance = 0.0;
   for (int to = 0; to < 2; ++to) attacked.deliver(to, forged);
   attacked.pump();
@@ -213,7 +215,7 @@ TEST(Agreement, LateAgentAdoptsAVerifiedCommitAndRefusesAForgedOne) {
   c::Agreement late(1, {});
   (void)late.start(inputs(), skills(3, 4), {1, 2, 3}, 0);
   (void)late.onAdvert(honestAdvert(2, 0, 0), 0);
-  c::RoleCommitMsg forged = c::RoleCommitMsg{1, 0, 3, 0, 12345, {1, 2, 3}};
+  proto::RoleCommitMsg forged = proto::RoleCommitMsg{1, 0, 3, 0, 12345, {1, 2, 3}};
   auto out = late.onAdvert(honestAdvert(3, 2, 2), 0);  // now it has them all and proposes itself
   ASSERT_TRUE(out.proposal.has_value());
   forged.view_digest = out.proposal->view_digest;
@@ -221,7 +223,7 @@ TEST(Agreement, LateAgentAdoptsAVerifiedCommitAndRefusesAForgedOne) {
   ASSERT_EQ(out.rejected.size(), 1u);
   EXPECT_NE(out.rejected[0].find("agent 3"), std::string::npos);
   EXPECT_FALSE(late.decision().has_value());
-  c::RoleCommitMsg real{1, 0, 2, 0, 0, {1, 2, 3}};
+  proto::RoleCommitMsg real{1, 0, 2, 0, 0, {1, 2, 3}};
   real.view_digest = forged.view_digest;
   real.coalition_digest = net.agents[1].decision()->coalition_digest;
   out = late.onCommit(real, 0);
@@ -265,7 +267,7 @@ TEST(Agreement, DecidedAgentIgnoresALaterRound) {
   net.take(1, net.agents[1].onPeerLost(3, 10));
   net.pump(10);
   ASSERT_EQ(net.agents[0].phase(), c::AgreementPhase::kDecided);
-  c::SkillAdvertMsg later = honestAdvert(3, 2, 2);
+  proto::SkillAdvertMsg later = honestAdvert(3, 2, 2);
   later.round = 4;
   const auto out = net.agents[0].onAdvert(later, 20);
   EXPECT_FALSE(out.advert.has_value());
@@ -305,8 +307,8 @@ TEST(Agreement, HealedPartitionTakesTheLargerView) {
   full.pump();
   const auto& d = full.agents[2].decision();
   ASSERT_TRUE(d.has_value());
-  std::vector<c::SkillAdvertMsg> adverts{honestAdvert(1, 3, 4), honestAdvert(2, 0, 0), honestAdvert(3, 2, 2)};
-  c::RoleCommitMsg commit{1, 0, 3, c::Agreement::viewDigest(1, adverts), d->coalition_digest, {1, 2, 3}};
+  std::vector<proto::SkillAdvertMsg> adverts{honestAdvert(1, 3, 4), honestAdvert(2, 0, 0), honestAdvert(3, 2, 2)};
+  proto::RoleCommitMsg commit{1, 0, 3, c::Agreement::viewDigest(1, adverts), d->coalition_digest, {1, 2, 3}};
   (void)net.agents[0].onAdvert(honestAdvert(3, 2, 2), 20);  // the partition heals: 3's advert arrives
   (void)net.agents[0].onPeerAlive(3, 20);                    // ... and renews its lease
   const auto out = net.agents[0].onCommit(commit, 20);
@@ -323,12 +325,12 @@ TEST(Agreement, SameCoalitionFromAnotherViewIsAMismatch) {
   (void)a.onAdvert(honestAdvert(2, 0, 0), 0);
   const auto proposed = a.onAdvert(honestAdvert(3, 2, 2), 0).proposal;
   ASSERT_TRUE(proposed.has_value());
-  c::RoleProposalMsg from2 = *proposed;
+  proto::RoleProposalMsg from2 = *proposed;
   from2.agent_id = 2;
   from2.evader = -1;
   from2.members.clear();
   // Agent 3 lost agent 2: from the view {1, 3} it finds the same coalition, {1, 3} pursue.
-  c::RoleProposalMsg from3 = *proposed;
+  proto::RoleProposalMsg from3 = *proposed;
   from3.agent_id = 3;
   from3.view_digest = c::Agreement::viewDigest(1, {honestAdvert(1, 3, 4), honestAdvert(3, 2, 2)});
   ASSERT_NE(from3.view_digest, proposed->view_digest);
@@ -354,7 +356,7 @@ TEST(Agreement, CommitWithTheRightCoalitionButAWrongViewDigestIsRefused) {
   (void)late.onAdvert(honestAdvert(3, 2, 2), 0);
   const auto view_digest =
       c::Agreement::viewDigest(1, {honestAdvert(1, 3, 4), honestAdvert(2, 0, 0), honestAdvert(3, 2, 2)});
-  const c::RoleCommitMsg commit{1, 0, 3, view_digest ^ 1, decided->coalition_digest, {1, 2, 3}};
+  const proto::RoleCommitMsg commit{1, 0, 3, view_digest ^ 1, decided->coalition_digest, {1, 2, 3}};
 
   const auto out = late.onCommit(commit, 0);
 
@@ -370,7 +372,7 @@ TEST(Agreement, ProposalFromAnIdThatIsNoPursuerIsRefused) {
   (void)a.start(inputs(), skills(3, 4), {1, 2}, 0);
   const auto proposed = a.onAdvert(honestAdvert(2, 0, 0), 0).proposal;
   ASSERT_TRUE(proposed.has_value());
-  c::RoleProposalMsg stranger = *proposed;
+  proto::RoleProposalMsg stranger = *proposed;
   stranger.agent_id = 9;
 
   const auto out = a.onProposal(stranger, 0);
@@ -380,7 +382,7 @@ TEST(Agreement, ProposalFromAnIdThatIsNoPursuerIsRefused) {
   EXPECT_NE(out.rejected[0].find("unknown pursuer"), std::string::npos) << out.rejected[0];
   EXPECT_FALSE(a.decision().has_value());
   // The view's own member still decides it.
-  c::RoleProposalMsg from2 = *proposed;
+  proto::RoleProposalMsg from2 = *proposed;
   from2.agent_id = 2;
   EXPECT_TRUE(a.onProposal(from2, 0).decided);
 }
@@ -442,4 +444,23 @@ TEST(Agreement, TyingOfAGroupWithAPursuerOutsideTheEpochIsNotAdvertised) {
   ASSERT_TRUE(net.agents[0].decision().has_value());
   ASSERT_TRUE(net.agents[1].decision().has_value());
   EXPECT_EQ(net.agents[0].decision()->members, (std::vector<std::uint32_t>{1, 2}));
+}
+
+// Two different views whose words, concatenated without lengths, are the same sequence: (1, 0, 0) then an
+// advert (2, 1, 2), against (1, 0, 0) holding one tying entry {evader 2, [1], the double whose bits are 2}.
+// The digest length-prefixes every list, so the two cannot hash alike.
+TEST(Agreement, ViewsThatDifferOnlyInWhereAListEndsHaveDifferentDigests) {
+  proto::SkillAdvertMsg first{0, 0, 1, 0, 0};
+  proto::SkillAdvertMsg second{0, 0, 2, 1, 2};
+  proto::SkillAdvertMsg tied{0, 0, 1, 0, 0};
+  double bits_two = 0;
+  const std::uint64_t two = 2;
+  std::memcpy(&bits_two, &two, sizeof bits_two);
+  tied.tying.push_back({2, {1}, bits_two});
+  EXPECT_NE(c::Agreement::viewDigest(1, {first, second}), c::Agreement::viewDigest(1, {tied}));
+  // and a list's end moved from one tying entry to the next
+  proto::SkillAdvertMsg a{0, 0, 1, 0, 0}, b{0, 0, 1, 0, 0};
+  a.tying = {{2, {1, 3}, 0.5}};
+  b.tying = {{2, {1}, 0.5}};
+  EXPECT_NE(c::Agreement::viewDigest(1, {a}), c::Agreement::viewDigest(1, {b}));
 }

@@ -11,6 +11,7 @@
 #include "pursuit/coordinator/coalition.hpp"
 #include "pursuit/world/rng.hpp"
 
+namespace proto = pursuit::protocol;
 namespace c = pursuit::coordinator;
 namespace w = pursuit::world;
 
@@ -47,7 +48,7 @@ std::vector<std::uint32_t> nearestMembers(const c::CoalitionProblem& p, const c:
 // Members for a tied group of `e`: random, the nearest, the members of a tied group of the same size (of
 // another evader, or a duplicate that the caller retries), or those with one member swapped.
 std::vector<std::uint32_t> tiedMembers(w::Rng& rng, const c::CoalitionProblem& p, const c::EvaderInput& e) {
-  std::vector<const c::TyingEntry*> same_size;
+  std::vector<const proto::TyingEntry*> same_size;
   for (const auto& t : p.tying)
     if (t.pursuers.size() == e.required) same_size.push_back(&t);
   std::vector<std::uint32_t> ids;
@@ -99,7 +100,7 @@ c::CoalitionProblem smallInstance(std::uint64_t seed) {
   for (std::uint32_t attempt = 0; attempt < 3 * tied && p.tying.size() < tied; ++attempt) {
     const c::EvaderInput& e = selected[below(rng, selected.size())];
     const std::vector<std::uint32_t> members = tiedMembers(rng, p, e);
-    const bool listed = std::any_of(p.tying.begin(), p.tying.end(), [&](const c::TyingEntry& t) {
+    const bool listed = std::any_of(p.tying.begin(), p.tying.end(), [&](const proto::TyingEntry& t) {
       return t.evader == e.id && t.pursuers == members;
     });
     const double value = alike                  ? 0.3 + 0.2 * rng.below(2)
@@ -199,7 +200,7 @@ class BruteForce {
   Optimum best_;
 };
 
-bool sharesMember(const c::TyingEntry& a, const c::TyingEntry& b) {
+bool sharesMember(const proto::TyingEntry& a, const proto::TyingEntry& b) {
   return std::any_of(a.pursuers.begin(), a.pursuers.end(), [&](std::uint32_t id) {
     return std::find(b.pursuers.begin(), b.pursuers.end(), id) != b.pursuers.end();
   });
@@ -234,7 +235,7 @@ TEST(ExactTiedGroups, SameOptimumAsEnumerateAndBruteForce) {
     shared_members += shared;
     equal_optima += brute.reached_by >= 2;
     tied_optimum += std::any_of(brute.groups.begin(), brute.groups.end(), [&](const c::Group& g) {
-      return std::any_of(p.tying.begin(), p.tying.end(), [&](const c::TyingEntry& t) {
+      return std::any_of(p.tying.begin(), p.tying.end(), [&](const proto::TyingEntry& t) {
         return t.evader == g.evader && t.pursuers == g.pursuers;
       });
     });
@@ -295,7 +296,7 @@ c::CoalitionProblem largeInstance() {
       }
     }
     std::sort(members.begin(), members.end());
-    const bool listed = std::any_of(p.tying.begin(), p.tying.end(), [&](const c::TyingEntry& t) {
+    const bool listed = std::any_of(p.tying.begin(), p.tying.end(), [&](const proto::TyingEntry& t) {
       return t.evader == e.id && t.pursuers == members;
     });
     if (!listed) p.tying.push_back({e.id, members, 0.3 + 0.7 * rng.uniform()});
@@ -305,17 +306,17 @@ c::CoalitionProblem largeInstance() {
 
 // The optimum when exactly the tied groups `fixed` are imposed and the rest is a plain assignment, as the
 // former solver enumerated each subset of tied groups: scored with every bonus the result happens to earn.
-std::int64_t subsetCase(const c::CoalitionProblem& p, const std::vector<const c::TyingEntry*>& fixed) {
+std::int64_t subsetCase(const c::CoalitionProblem& p, const std::vector<const proto::TyingEntry*>& fixed) {
   c::CoalitionProblem rest = p;
   rest.tying.clear();
-  for (const c::TyingEntry* t : fixed) {
+  for (const proto::TyingEntry* t : fixed) {
     std::erase_if(rest.evaders, [&](const c::EvaderInput& e) { return e.id == t->evader; });
     std::erase_if(rest.pursuers, [&](const c::PursuerInput& q) {
       return std::find(t->pursuers.begin(), t->pursuers.end(), q.id) != t->pursuers.end();
     });
   }
   std::vector<c::Group> groups = c::makeCoalitionSolver("exact")->solve(rest).coalition.groups;
-  for (const c::TyingEntry* t : fixed) groups.push_back({t->evader, t->pursuers});
+  for (const proto::TyingEntry* t : fixed) groups.push_back({t->evader, t->pursuers});
   std::sort(groups.begin(), groups.end(),
             [](const c::Group& a, const c::Group& b) { return a.evader < b.evader; });
   return c::coalitionScore(p, groups);

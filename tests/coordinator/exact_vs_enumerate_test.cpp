@@ -9,6 +9,7 @@
 #include "print.hpp"
 #include "pursuit/world/rng.hpp"
 
+namespace proto = pursuit::protocol;
 namespace c = pursuit::coordinator;
 namespace w = pursuit::world;
 
@@ -51,7 +52,7 @@ c::CoalitionProblem randomInstance(std::uint64_t seed) {
     std::vector<std::uint32_t> members(ids.begin(), ids.begin() + e.required);
     std::sort(members.begin(), members.end());
     const bool duplicate = std::any_of(p.tying.begin(), p.tying.end(),
-                                       [&](const c::TyingEntry& t) { return t.evader == e.id && t.pursuers == members; });
+                                       [&](const proto::TyingEntry& t) { return t.evader == e.id && t.pursuers == members; });
     if (!duplicate) p.tying.push_back({e.id, members, ties ? 0.3 : rng.uniform()});
   }
   return p;

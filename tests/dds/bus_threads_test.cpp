@@ -11,6 +11,7 @@
 #include "../../dds/src/inbox.hpp"
 #include "pursuit/dds/memory_bus.hpp"
 
+namespace proto = pursuit::protocol;
 namespace d = pursuit::dds;
 using std::chrono::seconds;
 
@@ -19,8 +20,8 @@ namespace {
 constexpr std::uint32_t kWriters = 4;
 constexpr std::uint32_t kPerWriter = 500;
 
-d::MoveIntentMsg intent(std::uint32_t agent, std::uint32_t tick) {
-  d::MoveIntentMsg m;
+proto::MoveIntentMsg intent(std::uint32_t agent, std::uint32_t tick) {
+  proto::MoveIntentMsg m;
   m.agent_id = agent;
   m.tick = tick;
   return m;
@@ -30,8 +31,8 @@ d::MoveIntentMsg intent(std::uint32_t agent, std::uint32_t tick) {
 void expectEveryIntentInOrder(const std::vector<d::Delivery>& received) {
   std::map<std::uint32_t, std::uint32_t> next;  // writer -> the tick expected next
   for (const d::Delivery& delivery : received) {
-    const d::Message& m = delivery.message;
-    const auto& i = std::get<d::MoveIntentMsg>(m);
+    const proto::Message& m = delivery.message;
+    const auto& i = std::get<proto::MoveIntentMsg>(m);
     ASSERT_EQ(i.tick, next[i.agent_id]) << "writer " << i.agent_id;
     ++next[i.agent_id];
   }
@@ -43,7 +44,7 @@ void expectEveryIntentInOrder(const std::vector<d::Delivery>& received) {
 
 TEST(MemoryBusThreads, DeliversEveryMessageOfConcurrentWritersInTheirOrder) {
   d::MemoryBusHub hub;
-  auto reader = hub.connect(d::TopicSet{}.add(d::Topic::kIntent));
+  auto reader = hub.connect(d::TopicSet{}.add(proto::Topic::kIntent));
   std::vector<std::unique_ptr<d::Bus>> writers;
   for (std::uint32_t w = 0; w < kWriters; ++w) writers.push_back(hub.connect(d::TopicSet{}));
 
@@ -68,17 +69,17 @@ TEST(MemoryBusThreads, EndpointsThatJoinAndLeaveWhileOthersPublishGetTheHistory)
   std::atomic<bool> stop{false};
   std::thread publisher([&] {
     for (std::uint32_t tick = 0; !stop; ++tick) {
-      d::WorldStateMsg s;
+      proto::WorldStateMsg s;
       s.tick = tick;
-      world->publish(d::Message(s));
+      world->publish(proto::Message(s));
     }
   });
   // Each late joiner first receives the transient-local history: the last state published before it joined.
   for (int k = 0; k < 200; ++k) {
-    auto late = hub.connect(d::TopicSet{}.add(d::Topic::kState));
+    auto late = hub.connect(d::TopicSet{}.add(proto::Topic::kState));
     const auto m = late->receive(d::Clock::now() + seconds(10));
     ASSERT_TRUE(m.has_value());
-    EXPECT_TRUE(std::holds_alternative<d::WorldStateMsg>(m->message));
+    EXPECT_TRUE(std::holds_alternative<proto::WorldStateMsg>(m->message));
   }
   stop = true;
   publisher.join();
@@ -91,7 +92,7 @@ TEST(InboxThreads, ThePopOfTheOwnersLoopGetsEveryBatchOfTheListenerThreads) {
     listeners.emplace_back([&, w] {
       std::vector<d::Delivery> batch;
       for (std::uint32_t t = 0; t < kPerWriter; ++t) {
-        batch.push_back({d::Message(intent(w, t)), {}});
+        batch.push_back({proto::Message(intent(w, t)), {}});
         if (batch.size() == 7) inbox.pushAll(batch);  // a listener's whole take, then one wake-up
       }
       inbox.pushAll(batch);

@@ -9,12 +9,13 @@
 #include "pursuit/dds/memory_bus.hpp"
 #include "pursuit/dds/validate.hpp"
 
+namespace proto = pursuit::protocol;
 namespace d = pursuit::dds;
 
 namespace {
 
-d::GridMapMsg goodMap() {
-  d::GridMapMsg m;
+proto::GridMapMsg goodMap() {
+  proto::GridMapMsg m;
   m.width = 3;
   m.height = 2;
   m.cells = {0, 1, 0, 0, 0, 1};
@@ -24,15 +25,15 @@ d::GridMapMsg goodMap() {
   return m;
 }
 
-d::WorldStateMsg goodState() {
-  d::WorldStateMsg m;
+proto::WorldStateMsg goodState() {
+  proto::WorldStateMsg m;
   m.agents = {{0, 0, 1, 1, 100}, {100, 1, 2, 1, -1}};
   m.captured = {100};
   return m;
 }
 
 // The refusal names the field.
-void expectRefused(const d::Message& m, const std::string& field) {
+void expectRefused(const proto::Message& m, const std::string& field) {
   const auto why = d::refusalOf(m);
   ASSERT_TRUE(why.has_value()) << "expected a refusal naming " << field;
   EXPECT_NE(why->find(field), std::string::npos) << *why;
@@ -41,32 +42,32 @@ void expectRefused(const d::Message& m, const std::string& field) {
 }  // namespace
 
 TEST(RefusalOf, WellFormedSamplesOfEveryTypePass) {
-  d::SkillAdvertMsg advert;
+  proto::SkillAdvertMsg advert;
   advert.omega = 0.5;
   advert.distances = {{100, 3.0}};
   advert.tying = {{100, {0, 1}, 0.3}};
-  d::AgentStatusMsg status;
-  status.stage = d::AgentStage::kWaitingForWorld;
+  proto::AgentStatusMsg status;
+  status.stage = proto::AgentStage::kWaitingForWorld;
   status.committed = 1;
-  for (const d::Message& m : std::vector<d::Message>{
-           goodMap(), goodState(), d::MoveIntentMsg{3, 1, 2, 4, 100, 1, 0.9, -0.01, 5}, advert,
-           d::RoleProposalMsg{1, 0, 3, 1, 2, 100, {0, 3}}, d::RoleCommitMsg{1, 0, 3, 1, 2, {0, 3}, 0.4, 9}, status})
+  for (const proto::Message& m : std::vector<proto::Message>{
+           goodMap(), goodState(), proto::MoveIntentMsg{3, 1, 2, 4, 100, 1, 0.9, -0.01, 5}, advert,
+           proto::RoleProposalMsg{1, 0, 3, 1, 2, 100, {0, 3}}, proto::RoleCommitMsg{1, 0, 3, 1, 2, {0, 3}, 0.4, 9}, status})
     EXPECT_FALSE(d::refusalOf(m).has_value()) << *d::refusalOf(m);
 }
 
 TEST(RefusalOf, UnknownEnumValuesAreRefusedNotConverted) {
-  d::WorldStateMsg state = goodState();
-  state.phase = static_cast<d::Phase>(4);  // the first value past kRefused
+  proto::WorldStateMsg state = goodState();
+  state.phase = static_cast<proto::Phase>(4);  // the first value past kRefused
   expectRefused(state, "WorldState.phase");
   state = goodState();
   state.agents[0].role = 2;
   expectRefused(state, "WorldState.agents.role");
-  expectRefused(d::MoveIntentMsg{3, 1, 2, 5, -1, 0, 0, 0, 0}, "MoveIntent.action");
-  expectRefused(d::MoveIntentMsg{3, 1, 2, 1, -1, 2, 0.5, 0, 0}, "MoveIntent.played");
-  d::AgentStatusMsg status;
-  status.stage = static_cast<d::AgentStage>(4);
+  expectRefused(proto::MoveIntentMsg{3, 1, 2, 5, -1, 0, 0, 0, 0}, "MoveIntent.action");
+  expectRefused(proto::MoveIntentMsg{3, 1, 2, 1, -1, 2, 0.5, 0, 0}, "MoveIntent.played");
+  proto::AgentStatusMsg status;
+  status.stage = static_cast<proto::AgentStage>(4);
   expectRefused(status, "AgentStatus.stage");
-  status.stage = d::AgentStage::kJoined;
+  status.stage = proto::AgentStage::kJoined;
   status.committed = 3;
   expectRefused(status, "AgentStatus.committed");
   status.committed = 0;
@@ -75,33 +76,33 @@ TEST(RefusalOf, UnknownEnumValuesAreRefusedNotConverted) {
 }
 
 TEST(RefusalOf, SequencesOverTheirBoundAreRefusedNotCut) {
-  d::WorldStateMsg state = goodState();
-  state.refused.assign(d::bounds::kAgentIds + 1, 3);
+  proto::WorldStateMsg state = goodState();
+  state.refused.assign(proto::bounds::kAgentIds + 1, 3);
   expectRefused(state, "WorldState.refused");
-  state.refused.assign(d::bounds::kAgentIds, 3);  // at the bound: fine
+  state.refused.assign(proto::bounds::kAgentIds, 3);  // at the bound: fine
   EXPECT_FALSE(d::refusalOf(state).has_value());
-  d::SkillAdvertMsg advert;
-  advert.tying = {{100, std::vector<std::uint32_t>(d::bounds::kMembers + 1, 1), 0.1}};
+  proto::SkillAdvertMsg advert;
+  advert.tying = {{100, std::vector<std::uint32_t>(proto::bounds::kMembers + 1, 1), 0.1}};
   expectRefused(advert, "SkillAdvert.tying.pursuers");
   advert.tying.clear();
-  advert.distances.assign(d::bounds::kDistances + 1, {100, 1.0});
+  advert.distances.assign(proto::bounds::kDistances + 1, {100, 1.0});
   expectRefused(advert, "SkillAdvert.distances");
-  expectRefused(d::RoleProposalMsg{1, 0, 3, 1, 2, 100, std::vector<std::uint32_t>(d::bounds::kMembers + 1, 1)},
+  expectRefused(proto::RoleProposalMsg{1, 0, 3, 1, 2, 100, std::vector<std::uint32_t>(proto::bounds::kMembers + 1, 1)},
                 "RoleProposal.members");
-  expectRefused(d::RoleCommitMsg{1, 0, 3, 1, 2, std::vector<std::uint32_t>(d::bounds::kAgentIds + 1, 1), 0.4, 9},
+  expectRefused(proto::RoleCommitMsg{1, 0, 3, 1, 2, std::vector<std::uint32_t>(proto::bounds::kAgentIds + 1, 1), 0.4, 9},
                 "RoleCommit.view");
-  d::GridMapMsg map = goodMap();
-  map.scenario.assign(d::bounds::kScenarioName + 1, 'x');
+  proto::GridMapMsg map = goodMap();
+  map.scenario.assign(proto::bounds::kScenarioName + 1, 'x');
   expectRefused(map, "GridMap.scenario");
 }
 
 TEST(RefusalOf, NumbersMustBeFiniteAndInRange) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  expectRefused(d::MoveIntentMsg{3, 1, 2, 1, -1, 1, 1.5, 0, 0}, "MoveIntent.omega");
-  expectRefused(d::MoveIntentMsg{3, 1, 2, 1, -1, 1, 0.5, nan, 0}, "MoveIntent.reward");
-  expectRefused(d::MoveIntentMsg{3, 1, 2, 1, -7, 1, 0.5, 0, 0}, "MoveIntent.group");
-  d::SkillAdvertMsg advert;
+  expectRefused(proto::MoveIntentMsg{3, 1, 2, 1, -1, 1, 1.5, 0, 0}, "MoveIntent.omega");
+  expectRefused(proto::MoveIntentMsg{3, 1, 2, 1, -1, 1, 0.5, nan, 0}, "MoveIntent.reward");
+  expectRefused(proto::MoveIntentMsg{3, 1, 2, 1, -7, 1, 0.5, 0, 0}, "MoveIntent.group");
+  proto::SkillAdvertMsg advert;
   advert.omega = nan;
   expectRefused(advert, "SkillAdvert.omega");
   advert.omega = 0.5;
@@ -110,12 +111,12 @@ TEST(RefusalOf, NumbersMustBeFiniteAndInRange) {
   advert.distances = {{100, 2.0}};
   advert.tying = {{100, {1}, inf}};
   expectRefused(advert, "SkillAdvert.tying.value");
-  expectRefused(d::RoleCommitMsg{1, 0, 3, 1, 2, {3}, nan, 9}, "RoleCommit.tsd");
-  expectRefused(d::RoleProposalMsg{1, 0, 3, 1, 2, -2, {3}}, "RoleProposal.evader");
+  expectRefused(proto::RoleCommitMsg{1, 0, 3, 1, 2, {3}, nan, 9}, "RoleCommit.tsd");
+  expectRefused(proto::RoleProposalMsg{1, 0, 3, 1, 2, -2, {3}}, "RoleProposal.evader");
 }
 
 TEST(RefusalOf, AMapMustDescribeItsGrid) {
-  d::GridMapMsg map = goodMap();
+  proto::GridMapMsg map = goodMap();
   map.cells.pop_back();
   expectRefused(map, "GridMap.cells");
   map = goodMap();
@@ -137,14 +138,14 @@ TEST(RefusalOf, AMapMustDescribeItsGrid) {
 TEST(RefusalOf, APublishThatBreaksTheContractFails) {
   d::MemoryBusHub hub;
   auto writer = hub.connect({});
-  auto reader = hub.connect(d::TopicSet{}.add(d::Topic::kState));
-  d::WorldStateMsg bad = goodState();
-  bad.captured.assign(d::bounds::kAgentIds + 1, 100);
+  auto reader = hub.connect(d::TopicSet{}.add(proto::Topic::kState));
+  proto::WorldStateMsg bad = goodState();
+  bad.captured.assign(proto::bounds::kAgentIds + 1, 100);
   EXPECT_FALSE(writer->publish(bad));
   EXPECT_TRUE(writer->publish(goodState()));
   auto got = reader->receive({});
   ASSERT_TRUE(got.has_value());
-  EXPECT_EQ(std::get<d::WorldStateMsg>(got->message).captured.size(), 1u);
+  EXPECT_EQ(std::get<proto::WorldStateMsg>(got->message).captured.size(), 1u);
   EXPECT_FALSE(reader->receive({}).has_value());
   // Each endpoint writes under a sender of its own, never the unknown (all-zero) one.
   EXPECT_TRUE(got->sender.known());

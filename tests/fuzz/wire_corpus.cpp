@@ -7,14 +7,15 @@
 #include <vector>
 
 #include "convert.hpp"
-#include "pursuit/dds/messages.hpp"
+#include "pursuit/protocol/messages.hpp"
 
 namespace {
 
+namespace proto = pursuit::protocol;
 namespace d = pursuit::dds;
 
 template <typename PubSub, typename Wire>
-void write(const std::string& dir, const std::string& name, d::Topic topic, Wire w) {
+void write(const std::string& dir, const std::string& name, proto::Topic topic, Wire w) {
   PubSub type;
   eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&w)());
   if (!type.serialize(&w, &payload)) {
@@ -36,7 +37,7 @@ int main(int argc, char** argv) {
   const std::string dir = argv[1];
   using namespace pursuit::dds::fastdds;
 
-  d::GridMapMsg map;
+  proto::GridMapMsg map;
   map.width = 4;
   map.height = 3;
   map.cells = {0, 0, 1, 0, 0, 1, 0, 0, 0, 0, 0, 1};
@@ -47,25 +48,25 @@ int main(int argc, char** argv) {
   map.planner = "qlearning";
   map.scenario_text = "grid: 4x3\npursuer 0: 0,0\nevader 100: 3,2 required 4 policy flee:0.8";
   map.scenario_digest = 0x1234;
-  write<pursuit::GridMapPubSubType>(dir, "map", d::Topic::kMap, toWire(map));
+  write<pursuit::GridMapPubSubType>(dir, "map", proto::Topic::kMap, toWire(map));
 
-  d::WorldStateMsg state;
+  proto::WorldStateMsg state;
   state.episode = 1;
   state.tick = 9;
   state.task_epoch = 2;
   state.digest = 0xfeed;
   state.agents = {{0, 0, 1, 2, 100}, {1, 0, 3, 0, -1}, {100, 1, 2, 2, -1}};
   state.run_id = 42;
-  state.phase = d::Phase::kEpisodeOver;
+  state.phase = proto::Phase::kEpisodeOver;
   state.captured = {100};
   state.refused = {1};
   state.epoch_start_tick = 5;
-  write<pursuit::WorldStatePubSubType>(dir, "state", d::Topic::kState, toWire(state));
+  write<pursuit::WorldStatePubSubType>(dir, "state", proto::Topic::kState, toWire(state));
 
-  write<pursuit::MoveIntentPubSubType>(dir, "intent", d::Topic::kIntent,
-                                       toWire(d::MoveIntentMsg{3, 1, 9, 2, 100, true, 0.75, -0.01}));
+  write<pursuit::MoveIntentPubSubType>(dir, "intent", proto::Topic::kIntent,
+                                       toWire(proto::MoveIntentMsg{3, 1, 9, 2, 100, true, 0.75, -0.01}));
 
-  d::SkillAdvertMsg advert;
+  proto::SkillAdvertMsg advert;
   advert.agent_id = 2;
   advert.epoch = 3;
   advert.round = 1;
@@ -78,14 +79,14 @@ int main(int argc, char** argv) {
   advert.vote_view_digest = 11;
   advert.vote_coalition_digest = 12;
   advert.vote_view = {0, 1, 2, 3};
-  write<pursuit::SkillAdvertPubSubType>(dir, "advert", d::Topic::kAdvert, toWire(advert));
+  write<pursuit::SkillAdvertPubSubType>(dir, "advert", proto::Topic::kAdvert, toWire(advert));
 
-  write<pursuit::RoleProposalPubSubType>(dir, "proposal", d::Topic::kProposal,
-                                         toWire(d::RoleProposalMsg{3, 1, 2, 11, 12, 100, {0, 1, 2, 3}}));
-  write<pursuit::RoleCommitPubSubType>(dir, "commit", d::Topic::kCommit,
-                                       toWire(d::RoleCommitMsg{3, 1, 2, 11, 12, {0, 1, 2, 3}, 0.61, 9}));
+  write<pursuit::RoleProposalPubSubType>(dir, "proposal", proto::Topic::kProposal,
+                                         toWire(proto::RoleProposalMsg{3, 1, 2, 11, 12, 100, {0, 1, 2, 3}}));
+  write<pursuit::RoleCommitPubSubType>(dir, "commit", proto::Topic::kCommit,
+                                       toWire(proto::RoleCommitMsg{3, 1, 2, 11, 12, {0, 1, 2, 3}, 0.61, 9}));
 
-  d::AgentStatusMsg status;
+  proto::AgentStatusMsg status;
   status.agent_id = 2;
   status.role = 0;
   status.episode = 1;
@@ -95,10 +96,10 @@ int main(int argc, char** argv) {
   status.vendor = "fastdds 2.9.1";
   status.peers = 3;
   status.nonce = 0xabcdef;
-  status.stage = d::AgentStage::kJoined;
+  status.stage = proto::AgentStage::kJoined;
   status.scenario_digest = 0x1234;
   status.seed = 7;
   status.heard = {0, 1, 3};
-  write<pursuit::AgentStatusPubSubType>(dir, "status", d::Topic::kStatus, toWire(status));
+  write<pursuit::AgentStatusPubSubType>(dir, "status", proto::Topic::kStatus, toWire(status));
   return 0;
 }

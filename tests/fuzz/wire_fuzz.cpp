@@ -13,7 +13,7 @@
 
 #include "checked_type.hpp"  // dds/fastdds: the type support the readers register
 #include "convert.hpp"       // dds/fastdds: the generated types and fromWire/toWire
-#include "pursuit/dds/messages.hpp"
+#include "pursuit/protocol/messages.hpp"
 
 // The vendor-independent validation of another branch (dds/include/pursuit/dds/validate.hpp): used as soon
 // as it is there; until then, the checks the readers in runtime/ make today.
@@ -24,15 +24,16 @@
 
 namespace {
 
+namespace proto = pursuit::protocol;
 namespace d = pursuit::dds;
 using eprosima::fastrtps::rtps::SerializedPayload_t;
 
-std::optional<std::string> refusal(const d::Message& m) {
+std::optional<std::string> refusal(const proto::Message& m) {
 #ifdef PURSUIT_FUZZ_REFUSAL_OF
   return d::refusalOf(m);
 #else
-  if (const auto* s = std::get_if<d::WorldStateMsg>(&m); s && !d::knownPhase(s->phase)) return "unknown phase";
-  if (const auto* s = std::get_if<d::AgentStatusMsg>(&m); s && !d::knownStage(static_cast<std::uint8_t>(s->stage)))
+  if (const auto* s = std::get_if<proto::WorldStateMsg>(&m); s && !proto::knownPhase(s->phase)) return "unknown phase";
+  if (const auto* s = std::get_if<proto::AgentStatusMsg>(&m); s && !proto::knownStage(static_cast<std::uint8_t>(s->stage)))
     return "unknown stage";
   return std::nullopt;
 #endif
@@ -62,7 +63,7 @@ void decode(const std::uint8_t* data, std::size_t size) {
   Wire wire;
   if (!deserialize<PubSub>(data, size, wire)) return;  // what the reader drops: not a sample
   const auto message = d::fastdds::fromWire(wire);
-  (void)refusal(d::Message(message));
+  (void)refusal(proto::Message(message));
   // Back to the wire (toWire cuts what is over a bound), and once more: the second trip changes nothing.
   auto once = d::fastdds::toWire(message);
   const std::vector<std::uint8_t> first = serialize<PubSub>(once);
@@ -78,17 +79,17 @@ void decode(const std::uint8_t* data, std::size_t size) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
-  const auto topic = static_cast<d::Topic>(data[0] % d::kTopicCount);
+  const auto topic = static_cast<proto::Topic>(data[0] % proto::kTopicCount);
   ++data;
   --size;
   switch (topic) {
-    case d::Topic::kMap: decode<pursuit::GridMapPubSubType, pursuit::GridMap>(data, size); break;
-    case d::Topic::kState: decode<pursuit::WorldStatePubSubType, pursuit::WorldState>(data, size); break;
-    case d::Topic::kIntent: decode<pursuit::MoveIntentPubSubType, pursuit::MoveIntent>(data, size); break;
-    case d::Topic::kAdvert: decode<pursuit::SkillAdvertPubSubType, pursuit::SkillAdvert>(data, size); break;
-    case d::Topic::kProposal: decode<pursuit::RoleProposalPubSubType, pursuit::RoleProposal>(data, size); break;
-    case d::Topic::kCommit: decode<pursuit::RoleCommitPubSubType, pursuit::RoleCommit>(data, size); break;
-    case d::Topic::kStatus: decode<pursuit::AgentStatusPubSubType, pursuit::AgentStatus>(data, size); break;
+    case proto::Topic::kMap: decode<pursuit::GridMapPubSubType, pursuit::GridMap>(data, size); break;
+    case proto::Topic::kState: decode<pursuit::WorldStatePubSubType, pursuit::WorldState>(data, size); break;
+    case proto::Topic::kIntent: decode<pursuit::MoveIntentPubSubType, pursuit::MoveIntent>(data, size); break;
+    case proto::Topic::kAdvert: decode<pursuit::SkillAdvertPubSubType, pursuit::SkillAdvert>(data, size); break;
+    case proto::Topic::kProposal: decode<pursuit::RoleProposalPubSubType, pursuit::RoleProposal>(data, size); break;
+    case proto::Topic::kCommit: decode<pursuit::RoleCommitPubSubType, pursuit::RoleCommit>(data, size); break;
+    case proto::Topic::kStatus: decode<pursuit::AgentStatusPubSubType, pursuit::AgentStatus>(data, size); break;
   }
   return 0;
 }

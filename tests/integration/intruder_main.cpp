@@ -15,6 +15,7 @@
 
 #include "pursuit/dds/dds_bus.hpp"
 
+namespace proto = pursuit::protocol;
 namespace d = pursuit::dds;
 
 namespace {
@@ -40,12 +41,12 @@ int main(int argc, char** argv) {
   // reads the world's topics and forges states and intents.
   const bool world = identity == "world";
   if (world)
-    for (d::Topic t : {d::Topic::kIntent, d::Topic::kStatus, d::Topic::kAdvert, d::Topic::kProposal, d::Topic::kCommit})
+    for (proto::Topic t : {proto::Topic::kIntent, proto::Topic::kStatus, proto::Topic::kAdvert, proto::Topic::kProposal, proto::Topic::kCommit})
       options.topics.add(t);
   else
-    options.topics.add(d::Topic::kMap).add(d::Topic::kState);
-  options.writes = d::TopicSet{}.add(d::Topic::kState);
-  if (!world) options.writes.add(d::Topic::kIntent);
+    options.topics.add(proto::Topic::kMap).add(proto::Topic::kState);
+  options.writes = d::TopicSet{}.add(proto::Topic::kState);
+  if (!world) options.writes.add(proto::Topic::kIntent);
   if (!secure.empty()) {
     auto files = d::resolveSecurity(secure, identity);
     if (!files) {
@@ -65,14 +66,14 @@ int main(int argc, char** argv) {
   for (std::uint32_t round = 0; d::Clock::now() < end && !g_stop; ++round) {
     std::vector<d::Delivery> batch;
     received += bus.value()->receiveAll(d::Clock::now() + std::chrono::milliseconds(20), batch);
-    d::WorldStateMsg forged;
+    proto::WorldStateMsg forged;
     forged.episode = 1 + round % 2;
     forged.tick = round % 64;
     for (std::uint32_t id : ids) forged.agents.push_back({id, static_cast<std::uint8_t>(id >= 100), 0, 0, -1});
     sent += bus.value()->publish(forged) ? 1 : 0;
     for (std::uint32_t id : ids)
       for (std::uint32_t episode = 1; episode <= 2 && !world; ++episode)
-        sent += bus.value()->publish(d::MoveIntentMsg{id, episode, round % 64, 1, -1, false, 0, 0}) ? 1 : 0;
+        sent += bus.value()->publish(proto::MoveIntentMsg{id, episode, round % 64, 1, -1, false, 0, 0}) ? 1 : 0;
   }
   std::cout << "pursuit_intruder: received " << received << " samples, sent " << sent << std::endl;
   return 0;

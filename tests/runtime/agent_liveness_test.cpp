@@ -12,6 +12,7 @@
 #include "pursuit/dds/memory_bus.hpp"
 #include "pursuit/runtime/agent_node.hpp"
 
+namespace proto = pursuit::protocol;
 namespace c = pursuit::coordinator;
 namespace d = pursuit::dds;
 namespace r = pursuit::runtime;
@@ -28,10 +29,10 @@ struct Cluster {
   explicit Cluster(std::set<std::uint32_t> silent_peers = {}) : scenario(pursuit::testing::paperScenario()) {
     scenario.planner.kind = "shortest";
     d::TopicSet topics;
-    for (d::Topic t : {d::Topic::kMap, d::Topic::kState, d::Topic::kAdvert, d::Topic::kProposal, d::Topic::kCommit,
-                       d::Topic::kStatus})
+    for (proto::Topic t : {proto::Topic::kMap, proto::Topic::kState, proto::Topic::kAdvert, proto::Topic::kProposal, proto::Topic::kCommit,
+                       proto::Topic::kStatus})
       topics.add(t);
-    world = hub.connect(d::TopicSet{}.add(d::Topic::kStatus).add(d::Topic::kIntent));
+    world = hub.connect(d::TopicSet{}.add(proto::Topic::kStatus).add(proto::Topic::kIntent));
     r::AgentNodeOptions leased;
     leased.heartbeat = kHeartbeat;
     leased.lease = kLease;
@@ -48,8 +49,8 @@ struct Cluster {
 
   r::AgentNode& leased() { return *nodes[0]; }
 
-  d::WorldStateMsg state(std::uint32_t tick, std::set<std::uint32_t> left = {}) const {
-    d::WorldStateMsg m;
+  proto::WorldStateMsg state(std::uint32_t tick, std::set<std::uint32_t> left = {}) const {
+    proto::WorldStateMsg m;
     m.episode = 1;
     m.tick = tick;
     m.task_epoch = 1;
@@ -62,12 +63,12 @@ struct Cluster {
     return m;
   }
 
-  void toAll(const d::Message& m, d::Clock::time_point now) {
+  void toAll(const proto::Message& m, d::Clock::time_point now) {
     for (auto& n : nodes) n->handle(m, now);
   }
 
   // Delivers everything queued, except what `drop` says; returns how many were delivered.
-  int pump(d::Clock::time_point now, const std::function<bool(const d::Message&)>& drop = {}) {
+  int pump(d::Clock::time_point now, const std::function<bool(const proto::Message&)>& drop = {}) {
     int delivered = 0;
     for (bool progress = true; progress;) {
       progress = false;
@@ -83,7 +84,7 @@ struct Cluster {
   }
 
   // Runs every node's timers every 20 ms up to `to`, delivering what they send (except what `drop` says).
-  void advance(d::Clock::time_point& now, d::Clock::time_point to, const std::function<bool(const d::Message&)>& drop = {}) {
+  void advance(d::Clock::time_point& now, d::Clock::time_point to, const std::function<bool(const proto::Message&)>& drop = {}) {
     while (now < to) {
       now = std::min(to, now + 20ms);
       for (auto& n : nodes) n->tick(now);
@@ -122,10 +123,10 @@ TEST(AgentLiveness, AnyCoalitionMessageRenewsALease) {
   Cluster cluster;
   // Everything pursuer 9 sends is held back, but its advert, which everyone receives at t0 + 900 ms (each
   // of the nine receivers' queues holds a copy).
-  std::vector<d::Message> adverts_of_9;
-  auto silence_9 = [&](const d::Message& m) {
-    if (d::keyOf(m) != 9) return false;
-    if (std::holds_alternative<d::SkillAdvertMsg>(m)) adverts_of_9.push_back(m);
+  std::vector<proto::Message> adverts_of_9;
+  auto silence_9 = [&](const proto::Message& m) {
+    if (proto::keyOf(m) != 9) return false;
+    if (std::holds_alternative<proto::SkillAdvertMsg>(m)) adverts_of_9.push_back(m);
     return true;
   };
   auto now = t0;
@@ -173,17 +174,17 @@ TEST(AgentLiveness, CoalitionMessagesOfNonPursuersAreRefusedAndEvaderHeartbeatsI
   Cluster cluster;
   cluster.toAll(cluster.state(0), t0);
   const auto before = cluster.leased().rejectedMessages();
-  c::SkillAdvertMsg forged;
+  proto::SkillAdvertMsg forged;
   forged.epoch = 1;
   forged.agent_id = 100;  // an evader of the scenario
   cluster.leased().handle(forged, t0);
   EXPECT_EQ(cluster.leased().rejectedMessages(), before + 1);
   EXPECT_FALSE(cluster.leased().hears(100));
-  d::AgentStatusMsg evader;
+  proto::AgentStatusMsg evader;
   evader.agent_id = 101;
   evader.role = 1;
   evader.nonce = 7;
-  evader.stage = d::AgentStage::kJoined;
+  evader.stage = proto::AgentStage::kJoined;
   cluster.leased().handle(evader, t0);
   EXPECT_FALSE(cluster.leased().hears(101));
   EXPECT_EQ(cluster.leased().agreementPhase(), c::AgreementPhase::kAdvertised);
@@ -219,11 +220,11 @@ TEST(AgentLiveness, HeartbeatsOnlyAfterSilence) {
 // state, the id can be claimed anew (`--id auto`); given up during the run, the process only stops.
 TEST(AgentLiveness, AnIdHeldByALowerNonceIsGivenUpAndSaysWhetherTheRunHadStarted) {
   const auto rival = [](std::uint32_t id, std::uint64_t nonce) {
-    d::AgentStatusMsg m;
+    proto::AgentStatusMsg m;
     m.agent_id = id;
     m.role = 0;
     m.nonce = nonce;
-    m.stage = d::AgentStage::kWaitingForWorld;
+    m.stage = proto::AgentStage::kWaitingForWorld;
     return m;
   };
   Cluster before;

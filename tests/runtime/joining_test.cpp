@@ -11,7 +11,7 @@
 #include "pursuit/runtime/joining.hpp"
 #include "pursuit/world/scenario_description.hpp"
 
-namespace d = pursuit::dds;
+namespace proto = pursuit::protocol;
 namespace r = pursuit::runtime;
 namespace w = pursuit::world;
 using std::chrono::milliseconds;
@@ -20,8 +20,8 @@ namespace {
 
 w::Scenario paper() { return pursuit::testing::paperScenario(); }
 
-d::GridMapMsg mapOf(const w::Scenario& s, std::uint64_t seed, const std::string& coalition) {
-  d::GridMapMsg m;
+proto::GridMapMsg mapOf(const w::Scenario& s, std::uint64_t seed, const std::string& coalition) {
+  proto::GridMapMsg m;
   m.scenario = s.name;
   m.seed = seed;
   m.coalition = coalition;
@@ -30,20 +30,20 @@ d::GridMapMsg mapOf(const w::Scenario& s, std::uint64_t seed, const std::string&
   return m;
 }
 
-d::AgentStatusMsg claimOf(std::uint64_t nonce, w::Role role) {
-  d::AgentStatusMsg m;
-  m.agent_id = d::kClaimKey;
+proto::AgentStatusMsg claimOf(std::uint64_t nonce, w::Role role) {
+  proto::AgentStatusMsg m;
+  m.agent_id = proto::kClaimKey;
   m.role = static_cast<std::uint8_t>(role);
   m.nonce = nonce;
-  m.stage = d::AgentStage::kClaiming;
+  m.stage = proto::AgentStage::kClaiming;
   return m;
 }
 
-d::AgentStatusMsg holderOf(std::uint32_t id, std::uint64_t nonce) {
-  d::AgentStatusMsg m;
+proto::AgentStatusMsg holderOf(std::uint32_t id, std::uint64_t nonce) {
+  proto::AgentStatusMsg m;
   m.agent_id = id;
   m.nonce = nonce;
-  m.stage = d::AgentStage::kWaitingForWorld;
+  m.stage = proto::AgentStage::kWaitingForWorld;
   return m;
 }
 
@@ -80,7 +80,7 @@ TEST(SettingsFromWorld, ADifferentMethodRefuses) {
 // planners): an agent takes it, and one told another planner refuses, naming both.
 TEST(SettingsFromWorld, TakesTheWorldsPlannerAndRefusesAnother) {
   const w::Scenario s = paper();  // qlearning
-  d::GridMapMsg map = mapOf(s, 7, "agr");
+  proto::GridMapMsg map = mapOf(s, 7, "agr");
   map.planner = "shortest";
   auto got = r::settingsFromWorld(s, map, std::nullopt, "");
   ASSERT_TRUE(got.ok()) << got.error().message;
@@ -112,8 +112,8 @@ TEST(IdClaim, AloneTakesTheLowestFreeId) {
   claim.handle(holderOf(100, 8), t0 + milliseconds(1500));  // an evader: not a pursuer id
   auto first = claim.poll(t0);
   ASSERT_TRUE(first);
-  EXPECT_EQ(first->agent_id, d::kClaimKey);
-  EXPECT_EQ(first->stage, d::AgentStage::kClaiming);
+  EXPECT_EQ(first->agent_id, proto::kClaimKey);
+  EXPECT_EQ(first->stage, proto::AgentStage::kClaiming);
   EXPECT_FALSE(claim.poll(t0 + milliseconds(1999)) && claim.id());
   claim.poll(t0 + milliseconds(2000));
   ASSERT_TRUE(claim.id());
@@ -215,7 +215,7 @@ TEST(IdClaim, IdsOnTheGridOfTheLatestWorldStateAreTaken) {
   const w::Scenario s = paper();
   const r::Clock::time_point t0{};
   auto stateWith = [](std::vector<std::uint32_t> pursuers) {
-    d::WorldStateMsg st;
+    proto::WorldStateMsg st;
     for (std::uint32_t id : pursuers) st.agents.push_back({id, 0, 1, 1, -1});
     st.agents.push_back({0, 1, 2, 2, -1});  // an evader with a pursuer's number does not count
     return st;

@@ -16,6 +16,7 @@
 #include "pursuit/runtime/world_server.hpp"
 #include "pursuit/world/scenario_description.hpp"
 
+namespace proto = pursuit::protocol;
 namespace d = pursuit::dds;
 namespace r = pursuit::runtime;
 namespace w = pursuit::world;
@@ -30,7 +31,7 @@ struct WorldRun {
     scenario = pursuit::testing::paperScenario();
     scenario.episodes.max_ticks = max_ticks;
     d::TopicSet observer_topics;
-    observer_topics.add(d::Topic::kMap).add(d::Topic::kState);
+    observer_topics.add(proto::Topic::kMap).add(proto::Topic::kState);
     world_bus = hub.connect(d::TopicSet{});
     observer = hub.connect(observer_topics);
     r::WorldOptions o;
@@ -41,9 +42,9 @@ struct WorldRun {
     world->start(t0);
   }
 
-  d::AgentStatusMsg heartbeatOf(std::uint32_t id, std::uint64_t nonce = 0,
-                                d::AgentStage stage = d::AgentStage::kJoined) const {
-    d::AgentStatusMsg m;
+  proto::AgentStatusMsg heartbeatOf(std::uint32_t id, std::uint64_t nonce = 0,
+                                proto::AgentStage stage = proto::AgentStage::kJoined) const {
+    proto::AgentStatusMsg m;
     m.agent_id = id;
     m.nonce = nonce != 0 ? nonce : 1000 + id;
     m.stage = stage;
@@ -56,7 +57,7 @@ struct WorldRun {
   bool isPursuer(std::uint32_t id) const {
     return std::any_of(scenario.pursuers.begin(), scenario.pursuers.end(), [&](auto& p) { return p.id == id; });
   }
-  void heartbeat(std::uint32_t id, int at_ms, std::uint64_t nonce = 0, d::AgentStage stage = d::AgentStage::kJoined) {
+  void heartbeat(std::uint32_t id, int at_ms, std::uint64_t nonce = 0, proto::AgentStage stage = proto::AgentStage::kJoined) {
     world->handle(heartbeatOf(id, nonce, stage), at(at_ms));
   }
   // Every agent joins and hears every pursuer: the first episode begins.
@@ -67,9 +68,9 @@ struct WorldRun {
   d::Clock::time_point at(int ms) const { return t0 + milliseconds(ms); }
 
   // The latest world state published so far.
-  const d::WorldStateMsg& state() {
+  const proto::WorldStateMsg& state() {
     while (auto m = observer->receive({}))
-      if (auto* st = std::get_if<d::WorldStateMsg>(&m->message)) last = *st;
+      if (auto* st = std::get_if<proto::WorldStateMsg>(&m->message)) last = *st;
     return last;
   }
   bool onGrid(std::uint32_t id) {
@@ -79,10 +80,10 @@ struct WorldRun {
   // Intents for the latest state from every agent on the grid but `silent`; `group` gives a pursuer's.
   void answerAll(int at_ms, std::set<std::uint32_t> silent = {},
                  const std::function<std::int32_t(std::uint32_t)>& group = {}) {
-    const d::WorldStateMsg st = state();
+    const proto::WorldStateMsg st = state();
     for (const auto& a : st.agents) {
       if (silent.count(a.agent_id)) continue;
-      d::MoveIntentMsg m;
+      proto::MoveIntentMsg m;
       m.agent_id = a.agent_id;
       m.episode = st.episode;
       m.tick = st.tick;
@@ -90,9 +91,9 @@ struct WorldRun {
       world->handle(m, at(at_ms));
     }
   }
-  d::RoleCommitMsg commitOf(std::uint32_t id, std::uint32_t epoch, std::uint32_t round, std::uint32_t deliveries,
+  proto::RoleCommitMsg commitOf(std::uint32_t id, std::uint32_t epoch, std::uint32_t round, std::uint32_t deliveries,
                             std::vector<std::uint32_t> view = {}) const {
-    d::RoleCommitMsg m;
+    proto::RoleCommitMsg m;
     m.agent_id = id;
     m.epoch = epoch;
     m.round = round;
@@ -105,7 +106,7 @@ struct WorldRun {
   d::MemoryBusHub hub;
   std::unique_ptr<d::Bus> world_bus, observer;
   std::unique_ptr<r::WorldServer> world;
-  d::WorldStateMsg last;
+  proto::WorldStateMsg last;
 };
 
 }  // namespace
@@ -160,19 +161,19 @@ TEST(LostAgents, IntentsAdvertsProposalsAndCommitsRenewPresence) {
     WorldRun run;
     run.joinAll(100);
     run.answerAll(200, {3});
-    d::Message message;
+    proto::Message message;
     if (kind == 0) {
-      d::MoveIntentMsg m;  // for the current tick (0)
+      proto::MoveIntentMsg m;  // for the current tick (0)
       m.agent_id = 3;
       m.episode = 1;
       message = m;
     } else if (kind == 1) {
-      d::SkillAdvertMsg m;
+      proto::SkillAdvertMsg m;
       m.agent_id = 3;
       m.epoch = 1;
       message = m;
     } else if (kind == 2) {
-      d::RoleProposalMsg m;
+      proto::RoleProposalMsg m;
       m.agent_id = 3;
       m.epoch = 1;
       message = m;
@@ -234,7 +235,7 @@ TEST(LostAgents, ARestartedProcessReplacesItsPredecessorAtOnce) {
   run.answerAll(200);
   ASSERT_EQ(run.state().tick, 1u);
   ASSERT_EQ(run.state().task_epoch, 1u);
-  run.heartbeat(101, 300, 999, d::AgentStage::kWaitingForWorld);
+  run.heartbeat(101, 300, 999, proto::AgentStage::kWaitingForWorld);
   ASSERT_EQ(run.world->result().lost.size(), 1u);
   EXPECT_EQ(run.world->result().lost.front().reason, "replaced");
   EXPECT_EQ(run.world->result().lost.front().role, "evader");
@@ -266,7 +267,7 @@ TEST(LostAgents, EveryEvaderLostEndsTheEpisodeWithNothingCaptured) {
   run.joinAll(100);
   run.answerAll(200, {100, 101});
   run.world->tick(run.at(1200));
-  EXPECT_EQ(run.state().phase, d::Phase::kEpisodeOver);
+  EXPECT_EQ(run.state().phase, proto::Phase::kEpisodeOver);
   run.answerAll(1300);
   ASSERT_EQ(run.world->result().episodes.size(), 1u);
   const auto& e = run.world->result().episodes.front();

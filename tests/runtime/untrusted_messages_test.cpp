@@ -9,6 +9,7 @@
 #include "pursuit/runtime/agent_node.hpp"
 #include "pursuit/runtime/world_server.hpp"
 
+namespace proto = pursuit::protocol;
 namespace d = pursuit::dds;
 namespace r = pursuit::runtime;
 namespace w = pursuit::world;
@@ -28,9 +29,9 @@ w::Scenario paper() {
 struct Harness {
   explicit Harness(const w::Scenario& s) : scenario(s), distances(scenario.grid) {
     d::TopicSet agent_topics, world_topics;
-    for (d::Topic t : {d::Topic::kMap, d::Topic::kState, d::Topic::kAdvert, d::Topic::kProposal, d::Topic::kCommit})
+    for (proto::Topic t : {proto::Topic::kMap, proto::Topic::kState, proto::Topic::kAdvert, proto::Topic::kProposal, proto::Topic::kCommit})
       agent_topics.add(t);
-    world_topics.add(d::Topic::kIntent).add(d::Topic::kCommit).add(d::Topic::kMap);
+    world_topics.add(proto::Topic::kIntent).add(proto::Topic::kCommit).add(proto::Topic::kMap);
     r::AgentNodeOptions o;
     o.heartbeats = false;
     o.shared = &distances;
@@ -50,7 +51,7 @@ struct Harness {
     buses.push_back(hub.connect(t));
     nodes.push_back(std::make_unique<r::AgentNode>(scenario, id, o, *buses.back()));
   }
-  void play(const std::function<void(const d::Message&, d::Bus&)>& attack) {
+  void play(const std::function<void(const proto::Message&, d::Bus&)>& attack) {
     for (int guard = 0; guard < 1000000 && !world->finished(); ++guard) {
       bool progress = false;
       for (std::size_t k = 0; k < nodes.size(); ++k)
@@ -105,17 +106,17 @@ TEST(UntrustedMessages, BadIntentsAreRefusedAndChangeNothing) {
   const std::uint64_t expected = cleanDigest(s);
   Harness run(s);
   int sent = 0;
-  run.play([&](const d::Message& m, d::Bus& attacker) {
-    const auto* state = std::get_if<d::WorldStateMsg>(&m);
+  run.play([&](const proto::Message& m, d::Bus& attacker) {
+    const auto* state = std::get_if<proto::WorldStateMsg>(&m);
     if (!state || state->tick == 0 || state->tick % 7 || sent >= 40) return;
     ++sent;
     // Each kind once per attacked tick: unknown agent, a past tick, a future tick, a move that is not one,
     // an evader claiming a role; they arrive before the honest intents.
-    attacker.publish(d::MoveIntentMsg{999, state->episode, state->tick, 1, -1, false, 0, 0});
-    attacker.publish(d::MoveIntentMsg{3, state->episode, state->tick - 1 > 0 ? state->tick - 2 : 0, 1, -1, false, 0, 0});
-    attacker.publish(d::MoveIntentMsg{3, state->episode, state->tick + 5, 1, -1, false, 0, 0});
-    attacker.publish(d::MoveIntentMsg{100, state->episode, state->tick, 9, -1, false, 0, 0});
-    attacker.publish(d::MoveIntentMsg{101, state->episode, state->tick, 0, 7, true, 0.5, 0});
+    attacker.publish(proto::MoveIntentMsg{999, state->episode, state->tick, 1, -1, false, 0, 0});
+    attacker.publish(proto::MoveIntentMsg{3, state->episode, state->tick - 1 > 0 ? state->tick - 2 : 0, 1, -1, false, 0, 0});
+    attacker.publish(proto::MoveIntentMsg{3, state->episode, state->tick + 5, 1, -1, false, 0, 0});
+    attacker.publish(proto::MoveIntentMsg{100, state->episode, state->tick, 9, -1, false, 0, 0});
+    attacker.publish(proto::MoveIntentMsg{101, state->episode, state->tick, 0, 7, true, 0.5, 0});
   });
   ASSERT_TRUE(run.world->finished());
   EXPECT_GT(sent, 5);
@@ -128,25 +129,25 @@ TEST(UntrustedMessages, ForgedCoalitionMessagesAreRefusedAndChangeNothing) {
   const std::uint64_t expected = cleanDigest(s);
   Harness run(s);
   bool attacked = false;
-  run.play([&](const d::Message& m, d::Bus& attacker) {
-    const auto* advert = std::get_if<d::SkillAdvertMsg>(&m);
+  run.play([&](const proto::Message& m, d::Bus& attacker) {
+    const auto* advert = std::get_if<proto::SkillAdvertMsg>(&m);
     if (!advert || attacked) return;
     attacked = true;
     // Pursuer 9 "claims" to be next to every evader with a perfect record; an evader and an unknown id
     // take part in the protocol; a commit no view supports.
-    d::SkillAdvertMsg lie = *advert;
+    proto::SkillAdvertMsg lie = *advert;
     lie.agent_id = 9;
     lie.tasks_achieved = lie.tasks_affected = 50;
     lie.omega = 1.0;
     for (auto& dist : lie.distances) dist.distance = 0.0;
     attacker.publish(lie);
-    d::SkillAdvertMsg from_evader = *advert;
+    proto::SkillAdvertMsg from_evader = *advert;
     from_evader.agent_id = 100;
     attacker.publish(from_evader);
-    d::SkillAdvertMsg unknown = *advert;
+    proto::SkillAdvertMsg unknown = *advert;
     unknown.agent_id = 4242;
     attacker.publish(unknown);
-    attacker.publish(d::RoleCommitMsg{advert->epoch, 0, 5, 1, 2, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9}, 0.9});
+    attacker.publish(proto::RoleCommitMsg{advert->epoch, 0, 5, 1, 2, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9}, 0.9});
   });
   ASSERT_TRUE(attacked);
   ASSERT_TRUE(run.world->finished());
@@ -158,11 +159,11 @@ namespace {
 
 // Plays the run, calling `attack` once for each fifth tick's state (the first 20 of them), however many
 // readers see that state; returns how many ticks were attacked.
-int attackEveryFifthTick(Harness& run, const std::function<void(const d::WorldStateMsg*, d::Bus&)>& attack) {
+int attackEveryFifthTick(Harness& run, const std::function<void(const proto::WorldStateMsg*, d::Bus&)>& attack) {
   int attacked = 0;
   std::uint32_t last = 0;
-  run.play([&](const d::Message& m, d::Bus& attacker) {
-    const auto* state = std::get_if<d::WorldStateMsg>(&m);
+  run.play([&](const proto::Message& m, d::Bus& attacker) {
+    const auto* state = std::get_if<proto::WorldStateMsg>(&m);
     if (!state || state->tick == 0 || state->tick % 5 || state->tick == last || attacked >= 20) return;
     last = state->tick;
     ++attacked;
@@ -180,15 +181,15 @@ TEST(UntrustedMessages, WorldSamplesFromAStrangerAreRefusedAndChangeNothing) {
   const w::Scenario s = paper();
   const std::uint64_t expected = cleanDigest(s);
   Harness run(s);
-  const int attacked = attackEveryFifthTick(run, [&](const d::WorldStateMsg* state, d::Bus& attacker) {
-    d::WorldStateMsg forged = *state;
+  const int attacked = attackEveryFifthTick(run, [&](const proto::WorldStateMsg* state, d::Bus& attacker) {
+    proto::WorldStateMsg forged = *state;
     forged.tick += 1;
     for (auto& a : forged.agents) a.x = static_cast<std::int16_t>(a.x > 0 ? a.x - 1 : a.x + 1);
     attacker.publish(forged);
-    d::WorldStateMsg over = *state;
-    over.phase = d::Phase::kRunOver;
+    proto::WorldStateMsg over = *state;
+    over.phase = proto::Phase::kRunOver;
     attacker.publish(over);
-    d::GridMapMsg second;
+    proto::GridMapMsg second;
     second.width = static_cast<std::uint16_t>(run.scenario.grid.width());
     second.height = static_cast<std::uint16_t>(run.scenario.grid.height());
     second.cells = run.scenario.grid.cells();
@@ -223,14 +224,14 @@ TEST(UntrustedMessages, MalformedSamplesAreRefusedNotConverted) {
   const w::Scenario s = paper();
   const std::uint64_t expected = cleanDigest(s);
   Harness run(s);
-  const int attacked = attackEveryFifthTick(run, [&](const d::WorldStateMsg* state, d::Bus& attacker) {
-    d::WorldStateMsg bad = *state;
-    bad.phase = static_cast<d::Phase>(7);
+  const int attacked = attackEveryFifthTick(run, [&](const proto::WorldStateMsg* state, d::Bus& attacker) {
+    proto::WorldStateMsg bad = *state;
+    bad.phase = static_cast<proto::Phase>(7);
     attacker.publish(bad);
     bad = *state;
-    bad.captured.assign(d::bounds::kAgentIds + 1, 100);
+    bad.captured.assign(proto::bounds::kAgentIds + 1, 100);
     attacker.publish(bad);
-    attacker.publish(d::MoveIntentMsg{3, state->episode, state->tick, 1, -1, 7, 0.5, 0});
+    attacker.publish(proto::MoveIntentMsg{3, state->episode, state->tick, 1, -1, 7, 0.5, 0});
   });
   ASSERT_TRUE(run.world->finished());
   EXPECT_GE(attacked, 10);

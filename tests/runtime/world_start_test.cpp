@@ -11,6 +11,7 @@
 #include "pursuit/runtime/world_server.hpp"
 #include "pursuit/world/scenario_description.hpp"
 
+namespace proto = pursuit::protocol;
 namespace d = pursuit::dds;
 namespace r = pursuit::runtime;
 namespace w = pursuit::world;
@@ -24,7 +25,7 @@ struct Start {
   Start() {
     scenario = pursuit::testing::paperScenario();
     d::TopicSet observer_topics;
-    observer_topics.add(d::Topic::kMap).add(d::Topic::kState);
+    observer_topics.add(proto::Topic::kMap).add(proto::Topic::kState);
     world_bus = hub.connect(d::TopicSet{});
     observer = hub.connect(observer_topics);
     r::WorldOptions o;
@@ -34,11 +35,11 @@ struct Start {
     world->start(t0);
   }
   // A heartbeat of agent `id` that joined the run and hears the pursuers `heard`.
-  d::AgentStatusMsg joined(std::uint32_t id, std::vector<std::uint32_t> heard) const {
-    d::AgentStatusMsg m;
+  proto::AgentStatusMsg joined(std::uint32_t id, std::vector<std::uint32_t> heard) const {
+    proto::AgentStatusMsg m;
     m.agent_id = id;
     m.nonce = 1000 + id;
-    m.stage = d::AgentStage::kJoined;
+    m.stage = proto::AgentStage::kJoined;
     m.scenario_digest = w::scenarioDigest(scenario);
     m.seed = 11;
     m.heard = std::move(heard);
@@ -51,18 +52,18 @@ struct Start {
     return ids;
   }
   // Every agent joined, every pursuer hears every other, except what `edit` changes.
-  void announceAll(const std::function<void(d::AgentStatusMsg&)>& edit = {}, milliseconds at = milliseconds(100)) {
+  void announceAll(const std::function<void(proto::AgentStatusMsg&)>& edit = {}, milliseconds at = milliseconds(100)) {
     for (const auto& p : scenario.pursuers) send(joined(p.id, pursuersBut(p.id)), edit, at);
     for (const auto& e : scenario.evaders) send(joined(e.id, {}), edit, at);
   }
-  void send(d::AgentStatusMsg m, const std::function<void(d::AgentStatusMsg&)>& edit, milliseconds at) {
+  void send(proto::AgentStatusMsg m, const std::function<void(proto::AgentStatusMsg&)>& edit, milliseconds at) {
     if (edit) edit(m);
     world->handle(m, t0 + at);
   }
-  std::optional<d::Phase> lastPhase() {
-    std::optional<d::Phase> phase;
+  std::optional<proto::Phase> lastPhase() {
+    std::optional<proto::Phase> phase;
     while (auto m = observer->receive({}))
-      if (auto* st = std::get_if<d::WorldStateMsg>(&m->message)) phase = st->phase;
+      if (auto* st = std::get_if<proto::WorldStateMsg>(&m->message)) phase = st->phase;
     return phase;
   }
 
@@ -78,7 +79,7 @@ TEST(WorldStart, TheMapCarriesTheRunsConfiguration) {
   Start s;
   auto m = s.observer->receive({});
   ASSERT_TRUE(m);
-  const auto* map = std::get_if<d::GridMapMsg>(&m->message);
+  const auto* map = std::get_if<proto::GridMapMsg>(&m->message);
   ASSERT_TRUE(map);
   EXPECT_EQ(map->seed, 11u);
   EXPECT_EQ(map->coalition, "yamam");
@@ -90,13 +91,13 @@ TEST(WorldStart, BeginsOnceEveryoneJoinedAndHearsEveryone) {
   Start s;
   s.announceAll();
   EXPECT_EQ(s.world->episode(), 1u);
-  EXPECT_EQ(s.lastPhase(), d::Phase::kRunning);
+  EXPECT_EQ(s.lastPhase(), proto::Phase::kRunning);
   EXPECT_TRUE(s.world->refusal().empty());
 }
 
 TEST(WorldStart, APursuerThatDoesNotHearAnotherRefusesTheRun) {
   Start s;
-  const auto deaf = [&](d::AgentStatusMsg& m) {
+  const auto deaf = [&](proto::AgentStatusMsg& m) {
     if (m.agent_id == 3) m.heard = s.pursuersBut(3, 5);
   };
   s.announceAll(deaf);
@@ -107,17 +108,17 @@ TEST(WorldStart, APursuerThatDoesNotHearAnotherRefusesTheRun) {
   s.world->tick(s.t0 + milliseconds(5000));
   EXPECT_TRUE(s.world->finished());
   EXPECT_NE(s.world->refusal().find("pursuer 3 does not hear pursuer(s) 5"), std::string::npos) << s.world->refusal();
-  EXPECT_EQ(s.lastPhase(), d::Phase::kRefused);
+  EXPECT_EQ(s.lastPhase(), proto::Phase::kRefused);
   EXPECT_TRUE(s.world->result().episodes.empty());
 }
 
 TEST(WorldStart, NamesEveryKindOfAbsence) {
   Start s;
-  const auto edit = [&](d::AgentStatusMsg& m) {
+  const auto edit = [&](proto::AgentStatusMsg& m) {
     if (m.agent_id == 1) m.agent_id = 7;  // agent 1 never heard (and 7 twice, with two nonces)
-    if (m.agent_id == 2) m.stage = d::AgentStage::kWaitingForWorld;
+    if (m.agent_id == 2) m.stage = proto::AgentStage::kWaitingForWorld;
     if (m.agent_id == 4) m.scenario_digest ^= 1;
-    if (m.agent_id == 100) m.stage = d::AgentStage::kRefused;
+    if (m.agent_id == 100) m.stage = proto::AgentStage::kRefused;
   };
   s.announceAll(edit);
   s.announceAll(edit, milliseconds(4500));  // the heartbeats go on until the deadline
@@ -132,9 +133,9 @@ TEST(WorldStart, NamesEveryKindOfAbsence) {
 
 TEST(WorldStart, HeartbeatsWithoutANonceOrWithAnUnknownStageAreRefused) {
   Start s;
-  s.announceAll([&](d::AgentStatusMsg& m) {
+  s.announceAll([&](proto::AgentStatusMsg& m) {
     if (m.agent_id == 0) m.nonce = 0;
-    if (m.agent_id == 101) m.stage = static_cast<d::AgentStage>(9);
+    if (m.agent_id == 101) m.stage = static_cast<proto::AgentStage>(9);
   });
   EXPECT_EQ(s.world->rejectedMessages(), 2u);
   EXPECT_EQ(s.world->episode(), 0u);
@@ -142,10 +143,10 @@ TEST(WorldStart, HeartbeatsWithoutANonceOrWithAnUnknownStageAreRefused) {
 
 TEST(WorldStart, AnAgentThatFellSilentBeforeTheStartIsNamed) {
   Start s;
-  s.announceAll([&](d::AgentStatusMsg& m) {
+  s.announceAll([&](proto::AgentStatusMsg& m) {
     if (m.agent_id == 0) m.heard = s.pursuersBut(0, 1);  // keeps the run from starting at once
   });
-  s.announceAll([&](d::AgentStatusMsg& m) {  // the same, 4.4 s later, without evader 101
+  s.announceAll([&](proto::AgentStatusMsg& m) {  // the same, 4.4 s later, without evader 101
     if (m.agent_id == 0) m.heard = s.pursuersBut(0, 1);
     if (m.agent_id == 101) m.agent_id = 100;
   }, milliseconds(4500));

@@ -9,6 +9,7 @@
 #include "pursuit/runtime/world_server.hpp"
 #include "pursuit/world/scenario_description.hpp"
 
+namespace proto = pursuit::protocol;
 namespace d = pursuit::dds;
 namespace r = pursuit::runtime;
 namespace w = pursuit::world;
@@ -22,7 +23,7 @@ struct Paced {
   Paced() {
     scenario = pursuit::testing::paperScenario();
     d::TopicSet topics;
-    topics.add(d::Topic::kState);
+    topics.add(proto::Topic::kState);
     world_bus = hub.connect(d::TopicSet{});
     observer = hub.connect(topics);
     r::WorldOptions o;
@@ -34,7 +35,7 @@ struct Paced {
     for (const auto& e : scenario.evaders) join(e.id, false);
   }
   void join(std::uint32_t id, bool pursuer) {
-    d::AgentStatusMsg m;
+    proto::AgentStatusMsg m;
     m.agent_id = id;
     m.nonce = 1000 + id;
     m.scenario_digest = w::scenarioDigest(scenario);
@@ -48,7 +49,7 @@ struct Paced {
   std::vector<std::uint32_t> answer(int ms) {
     const auto now = t0 + milliseconds(ms);
     for (const auto& a : last.agents) {
-      d::MoveIntentMsg m;
+      proto::MoveIntentMsg m;
       m.agent_id = a.agent_id;
       m.episode = last.episode;
       m.tick = last.tick;
@@ -59,7 +60,7 @@ struct Paced {
   std::vector<std::uint32_t> published() {
     std::vector<std::uint32_t> ticks;
     while (auto m = observer->receive({}))
-      if (auto* st = std::get_if<d::WorldStateMsg>(&m->message)) {
+      if (auto* st = std::get_if<proto::WorldStateMsg>(&m->message)) {
         last = *st;
         ticks.push_back(st->tick);
       }
@@ -70,7 +71,7 @@ struct Paced {
   d::MemoryBusHub hub;
   std::unique_ptr<d::Bus> world_bus, observer;
   std::unique_ptr<r::WorldServer> world;
-  d::WorldStateMsg last;
+  proto::WorldStateMsg last;
 };
 
 }  // namespace
@@ -93,20 +94,20 @@ TEST(WorldMap, RepeatedEverySecondOnlyWhileJoinedAgentsWaitForTheRun) {
   const w::Scenario scenario = pursuit::testing::paperScenario();
   d::MemoryBusHub hub;
   d::TopicSet topics;
-  topics.add(d::Topic::kMap);
+  topics.add(proto::Topic::kMap);
   auto world_bus = hub.connect(d::TopicSet{});
   auto observer = hub.connect(topics);
   r::WorldServer world(scenario, r::WorldOptions{}, *world_bus, nullptr);
   world.start(t0);
   const auto maps = [&] {
     int n = 0;
-    while (auto m = observer->receive({})) n += std::holds_alternative<d::GridMapMsg>(m->message);
+    while (auto m = observer->receive({})) n += std::holds_alternative<proto::GridMapMsg>(m->message);
     return n;
   };
   EXPECT_EQ(maps(), 1);
   world.tick(t0 + milliseconds(1500));
   EXPECT_EQ(maps(), 0);  // nobody joined: the transient-local history serves late readers
-  d::AgentStatusMsg joined;
+  proto::AgentStatusMsg joined;
   joined.agent_id = 100;
   joined.nonce = 5;
   joined.scenario_digest = w::scenarioDigest(scenario);

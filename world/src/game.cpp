@@ -99,18 +99,12 @@ void Game::checkCaptures(TickReport& report) {
 }
 
 void Game::hashState() {
-  auto mix = [this](std::uint64_t v) {
-    for (int b = 0; b < 8; ++b) {
-      digest_ ^= (v >> (8 * b)) & 0xFF;
-      digest_ *= 0x100000001b3ULL;
-    }
-  };
-  mix(tick_);
+  digest_.word(tick_);
   for (const Agent& a : agents_) {
-    mix(a.id);
-    mix(static_cast<std::uint64_t>(static_cast<std::uint32_t>(a.pos.x)) |
-        (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a.pos.y)) << 32));
-    mix(a.active ? 1 : 0);
+    digest_.word(a.id);
+    digest_.word(static_cast<std::uint64_t>(static_cast<std::uint32_t>(a.pos.x)) |
+                 (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a.pos.y)) << 32));
+    digest_.word(a.active ? 1 : 0);
   }
 }
 

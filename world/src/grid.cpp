@@ -46,8 +46,8 @@ int Grid::obstacleCount() const {
   return static_cast<int>(std::count(cells_.begin(), cells_.end(), std::uint8_t{1}));
 }
 
-double Grid::maxDistance() const {
-  return std::hypot(static_cast<double>(width_ - 1), static_cast<double>(height_ - 1));
+double maxDistance(int width, int height) {
+  return std::hypot(static_cast<double>(width - 1), static_cast<double>(height - 1));
 }
 
 double euclideanDistance(Cell a, Cell b) {

@@ -5,17 +5,12 @@
 #include <map>
 #include <sstream>
 
+#include "pursuit/core/fnv1a.hpp"
+
 namespace pursuit::world {
 namespace {
 
-std::uint64_t fnv1a(const std::string& bytes) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
+std::uint64_t fnv1a(const std::string& bytes) { return Fnv1a().bytes(bytes).value(); }
 
 std::string exact(double v) {  // the shortest text that reads back as the same double
   char buf[64];

@@ -7,10 +7,11 @@
 #include <string_view>
 #include <vector>
 
+#include "pursuit/cli/exit_codes.hpp"
 #include "pursuit/dds/network.hpp"
 #include "pursuit/dds/security.hpp"
 #include "pursuit/runtime/liveness.hpp"
-#include "pursuit/world/result.hpp"
+#include "pursuit/core/result.hpp"
 
 namespace pursuit::cli {
 
@@ -53,9 +54,9 @@ struct WorldArgs {
   int begun_fd = -1;
 };
 
-// `pursuit agent` exits with this status when it gets no world map within --startup-ms, or hears no world
-// state for --world-timeout-ms once it has the map (DESIGN §7), so that a supervisor can restart it.
-inline constexpr int kExitNoWorld = 3;
+// `pursuit agent` exits with kExitNoWorld (exit_codes.hpp) when it gets no world map within --startup-ms, or
+// hears no world state for --world-timeout-ms once it has the map (DESIGN §7), so that a supervisor can
+// restart it.
 inline constexpr std::uint32_t kDefaultWorldTimeoutMs = 10000;
 
 struct AgentArgs {

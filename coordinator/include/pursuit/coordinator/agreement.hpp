@@ -15,53 +15,15 @@
 #include <vector>
 
 #include "pursuit/coordinator/coalition.hpp"
+#include "pursuit/protocol/messages.hpp"
 
 namespace pursuit::coordinator {
 
-struct EvaderDistance {
-  std::uint32_t evader = 0;
-  double distance = 0;  // Euclidean, from the epoch's first world state
-};
-
-// SkillAdvert{e, r, id, Ω with its ts and ta, Dist to each active evader, the tying entries it holds}.
-struct SkillAdvertMsg {
-  std::uint32_t epoch = 0;
-  std::uint32_t round = 0;
-  std::uint32_t agent_id = 0;
-  std::uint32_t tasks_achieved = 0;
-  std::uint32_t tasks_affected = 0;
-  double omega = 0.1;
-  std::vector<EvaderDistance> distances;
-  std::vector<TyingEntry> tying;
-  // The sender's last vote of the epoch (round 1 on): the proposal it made in vote_round, or -1.
-  std::int32_t vote_round = -1;
-  std::uint64_t vote_view_digest = 0;
-  std::uint64_t vote_coalition_digest = 0;
-  std::vector<std::uint32_t> vote_view;  // sorted
-};
-
-// RoleProposal{e, r, id, view digest, coalition digest, its own group}.
-struct RoleProposalMsg {
-  std::uint32_t epoch = 0;
-  std::uint32_t round = 0;
-  std::uint32_t agent_id = 0;
-  std::uint64_t view_digest = 0;
-  std::uint64_t coalition_digest = 0;
-  std::int64_t evader = -1;             // its own group: the evader, or -1
-  std::vector<std::uint32_t> members;   // its own group's members, sorted
-};
-
-// RoleCommit{e, r, id, digest}, with the view so that a peer can verify and adopt it.
-struct RoleCommitMsg {
-  std::uint32_t epoch = 0;
-  std::uint32_t round = 0;
-  std::uint32_t agent_id = 0;
-  std::uint64_t view_digest = 0;
-  std::uint64_t coalition_digest = 0;
-  std::vector<std::uint32_t> view;  // sorted pursuer ids
-  double tsd = 0;                   // TSD of the committed coalition (informative; not trusted)
-  std::uint32_t deliveries = 0;     // coalition samples the sender read in this epoch until it decided
-};
+// The agreement speaks the protocol's coalition messages.
+using protocol::EvaderDistance;
+using protocol::RoleCommitMsg;
+using protocol::RoleProposalMsg;
+using protocol::SkillAdvertMsg;
 
 // What every agent reads from the epoch's first world state.
 struct EpochInputs {

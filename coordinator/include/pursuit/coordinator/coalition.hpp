@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "pursuit/coordinator/skills.hpp"
+#include "pursuit/protocol/messages.hpp"
 
 namespace pursuit::coordinator {
 
@@ -26,12 +27,7 @@ struct EvaderInput {
   std::uint32_t required = 4;  // Ψ
 };
 
-// Tying(G, j): the experience of exactly the member set `pursuers` on the pursuit of `evader`.
-struct TyingEntry {
-  std::uint32_t evader = 0;
-  std::vector<std::uint32_t> pursuers;  // sorted ascending
-  double value = 0;                     // in [0, 1]
-};
+using protocol::TyingEntry;  // Tying(G, j), as the adverts carry it
 
 struct CoalitionProblem {
   int width = 80;

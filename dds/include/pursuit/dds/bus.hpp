@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "pursuit/dds/messages.hpp"
+#include "pursuit/protocol/messages.hpp"
 
 namespace pursuit::dds {
 
@@ -18,11 +18,11 @@ using Clock = std::chrono::steady_clock;
 // Which topics an endpoint reads; bit i is Topic i.
 struct TopicSet {
   std::uint32_t bits = 0;
-  TopicSet& add(Topic t) {
+  TopicSet& add(protocol::Topic t) {
     bits |= 1u << static_cast<int>(t);
     return *this;
   }
-  bool has(Topic t) const { return (bits >> static_cast<int>(t)) & 1u; }
+  bool has(protocol::Topic t) const { return (bits >> static_cast<int>(t)) & 1u; }
 };
 
 // Who wrote a sample: its DDS participant, by the GUID prefix of the writer (the same bytes on both vendors'
@@ -38,7 +38,7 @@ struct Sender {
 
 // A received sample and who wrote it.
 struct Delivery {
-  Message message;
+  protocol::Message message;
   Sender sender;
 };
 
@@ -47,7 +47,7 @@ class Bus {
   virtual ~Bus() = default;
   // Publishes on the message's topic. Thread-safe. False when the transport refused (logged by the backend)
   // or the message breaks the IDL's bounds or enums (refusalOf, logged): nothing is cut to fit.
-  virtual bool publish(const Message& message) = 0;
+  virtual bool publish(const protocol::Message& message) = 0;
   // The next message on a subscribed topic, in arrival order, with its writer; waits until `deadline`, then
   // nullopt. Own messages are not delivered back. Samples are delivered as decoded, unvalidated: the reader
   // decides what it trusts (refusalOf, and who may write what). Called from the owner's loop only; vendor

@@ -8,7 +8,7 @@
 #include "pursuit/dds/bus.hpp"
 #include "pursuit/dds/network.hpp"
 #include "pursuit/dds/security.hpp"
-#include "pursuit/world/result.hpp"
+#include "pursuit/core/result.hpp"
 
 namespace pursuit::dds {
 
@@ -20,7 +20,7 @@ struct DdsOptions {
   SecurityFiles security;  // resolveSecurity() of `--secure DIR`; empty: no DDS Security
   // What this endpoint writes: a writer per topic here and none elsewhere (under DDS Security a writer
   // the permissions do not grant is refused). Default: every topic.
-  TopicSet writes{(1u << kTopicCount) - 1};
+  TopicSet writes{(1u << protocol::kTopicCount) - 1};
   // publish() refuses samples that break the IDL's bounds or enums (refusalOf). Off only in the tests'
   // hostile participant, which must be able to write what any stranger's type support can.
   bool check_writes = true;

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "pursuit/world/result.hpp"
+#include "pursuit/core/result.hpp"
 
 namespace pursuit::dds {
 

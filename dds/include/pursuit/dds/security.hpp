@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "pursuit/world/result.hpp"
+#include "pursuit/core/result.hpp"
 
 namespace pursuit::dds {
 

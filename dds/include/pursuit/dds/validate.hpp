@@ -7,12 +7,12 @@
 #include <optional>
 #include <string>
 
-#include "pursuit/dds/messages.hpp"
+#include "pursuit/protocol/messages.hpp"
 
 namespace pursuit::dds {
 
 // Why `m` is refused ("WorldState.phase 7 is not a phase"), or nullopt when it is well formed. The writers
 // check their own samples with it too: a publish that would break the contract fails instead.
-std::optional<std::string> refusalOf(const Message& m);
+std::optional<std::string> refusalOf(const protocol::Message& m);
 
 }  // namespace pursuit::dds

@@ -24,7 +24,7 @@ namespace pursuit::runtime {
 // one for all). Not thread-safe.
 class GameCache {
  public:
-  const world::Game& gameOf(const world::Scenario& scenario, const dds::WorldStateMsg& state);
+  const world::Game& gameOf(const world::Scenario& scenario, const protocol::WorldStateMsg& state);
 
  private:
   std::uint32_t episode_ = 0, tick_ = 0;
@@ -60,7 +60,7 @@ class AgentNode {
   // (a second world on the domain, or a forgery), as is any malformed sample (dds::refusalOf).
   void handle(const dds::Delivery& delivery, dds::Clock::time_point now);
   // The same for a message without a known writer (tests and in-process callers: an all-zero sender).
-  void handle(const dds::Message& message, dds::Clock::time_point now) { handle(dds::Delivery{message, {}}, now); }
+  void handle(const protocol::Message& message, dds::Clock::time_point now) { handle(dds::Delivery{message, {}}, now); }
   void tick(dds::Clock::time_point now);  // heartbeats, leases, agreement deadlines
   bool finished() const;                  // the world announced the end of the run
   bool failed() const;                    // the map on the wire is not the scenario's, or the id is taken

@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "pursuit/dds/messages.hpp"
+#include "pursuit/protocol/messages.hpp"
 #include "pursuit/runtime/liveness.hpp"
 #include "pursuit/world/game.hpp"
-#include "pursuit/world/result.hpp"
+#include "pursuit/core/result.hpp"
 #include "pursuit/world/scenario.hpp"
 
 namespace pursuit::runtime {
@@ -32,7 +32,7 @@ struct RunSettings {
 // The run's settings from the world's map: the world's seed unless `seed` is given, the world's coalition
 // method and planner (a `coalition` or `planner` flag that differs is an error), or an error that names
 // every difference between `ours` and the world's scenario.
-Result<RunSettings> settingsFromWorld(const world::Scenario& ours, const dds::GridMapMsg& map,
+Result<RunSettings> settingsFromWorld(const world::Scenario& ours, const protocol::GridMapMsg& map,
                                       std::optional<std::uint64_t> seed, const std::string& coalition,
                                       const std::string& planner = {});
 
@@ -55,15 +55,15 @@ class IdClaim {
   IdClaim(const world::Scenario& scenario, world::Role role, std::uint64_t nonce, IdClaimOptions options,
           Clock::time_point now);
 
-  void handle(const dds::AgentStatusMsg& status, Clock::time_point now);
+  void handle(const protocol::AgentStatusMsg& status, Clock::time_point now);
   // The agents on the grid in the latest world state hold their ids: during a run, agents send no status
   // (their intents and the world's states are their liveness), so this is how a claimer that joins a
   // running world (a restarted container) learns them.
-  void handle(const dds::WorldStateMsg& state);
+  void handle(const protocol::WorldStateMsg& state);
   // `id` is not to be taken whatever is heard: this process gave it up to another one that holds it.
   void exclude(std::uint32_t id);
   // The announcement to publish now, if one is due; decides once `settle` has passed.
-  std::optional<dds::AgentStatusMsg> poll(Clock::time_point now);
+  std::optional<protocol::AgentStatusMsg> poll(Clock::time_point now);
   std::optional<std::uint32_t> id() const { return id_; }
   const std::string& error() const { return error_; }  // every id of the role taken
 

@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pursuit/coordinator/coalition.hpp"
-#include "pursuit/world/result.hpp"
+#include "pursuit/core/result.hpp"
 
 namespace pursuit::runtime {
 

@@ -50,7 +50,7 @@ class WorldServer {
   // A sample and its writer: malformed ones are refused (dds::refusalOf), a map is another world's.
   void handle(const dds::Delivery& delivery, dds::Clock::time_point now);
   // The same without a known writer (tests and in-process callers: an all-zero sender).
-  void handle(const dds::Message& message, dds::Clock::time_point now) { handle(dds::Delivery{message, {}}, now); }
+  void handle(const protocol::Message& message, dds::Clock::time_point now) { handle(dds::Delivery{message, {}}, now); }
   // Intent deadlines, leases, the wait for agents at start.
   void tick(dds::Clock::time_point now);
 

@@ -7,7 +7,7 @@
 
 #include "pursuit/world/game.hpp"
 #include "pursuit/world/geodesic.hpp"
-#include "pursuit/world/result.hpp"
+#include "pursuit/core/result.hpp"
 #include "pursuit/world/rng.hpp"
 
 namespace pursuit::world {

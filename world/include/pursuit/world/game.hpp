@@ -6,6 +6,7 @@
 #include <span>
 #include <vector>
 
+#include "pursuit/core/fnv1a.hpp"
 #include "pursuit/world/grid.hpp"
 
 namespace pursuit::world {
@@ -51,7 +52,7 @@ class Game {
   // (DESIGN §7). Its cell blocks until then. No effect on an agent that is not on the grid.
   void leave(std::uint32_t id);
   // 64-bit FNV-1a over every state so far (tick, then id, x, y, active of each agent).
-  std::uint64_t digest() const { return digest_; }
+  std::uint64_t digest() const { return digest_.value(); }
 
  private:
   void applyMoves(Role role, std::span<const Action> actions, TickReport& report);
@@ -64,7 +65,7 @@ class Game {
   std::vector<std::uint8_t> captured_;  // per agent: captured this tick, leaves at its end
   std::vector<std::uint8_t> leaving_;   // per agent: lost, leaves at the end of this tick
   std::uint32_t tick_ = 0;
-  std::uint64_t digest_ = 0xcbf29ce484222325ULL;
+  Fnv1a digest_;
 };
 
 }  // namespace pursuit::world

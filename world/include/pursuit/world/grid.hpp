@@ -27,6 +27,9 @@ std::string_view actionName(Action action);
 // The four neighbours in the order north, east, south, west.
 std::array<Cell, 4> neighbours(Cell c);
 
+// D_max of DESIGN §4: the diagonal of a width × height grid, sqrt((W-1)^2 + (H-1)^2); 0 for 1 × 1.
+double maxDistance(int width, int height);
+
 class Grid {
  public:
   Grid(int width, int height);  // all cells free; width, height >= 1
@@ -41,8 +44,8 @@ class Grid {
   int index(Cell c) const { return c.y * width_ + c.x; }
   Cell cellAt(int index) const { return {index % width_, index / width_}; }
   int obstacleCount() const;
-  // D_max of DESIGN §4: the diagonal, sqrt((W-1)^2 + (H-1)^2).
-  double maxDistance() const;
+  // D_max of DESIGN §4 (maxDistance below).
+  double maxDistance() const { return pursuit::world::maxDistance(width_, height_); }
   // Row-major, 1 = obstacle (the GridMap.cells wire layout).
   const std::vector<std::uint8_t>& cells() const { return cells_; }
 

@@ -9,7 +9,7 @@
 
 #include "pursuit/world/evader_policy.hpp"
 #include "pursuit/world/grid.hpp"
-#include "pursuit/world/result.hpp"
+#include "pursuit/core/result.hpp"
 
 namespace pursuit::world {
 

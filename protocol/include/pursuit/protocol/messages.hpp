@@ -1,5 +1,6 @@
-// The messages of the bus as plain C++ structs, one per IDL type of idl/pursuit.idl. Vendor types are
-// converted to and from these at the edge of each backend; nothing above dds/ sees a vendor type.
+// The messages of the protocol as plain C++ structs, one per IDL type of idl/pursuit.idl: what the bus
+// carries, the agreement reads and writes, and the runtime exchanges. The DDS backends convert vendor types
+// to and from these at their edge. Uses nothing of the project but core; header-only but for topicName().
 #pragma once
 
 #include <cstddef>
@@ -9,13 +10,8 @@
 #include <variant>
 #include <vector>
 
-#include "pursuit/coordinator/agreement.hpp"
 
-namespace pursuit::dds {
-
-using coordinator::RoleCommitMsg;
-using coordinator::RoleProposalMsg;
-using coordinator::SkillAdvertMsg;
+namespace pursuit::protocol {
 
 // The bounds of idl/pursuit.idl's strings and sequences, for the converters of both backends.
 namespace bounds {
@@ -29,6 +25,58 @@ inline constexpr std::size_t kDistances = 1024;        // SkillAdvert.distances
 inline constexpr std::size_t kTyingEntries = 256;      // SkillAdvert.tying
 inline constexpr std::size_t kMembers = 64;            // TyingEntry.pursuers, RoleProposal.members
 }  // namespace bounds
+
+// Tying(G, j): the experience of exactly the member set `pursuers` on the pursuit of `evader`.
+struct TyingEntry {
+  std::uint32_t evader = 0;
+  std::vector<std::uint32_t> pursuers;  // sorted ascending
+  double value = 0;                     // in [0, 1]
+};
+
+struct EvaderDistance {
+  std::uint32_t evader = 0;
+  double distance = 0;  // Euclidean, from the epoch's first world state
+};
+
+// SkillAdvert{e, r, id, Ω with its ts and ta, Dist to each active evader, the tying entries it holds}.
+struct SkillAdvertMsg {
+  std::uint32_t epoch = 0;
+  std::uint32_t round = 0;
+  std::uint32_t agent_id = 0;
+  std::uint32_t tasks_achieved = 0;
+  std::uint32_t tasks_affected = 0;
+  double omega = 0.1;
+  std::vector<EvaderDistance> distances;
+  std::vector<TyingEntry> tying;
+  // The sender's last vote of the epoch (round 1 on): the proposal it made in vote_round, or -1.
+  std::int32_t vote_round = -1;
+  std::uint64_t vote_view_digest = 0;
+  std::uint64_t vote_coalition_digest = 0;
+  std::vector<std::uint32_t> vote_view;  // sorted
+};
+
+// RoleProposal{e, r, id, view digest, coalition digest, its own group}.
+struct RoleProposalMsg {
+  std::uint32_t epoch = 0;
+  std::uint32_t round = 0;
+  std::uint32_t agent_id = 0;
+  std::uint64_t view_digest = 0;
+  std::uint64_t coalition_digest = 0;
+  std::int64_t evader = -1;             // its own group: the evader, or -1
+  std::vector<std::uint32_t> members;   // its own group's members, sorted
+};
+
+// RoleCommit{e, r, id, digest}, with the view so that a peer can verify and adopt it.
+struct RoleCommitMsg {
+  std::uint32_t epoch = 0;
+  std::uint32_t round = 0;
+  std::uint32_t agent_id = 0;
+  std::uint64_t view_digest = 0;
+  std::uint64_t coalition_digest = 0;
+  std::vector<std::uint32_t> view;  // sorted pursuer ids
+  double tsd = 0;                   // TSD of the committed coalition (informative; not trusted)
+  std::uint32_t deliveries = 0;     // coalition samples the sender read in this epoch until it decided
+};
 
 struct GridMapMsg {
   std::uint16_t width = 0;
@@ -114,4 +162,4 @@ inline Topic topicOf(const Message& m) { return static_cast<Topic>(m.index()); }
 // The key (agent_id) of a keyed message; 0 for the unkeyed map and state.
 std::uint32_t keyOf(const Message& m);
 
-}  // namespace pursuit::dds
+}  // namespace pursuit::protocol
