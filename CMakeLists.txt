@@ -26,6 +26,7 @@ list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(PursuitIdl)
 include(PursuitSanitizers)
 include(PursuitInstall)
+include(PursuitLayers)
 
 option(PURSUIT_BUILD_TESTS "Build the GoogleTest suites" ON)
 # Fast DDS only: answer syscall(SYS_gettid) from a per-thread cache by defining `syscall` in the process
@@ -50,6 +51,7 @@ add_subdirectory(agents)
 add_subdirectory(dds)
 add_subdirectory(runtime)
 add_subdirectory(cli)
+pursuit_check_layers()
 pursuit_install_package()
 include(PursuitPackage)
 
