@@ -42,6 +42,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)  # for ./run.sh tidy
 
 add_subdirectory(core)
 add_subdirectory(world)

@@ -9,7 +9,8 @@ PACKAGES=(cmake g++ make python3 iproute2 nftables util-linux docker.io docker-c
           libcli11-dev libgtest-dev libbenchmark-dev gnuplot-nox
           libfastrtps-dev fastddsgen fastdds-tools cyclonedds-dev cyclonedds-tools openssl libssl-dev
           clang-14 libclang-rt-14-dev llvm-14  # libFuzzer, the sanitizers' runtimes, llvm-symbolizer
-          dpkg-dev file)  # package: dpkg-shlibdeps computes the Depends, CPack finds the ELF files with file
+          dpkg-dev file  # package: dpkg-shlibdeps computes the Depends, CPack finds the ELF files with file
+          ccache clang-format clang-tidy)  # build: the second vendor tree reuses the first's objects; the habits
 VENDORS=(fastdds cyclonedds)
 JOBS=$(nproc 2>/dev/null || echo 2)
 
@@ -30,6 +31,10 @@ usage: ./run.sh COMMAND
           (the executable, scenarios, DDS profiles, IDL) and their -dev packages (libraries, headers, the
           CMake package), in out/package
   bench   build and run the micro-benchmarks (Fast DDS tree)
+  format  apply .clang-format to every C++ file of the tree (test fails on a file that is not formatted)
+  tidy [REV]
+          clang-tidy with the checks of .clang-tidy on the C++ files changed since REV (default HEAD~1; test
+          runs it on the files of the last commit)
 TXT
 }
 
@@ -48,10 +53,15 @@ install_missing() {
 
 other() { [ "$1" = fastdds ] && echo cyclonedds || echo fastdds; }
 
+# The two vendor trees compile the same vendor-neutral sources (every module but dds/, and the tests) with the
+# same flags: a compiler cache local to build/ compiles each of them once, and the second tree reuses the
+# objects (paths relative to the checkout, so a moved checkout still hits).
+export CCACHE_DIR="$PWD/build/.ccache" CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1 CCACHE_MAXSIZE=4G
 build() {
   install_missing
   for v in "${VENDORS[@]}"; do
     cmake -S . -B "build/$v" -DCMAKE_BUILD_TYPE=Release -DPURSUIT_DDS="$v" \
+      -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache \
       -DPURSUIT_OTHER_EXE="$PWD/build/$(other "$v")/cli/pursuit" >/dev/null
   done
   for v in "${VENDORS[@]}"; do cmake --build "build/$v" -j "$JOBS" >/dev/null; done
@@ -101,6 +111,42 @@ fuzz_and_sanitizers() {  # every stage runs; fails when one failed
   return $rc
 }
 
+# Every C++ file of the tree (not build outputs).
+cxx_files() { find . \( -path ./build -o -path ./out -o -path ./.git \) -prune -o -type f \( -name '*.cpp' -o -name '*.hpp' -o -name '*.h' \) -print0; }
+
+# The files .clang-format would change, named; fails when there is one.
+format_check() {
+  local bad
+  bad="$(cxx_files | xargs -0 clang-format --dry-run 2>&1 | sed -n 's/^\(.*\):[0-9]*:[0-9]*: warning: .*/\1/p' | sort -u)"
+  if [ -n "$bad" ]; then
+    echo "run.sh: $(echo "$bad" | wc -l) files are not formatted as .clang-format says (./run.sh format fixes them):" >&2
+    echo "$bad" | head -20 >&2
+    return 1
+  fi
+  echo "run.sh: every C++ file is formatted"
+}
+
+# clang-tidy (.clang-tidy) on the .cpp files changed since $1 that a build tree compiles: each in the tree that
+# has its compile command (the vendor backends are in one tree each).
+tidy() {
+  local base="$1" changed=() rc=0
+  git rev-parse --verify -q "$base^{commit}" >/dev/null || { echo "run.sh tidy: '$base' is no commit" >&2; return 2; }
+  mapfile -t changed < <(git diff --name-only --diff-filter=AMR "$base" -- '*.cpp')
+  if [ ${#changed[@]} -eq 0 ]; then echo "run.sh tidy: no .cpp file changed since $base"; return 0; fi
+  for v in "${VENDORS[@]}"; do
+    local mine=()
+    for f in "${changed[@]}"; do
+      grep -q "\"file\": \"$PWD/$f\"" "build/$v/compile_commands.json" && mine+=("$f")
+    done
+    [ ${#mine[@]} -eq 0 ] && continue
+    echo "run.sh tidy: ${#mine[@]} files changed since $base in build/$v"
+    local out
+    out="$(clang-tidy -p "build/$v" --quiet "${mine[@]}" 2>&1)" || rc=1
+    grep -v '^[0-9]* warnings\? generated' <<<"$out" || true
+  done
+  return $rc
+}
+
 # Runs "$@" where DDS traffic cannot leave this machine: in a private network namespace when we may create
 # one (root), otherwise as it is.
 on_private_network() {
@@ -137,6 +183,9 @@ case "${1:-}" in
   test)
     build
     status=0
+    echo "== habits: formatting, and clang-tidy on the files of the last commit"
+    format_check || status=1
+    if git rev-parse --verify -q HEAD~1 >/dev/null 2>&1; then tidy HEAD~1 || status=1; fi
     log="$(mktemp)"
     for v in "${VENDORS[@]}"; do
       echo "== ctest: $v"
@@ -169,6 +218,13 @@ case "${1:-}" in
     for deb in out/package/*.deb; do
       printf '%s  %s bytes  Depends: %s\n' "$deb" "$(stat -c %s "$deb")" "$(dpkg-deb -f "$deb" Depends)"
     done
+    ;;
+  format)
+    cxx_files | xargs -0 clang-format -i
+    ;;
+  tidy)
+    build
+    tidy "${2:-HEAD~1}"
     ;;
   bench)
     build

@@ -260,3 +260,7 @@ add_test(NAME docker.package_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/do
          --example ${PROJECT_SOURCE_DIR}/examples/solve_coalition --work ${CMAKE_CURRENT_BINARY_DIR}/package_install ${package_plugin})
 set_tests_properties(docker.package_install PROPERTIES LABELS docker TIMEOUT 1200 SKIP_RETURN_CODE 77
                      RUN_SERIAL TRUE RESOURCE_LOCK docker_engine)
+
+# The figures the README quotes from the paper experiment are those of the generated docs/results.md.
+add_test(NAME docs.readme_figures COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/readme_figures.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs.readme_figures PROPERTIES LABELS unit TIMEOUT 30)
