@@ -2,6 +2,7 @@ add_library(pursuit_runtime
   src/results.cpp
   src/spawn.cpp
   src/refusal_log.cpp
+  src/trace.cpp
   src/world_server.cpp
   src/world_presence.cpp
   src/agent_node.cpp

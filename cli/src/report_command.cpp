@@ -22,6 +22,7 @@
 #include "pursuit/cli/process_commands.hpp"
 #include "pursuit/cli/progress.hpp"
 #include "pursuit/cli/simulation.hpp"
+#include "pursuit/runtime/trace.hpp"
 #include "pursuit/world/scenario.hpp"
 
 extern char** environ;
@@ -102,40 +103,35 @@ std::vector<std::uint64_t> parseSeeds(const std::string& text) {
   return seeds;
 }
 
-std::optional<std::string> readRun(const fs::path& dir, std::uint32_t drawn_episode, LoadedRun& out) {
+// The run in `dir` (results.json, trace.jsonl) into `out`; the error names the file and what is wrong.
+Status readRun(const fs::path& dir, std::uint32_t drawn_episode, LoadedRun& out) {
   out.dir = dir;
   std::ifstream results(dir / "results.json");
-  if (!results) return "no results.json in " + dir.string();
+  if (!results) return Error{"no results.json in " + dir.string()};
   json j;
   try {
     j = json::parse(results);
   } catch (const json::exception& e) {
-    return (dir / "results.json").string() + ": not JSON: " + e.what();
+    return Error{(dir / "results.json").string() + ": not JSON: " + e.what()};
   }
   auto run = runtime::runFromJson(j);
-  if (!run) return (dir / "results.json").string() + ": " + run.error().message;
+  if (!run) return Error{(dir / "results.json").string() + ": " + run.error().message};
   out.run = std::move(run).value();
   std::ifstream trace(dir / "trace.jsonl");
-  if (!trace) return "no trace.jsonl in " + dir.string() + " (the per-tick figures need it)";
+  if (!trace) return Error{"no trace.jsonl in " + dir.string() + " (the per-tick figures need it)"};
   std::size_t number = 0;
   for (std::string line; std::getline(trace, line);) {
     ++number;
-    try {
-      const json t = json::parse(line);
-      TickRow row{t.at("episode").get<std::uint32_t>(), t.at("tick").get<std::uint32_t>(), t.at("omega").get<double>(),
-                  t.value("reward", 0.0), t.value("evader_utility", 0.0)};
-      out.ticks.push_back(row);
-      if (row.episode == drawn_episode) {
-        auto& poses = out.drawn[row.tick];
-        for (const json& a : t.at("agents"))
-          poses.push_back({a.at(0).get<std::uint32_t>(), a.at(1).get<int>(), a.at(2).get<int>(), a.at(3).get<int>(),
-                           a.at(4).get<int>()});
-      }
-    } catch (const std::exception& e) {
-      return (dir / "trace.jsonl").string() + " line " + std::to_string(number) + ": " + e.what();
-    }
+    auto tick = runtime::parseTraceLine(line, drawn_episode);  // only the drawn episode's agents
+    if (!tick)
+      return Error{(dir / "trace.jsonl").string() + " line " + std::to_string(number) + ": " + tick.error().message};
+    const runtime::TraceTick& t = tick.value();
+    out.ticks.push_back({t.episode, t.tick, t.omega, t.reward, t.evader_utility});
+    if (t.episode != drawn_episode) continue;
+    auto& poses = out.drawn[t.tick];
+    for (const runtime::TracePose& a : t.agents) poses.push_back({a.id, a.role, a.x, a.y, a.group});
   }
-  return std::nullopt;
+  return {};
 }
 
 // Every run under the given folders: a folder with results.json is one run; otherwise each of its
@@ -157,7 +153,7 @@ std::optional<std::string> loadRuns(const std::vector<std::string>& dirs, std::u
     if (found.empty()) return "--run " + d + ": no results.json in it or in its subfolders";
     for (const fs::path& p : found) {
       LoadedRun r;
-      if (auto error = readRun(p, drawn_episode, r)) return *error;
+      if (auto read = readRun(p, drawn_episode, r); !read) return read.error().message;
       runs.push_back(std::move(r));
     }
   }
