@@ -4,7 +4,15 @@ add_library(pursuit_runtime
   src/refusal_log.cpp
   src/trace.cpp
   src/world_server.cpp
+  src/world_setup.cpp
+  src/world_roster.cpp
   src/world_presence.cpp
+  src/world_trace.cpp
+  src/state_sender.cpp
+  src/task_epochs.cpp
+  src/episode_metrics.cpp
+  src/intent_check.cpp
+  src/tick_intents.cpp
   src/agent_node.cpp
   src/joining.cpp
 )

@@ -1,6 +1,7 @@
 #include "pursuit/runtime/results.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstdio>
 #include <numeric>
@@ -23,6 +24,15 @@ std::vector<double> captureTimes(const RunResult& run) {
 }
 
 }  // namespace
+
+std::string_view nameOf(LossReason reason) {
+  switch (reason) {
+    case LossReason::kLease: return "lease";
+    case LossReason::kReplaced: return "replaced";
+  }
+  assert(false && "a LossReason without a name");
+  return "unknown";
+}
 
 Summary summarize(const RunResult& run) {
   Summary s;
@@ -72,7 +82,7 @@ nlohmann::json toJson(const RunResult& run) {
   json lost = json::array();
   for (const auto& l : run.lost)
     lost.push_back({{"agent", l.agent}, {"role", l.role}, {"episode", l.episode}, {"tick", l.tick},
-                    {"silent_ms", l.silent_ms}, {"reason", l.reason}});
+                    {"silent_ms", l.silent_ms}, {"reason", std::string(nameOf(l.reason))}});
   json refused_agents = json::object();
   std::uint64_t refused_total = 0;
   for (const auto& [reason, n] : run.refused.world) refused_total += n;

@@ -144,7 +144,7 @@ TEST(LostAgents, ASilentAgentIsLostAfterTheLeaseAndLeavesTheGridAtTheEndOfThatTi
   EXPECT_EQ(lost.episode, 1u);
   EXPECT_EQ(lost.tick, 0u);
   EXPECT_EQ(lost.silent_ms, 1001u);
-  EXPECT_EQ(lost.reason, "lease");
+  EXPECT_EQ(lost.reason, r::LossReason::kLease);
   EXPECT_EQ(run.world->missingIntents(), 0u);  // a lost agent's stay is not a missed deadline
   run.world->tick(run.at(1200));  // declared once
   EXPECT_EQ(run.world->result().lost.size(), 1u);
@@ -237,7 +237,7 @@ TEST(LostAgents, ARestartedProcessReplacesItsPredecessorAtOnce) {
   ASSERT_EQ(run.state().task_epoch, 1u);
   run.heartbeat(101, 300, 999, proto::AgentStage::kWaitingForWorld);
   ASSERT_EQ(run.world->result().lost.size(), 1u);
-  EXPECT_EQ(run.world->result().lost.front().reason, "replaced");
+  EXPECT_EQ(run.world->result().lost.front().reason, r::LossReason::kReplaced);
   EXPECT_EQ(run.world->result().lost.front().role, "evader");
   EXPECT_TRUE(run.onGrid(101));  // until the end of this tick
   run.answerAll(400);            // evader 101's intent is not awaited (nor used)

@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -30,6 +31,13 @@ struct EpochRecord {
   std::vector<coordinator::Group> initial_groups;  // the groups of its first full tick (differ after a re-coalition)
 };
 
+// Why the world declared an agent lost (DESIGN §7).
+enum class LossReason {
+  kLease,     // silent for longer than the lease
+  kReplaced,  // another process announced itself under its id
+};
+std::string_view nameOf(LossReason reason);  // "lease", "replaced": as results.json writes it
+
 // An agent the world stopped hearing (DESIGN §7): it left the grid at the end of `tick` of `episode`.
 struct LostRecord {
   std::uint32_t agent = 0;
@@ -37,7 +45,7 @@ struct LostRecord {
   std::uint32_t episode = 0;
   std::uint32_t tick = 0;
   std::uint64_t silent_ms = 0;  // since its last message, when it was declared lost
-  std::string reason;           // "lease": silent for longer than the lease; "replaced": a new process took its id
+  LossReason reason = LossReason::kLease;
 };
 
 struct EpisodeRecord {
