@@ -79,6 +79,9 @@ pursuit_unit_test(agents_tests
   agents/capture_slots_test.cpp
   agents/planner_test.cpp
 )
+# The in-process wiring of the runtime tests (fixtures/in_process_run.hpp): hub, world, agents, pump.
+add_library(pursuit_test_in_process STATIC fixtures/in_process_run.cpp)
+target_link_libraries(pursuit_test_in_process PUBLIC pursuit::runtime)
 pursuit_unit_test(runtime_tests
   runtime/untrusted_messages_test.cpp
   runtime/refusal_log_test.cpp
@@ -89,6 +92,7 @@ pursuit_unit_test(runtime_tests
   runtime/world_timing_test.cpp
   runtime/trace_test.cpp
 )
+target_link_libraries(runtime_tests PRIVATE pursuit_test_in_process)
 # What a sample must be to be read (refusalOf); the memory bus and the DDS backends' Inbox with writers on
 # other threads (ThreadSanitizer in build/tsan).
 pursuit_unit_test(bus_tests dds/validate_test.cpp dds/bus_threads_test.cpp)

@@ -8,9 +8,8 @@
 
 #include <set>
 
+#include "../fixtures/in_process_run.hpp"
 #include "../fixtures/paper_scenario.hpp"
-#include "pursuit/dds/memory_bus.hpp"
-#include "pursuit/runtime/agent_node.hpp"
 
 namespace proto = pursuit::protocol;
 namespace c = pursuit::coordinator;
@@ -25,14 +24,15 @@ namespace {
 constexpr auto kLease = 1000ms;
 constexpr auto kHeartbeat = 100ms;
 
-struct Cluster {
-  explicit Cluster(std::set<std::uint32_t> silent_peers = {}) : scenario(pursuit::testing::paperScenario()) {
-    scenario.planner.kind = "shortest";
+struct Cluster : pursuit::testing::InProcessRun {
+  explicit Cluster(std::set<std::uint32_t> silent_peers = {})
+      : InProcessRun(pursuit::testing::paperScenario("shortest")) {
     d::TopicSet topics;
     for (proto::Topic t : {proto::Topic::kMap, proto::Topic::kState, proto::Topic::kAdvert, proto::Topic::kProposal, proto::Topic::kCommit,
                        proto::Topic::kStatus})
       topics.add(t);
-    world = hub.connect(d::TopicSet{}.add(proto::Topic::kStatus).add(proto::Topic::kIntent));
+    // The world's endpoint; the test plays the world.
+    world_bus = hub.connect(d::TopicSet{}.add(proto::Topic::kStatus).add(proto::Topic::kIntent));
     r::AgentNodeOptions leased;
     leased.heartbeat = kHeartbeat;
     leased.lease = kLease;
@@ -41,9 +41,7 @@ struct Cluster {
     for (const auto& p : scenario.pursuers) {
       if (silent_peers.count(p.id)) continue;
       leased.nonce = p.id + 1;
-      ids.push_back(p.id);
-      buses.push_back(hub.connect(topics));
-      nodes.push_back(std::make_unique<r::AgentNode>(scenario, p.id, leased, *buses.back()));
+      addAgent(p.id, topics, leased);
     }
   }
 
@@ -69,35 +67,19 @@ struct Cluster {
 
   // Delivers everything queued, except what `drop` says; returns how many were delivered.
   int pump(d::Clock::time_point now, const std::function<bool(const proto::Message&)>& drop = {}) {
-    int delivered = 0;
-    for (bool progress = true; progress;) {
-      progress = false;
-      for (std::size_t k = 0; k < nodes.size(); ++k)
-        while (auto m = buses[k]->receive(d::Clock::time_point{})) {
-          progress = true;
-          if (drop && drop(m->message)) continue;
-          nodes[k]->handle(*m, now);
-          ++delivered;
-        }
-    }
-    return delivered;
+    pursuit::testing::PumpOptions how;
+    how.pass = [&](const proto::Message& m) { return !drop || !drop(m); };
+    return static_cast<int>(InProcessRun::pump(now, how));
   }
 
   // Runs every node's timers every 20 ms up to `to`, delivering what they send (except what `drop` says).
   void advance(d::Clock::time_point& now, d::Clock::time_point to, const std::function<bool(const proto::Message&)>& drop = {}) {
     while (now < to) {
       now = std::min(to, now + 20ms);
-      for (auto& n : nodes) n->tick(now);
+      tick(now);
       pump(now, drop);
     }
   }
-
-  w::Scenario scenario;
-  d::MemoryBusHub hub;
-  std::unique_ptr<d::Bus> world;
-  std::vector<std::uint32_t> ids;
-  std::vector<std::unique_ptr<d::Bus>> buses;
-  std::vector<std::unique_ptr<r::AgentNode>> nodes;
 };
 
 const d::Clock::time_point t0 = d::Clock::time_point{} + 100h;

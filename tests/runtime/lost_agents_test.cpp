@@ -5,16 +5,13 @@
 // clock driven by hand.
 #include <gtest/gtest.h>
 
+#include "../fixtures/in_process_run.hpp"
 #include "../fixtures/paper_scenario.hpp"
 #include "../world/print.hpp"
 
 #include <algorithm>
 #include <functional>
 #include <set>
-
-#include "pursuit/dds/memory_bus.hpp"
-#include "pursuit/runtime/world_server.hpp"
-#include "pursuit/world/scenario_description.hpp"
 
 namespace proto = pursuit::protocol;
 namespace d = pursuit::dds;
@@ -24,41 +21,31 @@ using std::chrono::milliseconds;
 
 namespace {
 
-struct WorldRun {
-  const d::Clock::time_point t0 = d::Clock::time_point{} + std::chrono::hours(1);
+w::Scenario paperWithMaxTicks(std::uint32_t max_ticks) {
+  w::Scenario s = pursuit::testing::paperScenario();
+  s.episodes.max_ticks = max_ticks;
+  return s;
+}
 
-  explicit WorldRun(std::uint32_t max_ticks = 1000, std::uint32_t episodes = 2) {
-    scenario = pursuit::testing::paperScenario();
-    scenario.episodes.max_ticks = max_ticks;
+struct WorldRun : pursuit::testing::InProcessRun {
+  explicit WorldRun(std::uint32_t max_ticks = 1000, std::uint32_t episodes = 2)
+      : InProcessRun(paperWithMaxTicks(max_ticks)) {
     d::TopicSet observer_topics;
     observer_topics.add(proto::Topic::kMap).add(proto::Topic::kState);
-    world_bus = hub.connect(d::TopicSet{});
-    observer = hub.connect(observer_topics);
+    connectObserver(observer_topics);
     r::WorldOptions o;
     o.seed = 11;
     o.episodes = episodes;
     o.intent_timeout = milliseconds(10000);  // deadlines do not interfere unless a test wants them
-    world = std::make_unique<r::WorldServer>(scenario, o, *world_bus, nullptr);
-    world->start(t0);
+    startWorld(o, d::TopicSet{}, t0);
   }
 
-  proto::AgentStatusMsg heartbeatOf(std::uint32_t id, std::uint64_t nonce = 0,
-                                proto::AgentStage stage = proto::AgentStage::kJoined) const {
-    proto::AgentStatusMsg m;
-    m.agent_id = id;
-    m.nonce = nonce != 0 ? nonce : 1000 + id;
-    m.stage = stage;
-    m.scenario_digest = w::scenarioDigest(scenario);
-    m.seed = 11;
-    for (const auto& p : scenario.pursuers)
-      if (p.id != id && isPursuer(id)) m.heard.push_back(p.id);
-    return m;
-  }
-  bool isPursuer(std::uint32_t id) const {
-    return std::any_of(scenario.pursuers.begin(), scenario.pursuers.end(), [&](auto& p) { return p.id == id; });
-  }
+  // A heartbeat of a joined agent (nonce 1000 + id unless `nonce`) that hears every pursuer.
   void heartbeat(std::uint32_t id, int at_ms, std::uint64_t nonce = 0, proto::AgentStage stage = proto::AgentStage::kJoined) {
-    world->handle(heartbeatOf(id, nonce, stage), at(at_ms));
+    proto::AgentStatusMsg m = pursuit::testing::joinedHeartbeat(scenario, id, 11);
+    if (nonce != 0) m.nonce = nonce;
+    m.stage = stage;
+    world->handle(m, at(at_ms));
   }
   // Every agent joins and hears every pursuer: the first episode begins.
   void joinAll(int at_ms = 100) {
@@ -69,8 +56,7 @@ struct WorldRun {
 
   // The latest world state published so far.
   const proto::WorldStateMsg& state() {
-    while (auto m = observer->receive({}))
-      if (auto* st = std::get_if<proto::WorldStateMsg>(&m->message)) last = *st;
+    observe();
     return last;
   }
   bool onGrid(std::uint32_t id) {
@@ -80,16 +66,7 @@ struct WorldRun {
   // Intents for the latest state from every agent on the grid but `silent`; `group` gives a pursuer's.
   void answerAll(int at_ms, std::set<std::uint32_t> silent = {},
                  const std::function<std::int32_t(std::uint32_t)>& group = {}) {
-    const proto::WorldStateMsg st = state();
-    for (const auto& a : st.agents) {
-      if (silent.count(a.agent_id)) continue;
-      proto::MoveIntentMsg m;
-      m.agent_id = a.agent_id;
-      m.episode = st.episode;
-      m.tick = st.tick;
-      m.group = group && isPursuer(a.agent_id) ? group(a.agent_id) : -1;
-      world->handle(m, at(at_ms));
-    }
+    answer(state(), at(at_ms), silent, group);
   }
   proto::RoleCommitMsg commitOf(std::uint32_t id, std::uint32_t epoch, std::uint32_t round, std::uint32_t deliveries,
                             std::vector<std::uint32_t> view = {}) const {
@@ -101,12 +78,6 @@ struct WorldRun {
     m.view = std::move(view);
     return m;
   }
-
-  w::Scenario scenario;
-  d::MemoryBusHub hub;
-  std::unique_ptr<d::Bus> world_bus, observer;
-  std::unique_ptr<r::WorldServer> world;
-  proto::WorldStateMsg last;
 };
 
 }  // namespace

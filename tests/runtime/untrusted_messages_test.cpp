@@ -4,10 +4,8 @@
 
 #include <functional>
 
-#include "pursuit/cli/simulation.hpp"
-#include "pursuit/dds/memory_bus.hpp"
-#include "pursuit/runtime/agent_node.hpp"
-#include "pursuit/runtime/world_server.hpp"
+#include "../fixtures/in_process_run.hpp"
+#include "../fixtures/paper_scenario.hpp"
 
 namespace proto = pursuit::protocol;
 namespace d = pursuit::dds;
@@ -16,18 +14,12 @@ namespace w = pursuit::world;
 
 namespace {
 
-w::Scenario paper() {
-  auto s = w::loadScenarioFile(std::string(PURSUIT_SOURCE_DIR) + "/scenarios/paper.yaml");
-  EXPECT_TRUE(s.ok());
-  w::Scenario out = std::move(s).value();
-  out.planner.kind = "shortest";
-  return out;
-}
+w::Scenario paper() { return pursuit::testing::paperScenario("shortest"); }
 
 // The world and every agent over one in-memory hub, plus an attacker endpoint that may publish anything.
 // `attack` runs before each message reaches the world's or the agents' side.
-struct Harness {
-  explicit Harness(const w::Scenario& s) : scenario(s), distances(scenario.grid) {
+struct Harness : pursuit::testing::InProcessRun {
+  explicit Harness(const w::Scenario& s) : InProcessRun(s), distances(scenario.grid) {
     d::TopicSet agent_topics, world_topics;
     for (proto::Topic t : {proto::Topic::kMap, proto::Topic::kState, proto::Topic::kAdvert, proto::Topic::kProposal, proto::Topic::kCommit})
       agent_topics.add(t);
@@ -36,37 +28,23 @@ struct Harness {
     o.heartbeats = false;
     o.shared = &distances;
     o.seed = s.seed;
-    for (const auto& p : s.pursuers) add(p.id, agent_topics, o);
-    for (const auto& e : s.evaders) add(e.id, agent_topics, o);
+    for (const auto& p : s.pursuers) addAgent(p.id, agent_topics, o);
+    for (const auto& e : s.evaders) addAgent(e.id, agent_topics, o);
     r::WorldOptions wo;
     wo.episodes = 1;
     wo.seed = s.seed;
     wo.use_leases = false;
-    world_bus = hub.connect(world_topics);
     attacker = hub.connectUnchecked({});  // writes what the IDL forbids, as a stranger can
-    world = std::make_unique<r::WorldServer>(scenario, wo, *world_bus, nullptr);
-    world->start({});
-  }
-  void add(std::uint32_t id, d::TopicSet t, const r::AgentNodeOptions& o) {
-    buses.push_back(hub.connect(t));
-    nodes.push_back(std::make_unique<r::AgentNode>(scenario, id, o, *buses.back()));
+    startWorld(wo, world_topics, {});
   }
   void play(const std::function<void(const proto::Message&, d::Bus&)>& attack) {
-    for (int guard = 0; guard < 1000000 && !world->finished(); ++guard) {
-      bool progress = false;
-      for (std::size_t k = 0; k < nodes.size(); ++k)
-        while (auto m = buses[k]->receive({})) {
-          if (attack) attack(m->message, *attacker);
-          nodes[k]->handle(*m, {});
-          progress = true;
-        }
-      while (auto m = world_bus->receive({})) {
-        if (attack) attack(m->message, *attacker);
-        world->handle(*m, {});
-        progress = true;
-      }
-      if (!progress) break;
-    }
+    pursuit::testing::PumpOptions how;
+    how.pass = [&](const proto::Message& m) {
+      if (attack) attack(m, *attacker);
+      return true;
+    };
+    how.done = [&] { return world->finished(); };
+    pump({}, how);
   }
   std::uint64_t agentRejections() const {
     std::uint64_t n = 0;
@@ -81,13 +59,8 @@ struct Harness {
     return n;
   }
 
-  w::Scenario scenario;
   w::GeodesicDistances distances;
-  d::MemoryBusHub hub;
-  std::vector<std::unique_ptr<d::Bus>> buses;
-  std::vector<std::unique_ptr<r::AgentNode>> nodes;
-  std::unique_ptr<d::Bus> world_bus, attacker;
-  std::unique_ptr<r::WorldServer> world;
+  std::unique_ptr<d::Bus> attacker;
 };
 
 std::uint64_t cleanDigest(const w::Scenario& s) {

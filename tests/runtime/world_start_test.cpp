@@ -3,53 +3,40 @@
 // reach whom, and tells the agents so.
 #include <gtest/gtest.h>
 
+#include "../fixtures/in_process_run.hpp"
 #include "../fixtures/paper_scenario.hpp"
 
 #include <functional>
 
-#include "pursuit/dds/memory_bus.hpp"
-#include "pursuit/runtime/world_server.hpp"
 #include "pursuit/world/scenario_description.hpp"
 
 namespace proto = pursuit::protocol;
 namespace d = pursuit::dds;
 namespace r = pursuit::runtime;
 namespace w = pursuit::world;
+namespace fx = pursuit::testing;  // the fixtures
 using std::chrono::milliseconds;
 
 namespace {
 
-struct Start {
-  const d::Clock::time_point t0 = d::Clock::time_point{} + std::chrono::hours(1);
-
-  Start() {
-    scenario = pursuit::testing::paperScenario();
+struct Start : fx::InProcessRun {
+  Start() : InProcessRun(fx::paperScenario()) {
     d::TopicSet observer_topics;
     observer_topics.add(proto::Topic::kMap).add(proto::Topic::kState);
-    world_bus = hub.connect(d::TopicSet{});
-    observer = hub.connect(observer_topics);
+    connectObserver(observer_topics);
     r::WorldOptions o;
     o.seed = 11;
     o.startup = milliseconds(5000);
-    world = std::make_unique<r::WorldServer>(scenario, o, *world_bus, nullptr);
-    world->start(t0);
+    startWorld(o, d::TopicSet{}, t0);
   }
   // A heartbeat of agent `id` that joined the run and hears the pursuers `heard`.
   proto::AgentStatusMsg joined(std::uint32_t id, std::vector<std::uint32_t> heard) const {
-    proto::AgentStatusMsg m;
-    m.agent_id = id;
-    m.nonce = 1000 + id;
-    m.stage = proto::AgentStage::kJoined;
-    m.scenario_digest = w::scenarioDigest(scenario);
-    m.seed = 11;
+    proto::AgentStatusMsg m = fx::joinedHeartbeat(scenario, id, 11);
     m.heard = std::move(heard);
     return m;
   }
-  std::vector<std::uint32_t> pursuersBut(std::uint32_t self, std::uint32_t missing = 9999) const {
-    std::vector<std::uint32_t> ids;
-    for (const auto& p : scenario.pursuers)
-      if (p.id != self && p.id != missing) ids.push_back(p.id);
-    return ids;
+  std::vector<std::uint32_t> pursuersBut(std::uint32_t self, std::uint32_t missing = fx::kNoAgent) const {
+    return fx::pursuersBut(scenario, self, missing);
   }
   // Every agent joined, every pursuer hears every other, except what `edit` changes.
   void announceAll(const std::function<void(proto::AgentStatusMsg&)>& edit = {}, milliseconds at = milliseconds(100)) {
@@ -61,16 +48,9 @@ struct Start {
     world->handle(m, t0 + at);
   }
   std::optional<proto::Phase> lastPhase() {
-    std::optional<proto::Phase> phase;
-    while (auto m = observer->receive({}))
-      if (auto* st = std::get_if<proto::WorldStateMsg>(&m->message)) phase = st->phase;
-    return phase;
+    const auto states = observe();
+    return states.empty() ? std::nullopt : std::optional(states.back().phase);
   }
-
-  w::Scenario scenario;
-  d::MemoryBusHub hub;
-  std::unique_ptr<d::Bus> world_bus, observer;
-  std::unique_ptr<r::WorldServer> world;
 };
 
 }  // namespace
