@@ -101,10 +101,15 @@ pursuit_unit_test(cli_tests
   cli/simulation_test.cpp
   cli/progress_test.cpp
 )
-if(PURSUIT_DDS STREQUAL "fastdds" AND PURSUIT_FASTDDS_TID_CACHE)  # the opt-in gettid cache of the Fast DDS build
-  pursuit_unit_test(dds_tests dds/tid_cache_test.cpp)
+# The gettid cache of the Fast DDS build (dds/fastdds/tid_cache.cpp), opt-in in pursuit::dds
+# (PURSUIT_FASTDDS_TID_CACHE) but always tested in a Fast DDS tree: compiled into the test itself, whose
+# process alone gets its `syscall`. Fast DDS only by nature: the cache answers Fast DDS's gettid calls, and
+# Cyclone DDS makes none.
+if(PURSUIT_DDS STREQUAL "fastdds")
+  add_executable(dds_tests dds/tid_cache_test.cpp ${PROJECT_SOURCE_DIR}/dds/fastdds/tid_cache.cpp)
   target_include_directories(dds_tests PRIVATE ${PROJECT_SOURCE_DIR}/dds/fastdds)
-  target_link_libraries(dds_tests PRIVATE pursuit::dds)
+  target_link_libraries(dds_tests PRIVATE GTest::gtest GTest::gtest_main ${CMAKE_DL_LIBS})
+  gtest_discover_tests(dds_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endif()
 
 # The executable itself: bad arguments and bad input exit 2 with a message (DESIGN §8).
