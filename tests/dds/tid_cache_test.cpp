@@ -1,6 +1,8 @@
 // The Fast DDS build's `syscall` (dds/fastdds/tid_cache.cpp): gettid from a per-thread cache that is
 // right in every thread and after fork(), every other system call passed on unchanged. The expected
 // values come from the C library's own wrappers (gettid(), getpid()), which do not go through `syscall`.
+#include "tid_cache.hpp"
+
 #include <gtest/gtest.h>
 #include <sys/syscall.h>
 #include <sys/wait.h>
@@ -9,8 +11,6 @@
 #include <set>
 #include <thread>
 #include <vector>
-
-#include "tid_cache.hpp"
 
 namespace {
 

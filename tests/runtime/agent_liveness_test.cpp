@@ -28,8 +28,8 @@ struct Cluster : pursuit::testing::InProcessRun {
   explicit Cluster(std::set<std::uint32_t> silent_peers = {})
       : InProcessRun(pursuit::testing::paperScenario("shortest")) {
     d::TopicSet topics;
-    for (proto::Topic t : {proto::Topic::kMap, proto::Topic::kState, proto::Topic::kAdvert, proto::Topic::kProposal, proto::Topic::kCommit,
-                       proto::Topic::kStatus})
+    for (proto::Topic t : {proto::Topic::kMap, proto::Topic::kState, proto::Topic::kAdvert,
+                           proto::Topic::kProposal, proto::Topic::kCommit, proto::Topic::kStatus})
       topics.add(t);
     // The world's endpoint; the test plays the world.
     world_bus = hub.connect(d::TopicSet{}.add(proto::Topic::kStatus).add(proto::Topic::kIntent));
@@ -55,9 +55,11 @@ struct Cluster : pursuit::testing::InProcessRun {
     m.digest = tick + 1;
     for (const auto& p : scenario.pursuers)
       if (!left.count(p.id))
-        m.agents.push_back({p.id, 0, static_cast<std::int16_t>(p.start.x), static_cast<std::int16_t>(p.start.y), -1});
+        m.agents.push_back(
+            {p.id, 0, static_cast<std::int16_t>(p.start.x), static_cast<std::int16_t>(p.start.y), -1});
     for (const auto& e : scenario.evaders)
-      m.agents.push_back({e.id, 1, static_cast<std::int16_t>(e.start.x), static_cast<std::int16_t>(e.start.y), -1});
+      m.agents.push_back(
+          {e.id, 1, static_cast<std::int16_t>(e.start.x), static_cast<std::int16_t>(e.start.y), -1});
     return m;
   }
 
@@ -73,7 +75,8 @@ struct Cluster : pursuit::testing::InProcessRun {
   }
 
   // Runs every node's timers every 20 ms up to `to`, delivering what they send (except what `drop` says).
-  void advance(d::Clock::time_point& now, d::Clock::time_point to, const std::function<bool(const proto::Message&)>& drop = {}) {
+  void advance(d::Clock::time_point& now, d::Clock::time_point to,
+               const std::function<bool(const proto::Message&)>& drop = {}) {
     while (now < to) {
       now = std::min(to, now + 20ms);
       tick(now);
@@ -84,7 +87,6 @@ struct Cluster : pursuit::testing::InProcessRun {
 
 const d::Clock::time_point t0 = d::Clock::time_point{} + 100h;
 
-
 }  // namespace
 
 TEST(AgentLiveness, APursuerNeverHeardFromIsGivenUpOnAfterOneLease) {
@@ -93,7 +95,8 @@ TEST(AgentLiveness, APursuerNeverHeardFromIsGivenUpOnAfterOneLease) {
   cluster.toAll(cluster.state(0), now);
   cluster.pump(now);
   cluster.advance(now, t0 + kLease - 20ms);
-  EXPECT_EQ(cluster.leased().agreementPhase(), c::AgreementPhase::kAdvertised) << "given up before its lease ran out";
+  EXPECT_EQ(cluster.leased().agreementPhase(), c::AgreementPhase::kAdvertised)
+      << "given up before its lease ran out";
   EXPECT_TRUE(cluster.leased().hears(1)) << "the peers' heartbeats keep their leases while they wait";
   cluster.advance(now, t0 + kLease + 40ms);
   ASSERT_EQ(cluster.leased().agreementPhase(), c::AgreementPhase::kDecided) << "never given up on";
@@ -210,12 +213,13 @@ TEST(AgentLiveness, AnIdHeldByALowerNonceIsGivenUpAndSaysWhetherTheRunHadStarted
     return m;
   };
   Cluster before;
-  r::AgentNode& three = *before.nodes[3];  // pursuer 3, nonce 4
+  r::AgentNode& three = *before.nodes[3];                     // pursuer 3, nonce 4
   for (int k = 0; k < 3; ++k) three.handle(rival(3, 9), t0);  // a higher nonce: that one stops
   EXPECT_FALSE(three.failed());
   for (int k = 0; k < 3; ++k) three.handle(rival(3, 2), t0);
   ASSERT_TRUE(three.failed());
-  EXPECT_NE(three.failure().find("another process plays agent 3 (nonce 2"), std::string::npos) << three.failure();
+  EXPECT_NE(three.failure().find("another process plays agent 3 (nonce 2"), std::string::npos)
+      << three.failure();
   EXPECT_TRUE(three.yieldedIdBeforeStart());
 
   Cluster during;

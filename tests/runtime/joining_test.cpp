@@ -1,14 +1,14 @@
 // Getting into a run (DESIGN §7): an agent takes the world's seed and method from its map or refuses to
 // join naming the difference; `--id auto` claimers that hear the same announcements take distinct ids.
-#include <gtest/gtest.h>
+#include "pursuit/runtime/joining.hpp"
 
-#include "../fixtures/paper_scenario.hpp"
+#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <random>
 #include <set>
 
-#include "pursuit/runtime/joining.hpp"
+#include "../fixtures/paper_scenario.hpp"
 #include "pursuit/world/scenario_description.hpp"
 
 namespace proto = pursuit::protocol;
@@ -88,7 +88,8 @@ TEST(SettingsFromWorld, TakesTheWorldsPlannerAndRefusesAnother) {
   EXPECT_TRUE(r::settingsFromWorld(s, map, std::nullopt, "", "shortest").ok());
   auto refused = r::settingsFromWorld(s, map, std::nullopt, "", "qlearning");
   ASSERT_FALSE(refused.ok());
-  EXPECT_NE(refused.error().message.find("--planner qlearning here, but the world runs shortest"), std::string::npos)
+  EXPECT_NE(refused.error().message.find("--planner qlearning here, but the world runs shortest"),
+            std::string::npos)
       << refused.error().message;
   map.planner.clear();  // a map without one: the scenario's
   EXPECT_EQ(r::settingsFromWorld(s, map, std::nullopt, "").value().planner, s.planner.kind);
@@ -148,7 +149,7 @@ TEST(IdClaim, AClaimerThatTookItsIdIsNotCountedTwice) {
   const r::Clock::time_point t0{};
   r::IdClaim late(s, w::Role::kPursuer, 50, {}, t0);
   late.handle(claimOf(10, w::Role::kPursuer), t0 + milliseconds(1200));  // a claimer with a lower nonce ...
-  late.handle(holderOf(0, 10), t0 + milliseconds(1900));               // ... that then took pursuer 0
+  late.handle(holderOf(0, 10), t0 + milliseconds(1900));                 // ... that then took pursuer 0
   late.poll(t0 + milliseconds(2000));
   ASSERT_TRUE(late.id());
   EXPECT_EQ(*late.id(), 1u);
@@ -173,7 +174,8 @@ TEST(IdClaim, NoFreeIdIsAnError) {
   claim.handle(claimOf(3, w::Role::kEvader), t0 + milliseconds(1500));
   claim.poll(t0 + milliseconds(2000));
   EXPECT_FALSE(claim.id());
-  EXPECT_NE(claim.error().find("no free evader id: the scenario has 2, 1 are taken and 1 other claimers come first"),
+  EXPECT_NE(claim.error().find(
+                "no free evader id: the scenario has 2, 1 are taken and 1 other claimers come first"),
             std::string::npos)
       << claim.error();
 }
@@ -182,7 +184,7 @@ TEST(IdClaim, AClaimThatArrivesAfterItsSendersHeartbeatIsStale) {
   const w::Scenario s = paper();
   const r::Clock::time_point t0{};
   r::IdClaim claim(s, w::Role::kPursuer, 50, {}, t0);
-  claim.handle(holderOf(0, 10), t0 + milliseconds(1800));               // nonce 10 holds pursuer 0 ...
+  claim.handle(holderOf(0, 10), t0 + milliseconds(1800));                 // nonce 10 holds pursuer 0 ...
   claim.handle(claimOf(10, w::Role::kPursuer), t0 + milliseconds(1900));  // ... its last claim comes after
   claim.poll(t0 + milliseconds(2000));
   ASSERT_TRUE(claim.id());
@@ -205,7 +207,8 @@ TEST(IdClaim, AnExcludedIdIsNeverTakenAgain) {
   none.exclude(101);
   none.poll(t0 + milliseconds(2000));
   EXPECT_FALSE(none.id());
-  EXPECT_NE(none.error().find("no free evader id: the scenario has 2, 2 are taken"), std::string::npos) << none.error();
+  EXPECT_NE(none.error().find("no free evader id: the scenario has 2, 2 are taken"), std::string::npos)
+      << none.error();
 }
 
 // A claimer that joins a running world (a restarted container): the agents send no status during a run,

@@ -5,13 +5,13 @@
 // clock driven by hand.
 #include <gtest/gtest.h>
 
-#include "../fixtures/in_process_run.hpp"
-#include "../fixtures/paper_scenario.hpp"
-#include "../world/print.hpp"
-
 #include <algorithm>
 #include <functional>
 #include <set>
+
+#include "../fixtures/in_process_run.hpp"
+#include "../fixtures/paper_scenario.hpp"
+#include "../world/print.hpp"
 
 namespace proto = pursuit::protocol;
 namespace d = pursuit::dds;
@@ -41,7 +41,8 @@ struct WorldRun : pursuit::testing::InProcessRun {
   }
 
   // A heartbeat of a joined agent (nonce 1000 + id unless `nonce`) that hears every pursuer.
-  void heartbeat(std::uint32_t id, int at_ms, std::uint64_t nonce = 0, proto::AgentStage stage = proto::AgentStage::kJoined) {
+  void heartbeat(std::uint32_t id, int at_ms, std::uint64_t nonce = 0,
+                 proto::AgentStage stage = proto::AgentStage::kJoined) {
     proto::AgentStatusMsg m = pursuit::testing::joinedHeartbeat(scenario, id, 11);
     if (nonce != 0) m.nonce = nonce;
     m.stage = stage;
@@ -68,8 +69,8 @@ struct WorldRun : pursuit::testing::InProcessRun {
                  const std::function<std::int32_t(std::uint32_t)>& group = {}) {
     answer(state(), at(at_ms), silent, group);
   }
-  proto::RoleCommitMsg commitOf(std::uint32_t id, std::uint32_t epoch, std::uint32_t round, std::uint32_t deliveries,
-                            std::vector<std::uint32_t> view = {}) const {
+  proto::RoleCommitMsg commitOf(std::uint32_t id, std::uint32_t epoch, std::uint32_t round,
+                                std::uint32_t deliveries, std::vector<std::uint32_t> view = {}) const {
     proto::RoleCommitMsg m;
     m.agent_id = id;
     m.epoch = epoch;
@@ -99,7 +100,7 @@ TEST(LostAgents, ASilentAgentIsLostAfterTheLeaseAndLeavesTheGridAtTheEndOfThatTi
   WorldRun run;
   run.joinAll(100);
   ASSERT_EQ(run.world->episode(), 1u);
-  run.answerAll(200, {3});  // pursuer 3 falls silent after its heartbeat at 100 ms
+  run.answerAll(200, {3});        // pursuer 3 falls silent after its heartbeat at 100 ms
   run.world->tick(run.at(1100));  // silent for exactly the lease: not yet lost
   EXPECT_EQ(run.state().tick, 0u);
   EXPECT_TRUE(run.world->result().lost.empty());
@@ -117,7 +118,7 @@ TEST(LostAgents, ASilentAgentIsLostAfterTheLeaseAndLeavesTheGridAtTheEndOfThatTi
   EXPECT_EQ(lost.silent_ms, 1001u);
   EXPECT_EQ(lost.reason, r::LossReason::kLease);
   EXPECT_EQ(run.world->missingIntents(), 0u);  // a lost agent's stay is not a missed deadline
-  run.world->tick(run.at(1200));  // declared once
+  run.world->tick(run.at(1200));               // declared once
   EXPECT_EQ(run.world->result().lost.size(), 1u);
   const auto json = r::toJson(run.world->result());
   ASSERT_EQ(json["lost"].size(), 1u);
@@ -270,7 +271,9 @@ TEST(LostAgents, GroupsAreThoseFinallyPlayedAndTheFirstOnesAreKept) {
   WorldRun run;
   run.joinAll(100);
   const auto first = [](std::uint32_t id) -> std::int32_t { return id < 4 ? 100 : id < 8 ? 101 : -1; };
-  const auto second = [](std::uint32_t id) -> std::int32_t { return id == 3 ? -1 : id == 8 ? 100 : id < 4 ? 100 : id < 8 ? 101 : -1; };
+  const auto second = [](std::uint32_t id) -> std::int32_t {
+    return id == 3 ? -1 : id == 8 ? 100 : id < 4 ? 100 : id < 8 ? 101 : -1;
+  };
   run.answerAll(200, {}, first);
   run.answerAll(300, {}, second);
   run.answerAll(400, {9}, first);  // a tick without pursuer 9's intent does not count

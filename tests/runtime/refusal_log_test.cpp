@@ -1,10 +1,10 @@
 // Refusals are counted by reason and logged a line a second at most per sender and reason, each line
 // with how many were refused since the last one: a flood costs lines by the second, not by the sample.
+#include "pursuit/runtime/refusal_log.hpp"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
-
-#include "pursuit/runtime/refusal_log.hpp"
 
 namespace d = pursuit::dds;
 using pursuit::runtime::RefusalLog;
@@ -21,7 +21,8 @@ d::Sender sender(std::uint8_t b) {
 TEST(RefusalLog, AFloodFromOneSenderIsOneLineASecond) {
   RefusalLog log("agent 3");
   const d::Clock::time_point t0{std::chrono::seconds(100)};
-  for (int k = 0; k < 100000; ++k) log.refuse(sender(1), "a forged state", "tick " + std::to_string(k), t0 + milliseconds(k / 50));
+  for (int k = 0; k < 100000; ++k)
+    log.refuse(sender(1), "a forged state", "tick " + std::to_string(k), t0 + milliseconds(k / 50));
   // 100,000 refusals over 2 s: the first logged at once, the next one at 1000 ms.
   EXPECT_EQ(log.total(), 100000u);
   EXPECT_EQ(log.byReason().at("a forged state"), 100000u);

@@ -21,7 +21,8 @@ w::Scenario paper() { return pursuit::testing::paperScenario("shortest"); }
 struct Harness : pursuit::testing::InProcessRun {
   explicit Harness(const w::Scenario& s) : InProcessRun(s), distances(scenario.grid) {
     d::TopicSet agent_topics, world_topics;
-    for (proto::Topic t : {proto::Topic::kMap, proto::Topic::kState, proto::Topic::kAdvert, proto::Topic::kProposal, proto::Topic::kCommit})
+    for (proto::Topic t : {proto::Topic::kMap, proto::Topic::kState, proto::Topic::kAdvert,
+                           proto::Topic::kProposal, proto::Topic::kCommit})
       agent_topics.add(t);
     world_topics.add(proto::Topic::kIntent).add(proto::Topic::kCommit).add(proto::Topic::kMap);
     r::AgentNodeOptions o;
@@ -55,7 +56,8 @@ struct Harness : pursuit::testing::InProcessRun {
   std::uint64_t agentRejections(const std::string& reason) const {
     std::uint64_t n = 0;
     for (const auto& node : nodes)
-      if (auto it = node->refusals().byReason().find(reason); it != node->refusals().byReason().end()) n += it->second;
+      if (auto it = node->refusals().byReason().find(reason); it != node->refusals().byReason().end())
+        n += it->second;
     return n;
   }
 
@@ -86,7 +88,8 @@ TEST(UntrustedMessages, BadIntentsAreRefusedAndChangeNothing) {
     // Each kind once per attacked tick: unknown agent, a past tick, a future tick, a move that is not one,
     // an evader claiming a role; they arrive before the honest intents.
     attacker.publish(proto::MoveIntentMsg{999, state->episode, state->tick, 1, -1, false, 0, 0});
-    attacker.publish(proto::MoveIntentMsg{3, state->episode, state->tick - 1 > 0 ? state->tick - 2 : 0, 1, -1, false, 0, 0});
+    attacker.publish(proto::MoveIntentMsg{3, state->episode, state->tick - 1 > 0 ? state->tick - 2 : 0, 1, -1,
+                                          false, 0, 0});
     attacker.publish(proto::MoveIntentMsg{3, state->episode, state->tick + 5, 1, -1, false, 0, 0});
     attacker.publish(proto::MoveIntentMsg{100, state->episode, state->tick, 9, -1, false, 0, 0});
     attacker.publish(proto::MoveIntentMsg{101, state->episode, state->tick, 0, 7, true, 0.5, 0});
@@ -132,7 +135,8 @@ namespace {
 
 // Plays the run, calling `attack` once for each fifth tick's state (the first 20 of them), however many
 // readers see that state; returns how many ticks were attacked.
-int attackEveryFifthTick(Harness& run, const std::function<void(const proto::WorldStateMsg*, d::Bus&)>& attack) {
+int attackEveryFifthTick(Harness& run,
+                         const std::function<void(const proto::WorldStateMsg*, d::Bus&)>& attack) {
   int attacked = 0;
   std::uint32_t last = 0;
   run.play([&](const proto::Message& m, d::Bus& attacker) {

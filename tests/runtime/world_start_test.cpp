@@ -3,11 +3,10 @@
 // reach whom, and tells the agents so.
 #include <gtest/gtest.h>
 
-#include "../fixtures/in_process_run.hpp"
-#include "../fixtures/paper_scenario.hpp"
-
 #include <functional>
 
+#include "../fixtures/in_process_run.hpp"
+#include "../fixtures/paper_scenario.hpp"
 #include "pursuit/world/scenario_description.hpp"
 
 namespace proto = pursuit::protocol;
@@ -39,11 +38,13 @@ struct Start : fx::InProcessRun {
     return fx::pursuersBut(scenario, self, missing);
   }
   // Every agent joined, every pursuer hears every other, except what `edit` changes.
-  void announceAll(const std::function<void(proto::AgentStatusMsg&)>& edit = {}, milliseconds at = milliseconds(100)) {
+  void announceAll(const std::function<void(proto::AgentStatusMsg&)>& edit = {},
+                   milliseconds at = milliseconds(100)) {
     for (const auto& p : scenario.pursuers) send(joined(p.id, pursuersBut(p.id)), edit, at);
     for (const auto& e : scenario.evaders) send(joined(e.id, {}), edit, at);
   }
-  void send(proto::AgentStatusMsg m, const std::function<void(proto::AgentStatusMsg&)>& edit, milliseconds at) {
+  void send(proto::AgentStatusMsg m, const std::function<void(proto::AgentStatusMsg&)>& edit,
+            milliseconds at) {
     if (edit) edit(m);
     world->handle(m, t0 + at);
   }
@@ -87,7 +88,8 @@ TEST(WorldStart, APursuerThatDoesNotHearAnotherRefusesTheRun) {
   EXPECT_FALSE(s.world->finished());
   s.world->tick(s.t0 + milliseconds(5000));
   EXPECT_TRUE(s.world->finished());
-  EXPECT_NE(s.world->refusal().find("pursuer 3 does not hear pursuer(s) 5"), std::string::npos) << s.world->refusal();
+  EXPECT_NE(s.world->refusal().find("pursuer 3 does not hear pursuer(s) 5"), std::string::npos)
+      << s.world->refusal();
   EXPECT_EQ(s.lastPhase(), proto::Phase::kRefused);
   EXPECT_TRUE(s.world->result().episodes.empty());
 }
@@ -106,7 +108,8 @@ TEST(WorldStart, NamesEveryKindOfAbsence) {
   const std::string& why = s.world->refusal();
   for (const char* expected :
        {"pursuer 1: the world hears nothing from it", "pursuer 2: it does not receive the world's map",
-        "pursuer 4: it plays a different scenario", "evader 100: it refused to join", "pursuer 7: two processes play it"})
+        "pursuer 4: it plays a different scenario", "evader 100: it refused to join",
+        "pursuer 7: two processes play it"})
     EXPECT_NE(why.find(expected), std::string::npos) << expected << "\n in: " << why;
   EXPECT_EQ(why.find("evader 101"), std::string::npos) << why;
 }
@@ -126,12 +129,15 @@ TEST(WorldStart, AnAgentThatFellSilentBeforeTheStartIsNamed) {
   s.announceAll([&](proto::AgentStatusMsg& m) {
     if (m.agent_id == 0) m.heard = s.pursuersBut(0, 1);  // keeps the run from starting at once
   });
-  s.announceAll([&](proto::AgentStatusMsg& m) {  // the same, 4.4 s later, without evader 101
-    if (m.agent_id == 0) m.heard = s.pursuersBut(0, 1);
-    if (m.agent_id == 101) m.agent_id = 100;
-  }, milliseconds(4500));
+  s.announceAll(
+      [&](proto::AgentStatusMsg& m) {  // the same, 4.4 s later, without evader 101
+        if (m.agent_id == 0) m.heard = s.pursuersBut(0, 1);
+        if (m.agent_id == 101) m.agent_id = 100;
+      },
+      milliseconds(4500));
   s.world->tick(s.t0 + milliseconds(5000));
-  EXPECT_NE(s.world->refusal().find("evader 101: not heard for 4900 ms"), std::string::npos) << s.world->refusal();
+  EXPECT_NE(s.world->refusal().find("evader 101: not heard for 4900 ms"), std::string::npos)
+      << s.world->refusal();
 }
 
 TEST(WorldStart, AStaleHeartbeatDoesNotCountAsPresent) {
@@ -139,7 +145,8 @@ TEST(WorldStart, AStaleHeartbeatDoesNotCountAsPresent) {
   s.announceAll({}, milliseconds(100));
   EXPECT_EQ(s.world->episode(), 1u);  // everyone fresh: the run begins
   Start late;
-  for (const auto& p : late.scenario.pursuers) late.send(late.joined(p.id, late.pursuersBut(p.id)), {}, milliseconds(100));
+  for (const auto& p : late.scenario.pursuers)
+    late.send(late.joined(p.id, late.pursuersBut(p.id)), {}, milliseconds(100));
   late.send(late.joined(100, {}), {}, milliseconds(100));
   late.send(late.joined(101, {}), {}, milliseconds(1200));  // the others' last word is 1.1 s old by now
   EXPECT_EQ(late.world->episode(), 0u);

@@ -41,7 +41,7 @@ struct Paced : fx::InProcessRun {
 TEST(WorldPacing, AStateGoesOutNoSoonerThanMinTickAfterThePrevious) {
   Paced p;
   ASSERT_EQ(p.published(), std::vector<std::uint32_t>{0});  // published at t0
-  EXPECT_TRUE(p.answer(3).empty());                           // tick 1 is applied, held until t0 + 10 ms
+  EXPECT_TRUE(p.answer(3).empty());                         // tick 1 is applied, held until t0 + 10 ms
   EXPECT_EQ(p.world->currentTick(), 1u);
   EXPECT_EQ(p.world->nextDeadline(), p.t0 + milliseconds(10));
   p.world->tick(p.t0 + milliseconds(9));
