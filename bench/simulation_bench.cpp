@@ -20,9 +20,16 @@ void BM_Simulation(benchmark::State& state, const char* planner, const char* met
   s.planner.kind = planner;
   const double agents = static_cast<double>(s.pursuers.size() + s.evaders.size());
   cli::Simulator simulator(s, {method, 0, 7, random_spawn}, nullptr);  // set-up (distance fields) not timed
-  for (int warm = 0; warm < 5; ++warm) simulator.playEpisode();
+  for (int warm = 0; warm < 5; ++warm)
+    if (const auto played = simulator.playEpisode(); !played) return state.SkipWithError(played.error().message.c_str());
   double steps = 0;
-  for (auto _ : state) steps += simulator.playEpisode().ticks * agents;
+  for (auto _ : state) {
+    if (const auto played = simulator.playEpisode(); !played) {
+      state.SkipWithError(played.error().message.c_str());
+      break;
+    }
+    steps += simulator.result().episodes.back().ticks * agents;
+  }
   state.counters["agent_steps_per_s"] = benchmark::Counter(steps, benchmark::Counter::kIsRate);
 }
 

@@ -8,10 +8,15 @@ add_library(pursuit_app
   src/view_command.cpp
   src/progress.cpp
   src/report_command.cpp
+  src/report_runs.cpp
+  src/report_table.cpp
+  src/report_data.cpp
+  src/report_plot.cpp
+  src/sim_runs.cpp
 )
 add_library(pursuit::app ALIAS pursuit_app)
 target_include_directories(pursuit_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(pursuit_app PUBLIC pursuit::runtime pursuit::dds pursuit::bus pursuit::agents pursuit::coordinator pursuit::world
+target_link_libraries(pursuit_app PUBLIC pursuit::core pursuit::runtime pursuit::dds pursuit::bus pursuit::agents pursuit::coordinator pursuit::world
                       nlohmann_json::nlohmann_json
                       PRIVATE spdlog::spdlog)
 

@@ -6,10 +6,10 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <optional>
 #include <sstream>
 
 #include "pursuit/cli/process_commands.hpp"
+#include "pursuit/core/result.hpp"
 #include "pursuit/dds/dds_bus.hpp"
 #include "pursuit/world/scenario.hpp"
 #include "supervisor.hpp"
@@ -50,21 +50,21 @@ std::string vendorOf(const std::string& exe) {
 }
 
 // A secure launch whose agents run another vendor's build is refused before anything starts: the two
-// vendors' PKI-DH handshakes do not complete with each other (docs/security.md). Nullopt when it may run.
-std::optional<std::string> mixedSecureVendors(const LaunchArgs& args) {
+// vendors' PKI-DH handshakes do not complete with each other (docs/security.md). Success when it may run.
+Status mixedSecureVendors(const LaunchArgs& args) {
   const std::string own = dds::vendorFamily(dds::ddsVendor());
   for (const std::string& spec : args.agent_exes) {
     const std::string path = spec.substr(spec.find('=') == std::string::npos ? 0 : spec.find('=') + 1);
     const std::string other = vendorOf(path);
     if (other == own) continue;
-    return "--secure with --agent-exe '" + spec + "': " + path + " is built on " +
-           (other.empty() ? std::string("an unknown DDS vendor (its --version names none)") : other) +
-           ", this launch on " + own +
-           ": a secure run cannot mix DDS vendors, because Fast DDS 2.9 and Cyclone DDS 0.10 encode the "
-           "Diffie-Hellman public key of the PKI-DH handshake differently, so their participants never "
-           "authenticate each other (docs/security.md); run every process on one vendor, or drop --secure";
+    return Error{"--secure with --agent-exe '" + spec + "': " + path + " is built on " +
+                 (other.empty() ? std::string("an unknown DDS vendor (its --version names none)") : other) +
+                 ", this launch on " + own +
+                 ": a secure run cannot mix DDS vendors, because Fast DDS 2.9 and Cyclone DDS 0.10 encode the "
+                 "Diffie-Hellman public key of the PKI-DH handshake differently, so their participants never "
+                 "authenticate each other (docs/security.md); run every process on one vendor, or drop --secure"};
   }
-  return std::nullopt;
+  return {};
 }
 
 // The world's command line: the launch's options that concern it, then `common`.
@@ -108,8 +108,8 @@ std::vector<std::string> agentArgv(const LaunchArgs& args, std::uint32_t id, con
 
 // Every identity of a secure run checked before any child starts; false after saying what is wrong.
 bool securityUsable(const LaunchArgs& args, const world::Scenario& scenario) {
-  if (auto mixed = mixedSecureVendors(args)) {
-    std::cerr << "pursuit launch: " << *mixed << "\n";
+  if (auto vendors = mixedSecureVendors(args); !vendors) {
+    std::cerr << "pursuit launch: " << vendors.error().message << "\n";
     return false;
   }
   if (!securityOrSay(args.secure, "world", "launch")) return false;

@@ -4,17 +4,14 @@
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 
 #include "pursuit/cli/exit_codes.hpp"
-#include "pursuit/cli/files.hpp"
 #include "pursuit/cli/process_commands.hpp"
-#include "pursuit/cli/progress.hpp"
-#include "pursuit/cli/simulation.hpp"
-#include "pursuit/dds/dds_bus.hpp"
 #include "pursuit/cli/report_command.hpp"
+#include "pursuit/cli/sim_runs.hpp"
 #include "pursuit/cli/solve_command.hpp"
+#include "pursuit/dds/dds_bus.hpp"
 #include "pursuit/world/scenario.hpp"
 
 namespace {
@@ -32,6 +29,20 @@ struct SimArgs {
   std::string out;
   bool quiet = false;
 };
+
+// A duration in milliseconds and the range it may take.
+struct MillisecondsOption {
+  const char* name;
+  std::uint32_t min, max;
+};
+// The world's, whether given to `world` or passed on to it by `launch`: launch accepts what its world does.
+constexpr MillisecondsOption kWorldStartupMs{"--startup-ms", 100, 3600000};
+constexpr MillisecondsOption kMinTickMs{"--min-tick-ms", 0, 60000};
+
+void addMillisecondsOption(CLI::App* command, const MillisecondsOption& option, std::uint32_t& ms,
+                           const std::string& help) {
+  command->add_option(option.name, ms, help)->check(CLI::Range(option.min, option.max));
+}
 
 void addLeaseOption(CLI::App* command, pursuit::cli::Liveness& l) {
   command->add_option("--lease-ms", l.lease_ms, "A peer whose last heartbeat is older than this is lost")
@@ -94,45 +105,28 @@ int runSim(const SimArgs& args) {
     return kUsageError;
   }
   const pursuit::world::Scenario base = std::move(loaded).value();
-  std::vector<std::string> methods = args.coalitions;
-  if (methods.empty()) methods.push_back(base.coalition.method);
-  std::vector<pursuit::cli::RunResult> runs;
-  for (const std::string& method : methods) {
-    pursuit::world::Scenario scenario = base;
-    scenario.planner.kind = pursuit::cli::plannerFor(method, base.planner.kind, args.planner, args.agr_planner);
-    pursuit::cli::SimOptions options;
-    options.coalition = method;
-    options.episodes = args.episodes;
-    options.seed = args.seed.value_or(scenario.seed);
-    options.random_spawn = args.spawn == "random";
-    pursuit::cli::OutputFiles files(args.out.empty() ? std::filesystem::path()
-                      : methods.size() == 1 ? std::filesystem::path(args.out)
-                                            : std::filesystem::path(args.out) / method);
-    if (auto error = files.open()) {
-      std::cerr << "pursuit sim: " << *error << "\n";
-      return kUsageError;
-    }
-    spdlog::info("sim: {} episodes of '{}' with {} / {}, seed {}, spawn {}", options.episodes, scenario.name, method,
-                 scenario.planner.kind, options.seed, args.spawn);
-    pursuit::cli::Simulator simulator(scenario, options, files.trace());
-    pursuit::cli::Progress progress("sim " + method + " + " + scenario.planner.kind, options.episodes, std::cerr,
-                                    {args.quiet, pursuit::cli::stderrIsTerminal()}, std::chrono::steady_clock::now());
-    std::uint64_t ticks = 0;
-    for (std::uint32_t e = 1; e <= options.episodes; ++e) {
-      const auto& played = simulator.playEpisode();
-      ticks += played.ticks;
-      progress.update(e, e, played.ticks, ticks, std::chrono::steady_clock::now());
-    }
-    progress.finish(options.episodes, ticks, std::chrono::steady_clock::now());
-    runs.push_back(simulator.result());
-    if (auto error = files.finish(pursuit::cli::toJson(runs.back()))) {
-      std::cerr << "pursuit sim: " << *error << "\n";
-      return 1;
-    }
+  pursuit::cli::MethodRunsOptions plan;
+  plan.methods = args.coalitions;
+  if (plan.methods.empty()) plan.methods.push_back(base.coalition.method);
+  plan.planner = args.planner;
+  plan.agr_planner = args.agr_planner;
+  plan.episodes = args.episodes;
+  plan.seed = args.seed.value_or(base.seed);
+  plan.random_spawn = args.spawn == "random";
+  plan.out = args.out;
+  plan.quiet = args.quiet;
+  plan.on_start = [&](const pursuit::cli::SimOptions& o, const pursuit::world::Scenario& scenario) {
+    spdlog::info("sim: {} episodes of '{}' with {} / {}, seed {}, spawn {}", o.episodes, scenario.name, o.coalition,
+                 scenario.planner.kind, o.seed, args.spawn);
+  };
+  const pursuit::cli::MethodRuns played = pursuit::cli::playMethodRuns(base, plan);
+  if (!played.status) {
+    std::cerr << "pursuit sim: " << played.status.error().message << "\n";
+    return played.unwritten ? 1 : kUsageError;
   }
   std::cout << "Table 1 (" << base.name << ", spawn " << args.spawn << ", " << args.episodes << " episodes, seed "
-            << args.seed.value_or(base.seed) << ")\n"
-            << pursuit::cli::formatTable1(runs);
+            << plan.seed << ")\n"
+            << pursuit::cli::formatTable1(played.runs);
   return 0;
 }
 
@@ -213,14 +207,12 @@ int main(int argc, char** argv) {
   world_cmd->add_option("--out", world.out, "Folder for results.json and trace.jsonl");
   world_cmd->add_option("--intent-timeout-ms", world.intent_timeout_ms, "A missing intent counts as stay after this")
       ->check(CLI::Range(1u, 600000u));
-  world_cmd->add_option("--startup-ms", world.startup_ms,
+  addMillisecondsOption(world_cmd, kWorldStartupMs, world.startup_ms,
                         "How long to wait for every agent to join and every pursuer to hear every other; then the "
-                        "run is refused (exit 1), naming who cannot reach whom")
-      ->check(CLI::Range(100u, 3600000u));
-  world_cmd->add_option("--min-tick-ms", world.min_tick_ms,
+                        "run is refused (exit 1), naming who cannot reach whom");
+  addMillisecondsOption(world_cmd, kMinTickMs, world.min_tick_ms,
                         "Pace the run: publish each state no sooner than this after the previous one (to watch it "
-                        "live, or for tests); 0: as fast as the agents answer")
-      ->check(CLI::Range(0u, 60000u));
+                        "live, or for tests); 0: as fast as the agents answer");
   addQuietOption(world_cmd, world.quiet);
   addLeaseOption(world_cmd, world.liveness);
   addNetworkOptions(world_cmd, world.network);
@@ -285,15 +277,13 @@ int main(int argc, char** argv) {
                          "10 s); it plays again from the next episode start. Either way an agent that exits 2 (bad "
                          "arguments, or it refused to join) or cannot be run stops the launch, and so does the "
                          "world's death");
-  launch_cmd->add_option("--min-tick-ms", launch.min_tick_ms,
-                         "Passed on to the world: publish each state no sooner than this after the previous one "
-                         "(to watch a run live, or for tests); 0: as fast as the agents answer")
-      ->check(CLI::Range(0u, 60000u));
+  addMillisecondsOption(launch_cmd, kMinTickMs, launch.min_tick_ms,
+                        "Passed on to the world: publish each state no sooner than this after the previous one "
+                        "(to watch a run live, or for tests); 0: as fast as the agents answer");
   addLivenessOptions(launch_cmd, launch.liveness);
-  launch_cmd->add_option("--startup-ms", launch.startup_ms,
-                         "How long the world waits for every agent, and each agent for the world's map (passed on as "
-                         "their --startup-ms)")
-      ->check(CLI::Range(100u, 3600000u));
+  addMillisecondsOption(launch_cmd, kWorldStartupMs, launch.startup_ms,
+                        "How long the world waits for every agent, and each agent for the world's map (passed on as "
+                        "their --startup-ms)");
   launch_cmd->add_option("--world-timeout-ms", launch.world_timeout_ms,
                          "Passed on to every agent: once it has the map, it exits 3 after this long without any "
                          "world state; 0: never")

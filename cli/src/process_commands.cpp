@@ -134,8 +134,8 @@ int runWorld(const WorldArgs& args) {
   auto security = securityOrSay(args.secure, "world", "world");
   if (!security) return kUsageError;
   OutputFiles files(args.out);
-  if (auto error = files.open()) {
-    std::cerr << "pursuit world: " << *error << "\n";
+  if (auto opened = files.open(); !opened) {
+    std::cerr << "pursuit world: " << opened.error().message << "\n";
     return kUsageError;
   }
   dds::DdsOptions dds_options{args.domain, "pursuit world", {}, *network, *security};
@@ -194,8 +194,8 @@ int runWorld(const WorldArgs& args) {
               << "\n";
     return 1;
   }
-  if (auto error = files.finish(runtime::toJson(world.result()))) {
-    std::cerr << "pursuit world: " << *error << "\n";
+  if (auto written = files.finish(runtime::toJson(world.result())); !written) {
+    std::cerr << "pursuit world: " << written.error().message << "\n";
     return 1;
   }
   std::cout << runtime::formatTable1({world.result()});

@@ -1,10 +1,11 @@
 #include "pursuit/cli/simulation.hpp"
 
 #include <limits>
-#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "pursuit/dds/memory_bus.hpp"
+#include "pursuit/protocol/messages.hpp"
 #include "pursuit/runtime/agent_node.hpp"
 #include "pursuit/runtime/world_server.hpp"
 #include "pursuit/world/geodesic.hpp"
@@ -84,19 +85,23 @@ Simulator::Simulator(const world::Scenario& scenario, const SimOptions& options,
     : state_(std::make_unique<State>(scenario, options, trace)) {}
 Simulator::~Simulator() = default;
 
-const EpisodeRecord& Simulator::playEpisode() {
+Status Simulator::playEpisode() {
   const std::size_t before = state_->world->result().episodes.size();
   state_->pump(before + 1);
   if (state_->world->result().episodes.size() == before)
-    throw std::logic_error("simulation stalled: the world waits for a message no agent sends");
-  return state_->world->result().episodes.back();
+    return Error{"scenario '" + state_->scenario.name + "': episode " + std::to_string(before + 1) + " stalled at tick " +
+                 std::to_string(state_->world->currentTick()) +
+                 ": the world waits for a message no agent sends (one over a wire bound, such as a coalition of more "
+                 "than " + std::to_string(protocol::bounds::kMembers) + " pursuers, is refused)"};
+  return {};
 }
 
 const RunResult& Simulator::result() const { return state_->world->result(); }
 
-RunResult runSimulation(const world::Scenario& scenario, const SimOptions& options, std::ostream* trace) {
+Result<RunResult> runSimulation(const world::Scenario& scenario, const SimOptions& options, std::ostream* trace) {
   Simulator simulator(scenario, options, trace);
-  for (std::uint32_t e = 1; e <= options.episodes; ++e) simulator.playEpisode();
+  for (std::uint32_t e = 1; e <= options.episodes; ++e)
+    if (Status played = simulator.playEpisode(); !played) return played.error();
   return simulator.result();
 }
 

@@ -27,8 +27,8 @@ TEST(Simulation, SameSeedSameDigests) {
   for (const char* method : {"yamam", "agr"}) {
     for (bool random_spawn : {false, true}) {
       cli::SimOptions o{method, 3, 11, random_spawn};
-      const auto a = cli::runSimulation(s, o, nullptr);
-      const auto b = cli::runSimulation(s, o, nullptr);
+      const auto a = cli::runSimulation(s, o, nullptr).value();
+      const auto b = cli::runSimulation(s, o, nullptr).value();
       EXPECT_EQ(digests(a), digests(b)) << method << " random " << random_spawn;
       EXPECT_EQ(cli::toJson(a).dump(), cli::toJson(b).dump());
     }
@@ -37,8 +37,8 @@ TEST(Simulation, SameSeedSameDigests) {
 
 TEST(Simulation, OtherSeedOtherTrajectory) {
   const w::Scenario s = paper();
-  const auto a = cli::runSimulation(s, {"yamam", 2, 1, true}, nullptr);
-  const auto b = cli::runSimulation(s, {"yamam", 2, 2, true}, nullptr);
+  const auto a = cli::runSimulation(s, {"yamam", 2, 1, true}, nullptr).value();
+  const auto b = cli::runSimulation(s, {"yamam", 2, 2, true}, nullptr).value();
   EXPECT_NE(digests(a), digests(b));
 }
 
@@ -51,14 +51,14 @@ TEST(Simulation, PeerExperienceChangesTheTrajectories) {
   w::Scenario own = peers;
   own.planner.experience = "own";
   const cli::SimOptions o{"yamam", 2, 7, false};
-  EXPECT_NE(digests(cli::runSimulation(peers, o, nullptr)), digests(cli::runSimulation(own, o, nullptr)));
+  EXPECT_NE(digests(cli::runSimulation(peers, o, nullptr).value()), digests(cli::runSimulation(own, o, nullptr).value()));
 }
 
 TEST(Simulation, ResultsFollowTheContract) {
   w::Scenario s = paper();
   s.planner.kind = "shortest";
   std::ostringstream trace;
-  const auto run = cli::runSimulation(s, {"yamam", 4, 7, false}, &trace);
+  const auto run = cli::runSimulation(s, {"yamam", 4, 7, false}, &trace).value();
   const nlohmann::json j = cli::toJson(run);
   for (const char* key : {"scenario", "seed", "coalition", "planner", "episodes", "summary", "epochs"})
     EXPECT_TRUE(j.contains(key)) << key;
@@ -103,7 +103,7 @@ TEST(Simulation, ResultsFollowTheContract) {
 TEST(Simulation, UncapturedEvaderCountsMaxTicks) {
   w::Scenario s = paper();
   s.episodes.max_ticks = 3;  // far too short to capture anyone
-  const auto run = cli::runSimulation(s, {"yamam", 1, 7, false}, nullptr);
+  const auto run = cli::runSimulation(s, {"yamam", 1, 7, false}, nullptr).value();
   const auto summary = cli::summarize(run);
   EXPECT_EQ(run.episodes[0].ticks, 3u);
   EXPECT_EQ(run.episodes[0].captured, 0u);
@@ -115,11 +115,29 @@ TEST(Simulation, UncapturedEvaderCountsMaxTicks) {
 TEST(Simulation, CaptureRecordsTyingAndReformsTheCoalition) {
   w::Scenario s = paper();
   s.planner.kind = "shortest";
-  const auto run = cli::runSimulation(s, {"yamam", 2, 7, false}, nullptr);
+  const auto run = cli::runSimulation(s, {"yamam", 2, 7, false}, nullptr).value();
   ASSERT_EQ(run.episodes[0].captured, 2u);
   // Episode 1: the start epoch, then a new one at the first capture with the one evader left.
   ASSERT_GE(run.epochs.size(), 2u);
   EXPECT_EQ(run.epochs[1].episode, 1u);
   EXPECT_EQ(run.epochs[1].task_epoch, 2u);
   EXPECT_EQ(run.epochs[1].groups.size(), 1u);
+}
+
+// A scenario loadScenarioFile() accepts but the wire cannot carry: an evader needing 66 pursuers, more than a
+// RoleProposal holds (64). The proposal is refused, the agreement never ends and, with no clock in process,
+// the world waits for ever: the run fails naming the scenario and the episode (`sim` exits 2), not a throw.
+TEST(Simulation, StalledRunFailsNamingTheScenario) {
+  std::string yaml = "name: stall\nseed: 1\ngrid: {width: 20, height: 20, obstacles: []}\npursuers:\n";
+  for (int k = 0; k < 70; ++k)
+    yaml += "  - {id: " + std::to_string(k) + ", x: " + std::to_string(k % 7 * 3) + ", y: " +
+            std::to_string(k / 7 * 2) + "}\n";
+  yaml += "evaders:\n  - {id: 100, x: 19, y: 19, required: 66}\nplanner: {kind: shortest}\n"
+          "episodes: {max_ticks: 20}\n";
+  auto s = w::parseScenario(yaml, "stall.yaml");
+  ASSERT_TRUE(s.ok()) << s.error().message;
+  const auto run = cli::runSimulation(s.value(), {"yamam", 1, 1, false}, nullptr);
+  ASSERT_FALSE(run.ok());
+  EXPECT_NE(run.error().message.find("scenario 'stall': episode 1 stalled at tick "), std::string::npos)
+      << run.error().message;
 }

@@ -4,10 +4,11 @@
 
 #include <filesystem>
 #include <fstream>
-#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
+
+#include "pursuit/core/result.hpp"
 
 namespace pursuit::cli {
 
@@ -15,9 +16,10 @@ class OutputFiles {
  public:
   explicit OutputFiles(std::filesystem::path dir) : dir_(std::move(dir)) {}  // empty: write nothing
   // Creates the folder and the temporary trace; the error names the path.
-  std::optional<std::string> open();
+  Status open();
   std::ostream* trace() { return trace_.is_open() ? &trace_ : nullptr; }
-  std::optional<std::string> finish(const nlohmann::json& results);
+  // Renames the trace into place and writes results.json; the error names the file.
+  Status finish(const nlohmann::json& results);
 
  private:
   std::filesystem::path dir_;

@@ -6,6 +6,7 @@
 #include <iosfwd>
 #include <memory>
 
+#include "pursuit/core/result.hpp"
 #include "pursuit/runtime/results.hpp"
 #include "pursuit/world/scenario.hpp"
 
@@ -35,7 +36,10 @@ class Simulator {
   Simulator(const Simulator&) = delete;
   Simulator& operator=(const Simulator&) = delete;
 
-  const EpisodeRecord& playEpisode();
+  // Plays the next episode, recorded as result().episodes.back(). Fails, naming the scenario and the episode,
+  // when the world waits for a message no agent sends: a scenario that passes loadScenarioFile() yet breaks a
+  // wire bound (an evader needing more than 64 pursuers: the proposal is refused, the agreement never ends).
+  Status playEpisode();
   const RunResult& result() const;
 
  private:
@@ -43,7 +47,8 @@ class Simulator {
   std::unique_ptr<State> state_;
 };
 
-// Runs `options.episodes` episodes; one JSON line per tick goes to `trace` when it is not null.
-RunResult runSimulation(const world::Scenario& scenario, const SimOptions& options, std::ostream* trace);
+// Runs `options.episodes` episodes; one JSON line per tick goes to `trace` when it is not null. Fails as
+// Simulator::playEpisode() does.
+Result<RunResult> runSimulation(const world::Scenario& scenario, const SimOptions& options, std::ostream* trace);
 
 }  // namespace pursuit::cli
