@@ -57,12 +57,13 @@ Status mixedSecureVendors(const LaunchArgs& args) {
     const std::string path = spec.substr(spec.find('=') == std::string::npos ? 0 : spec.find('=') + 1);
     const std::string other = vendorOf(path);
     if (other == own) continue;
-    return Error{"--secure with --agent-exe '" + spec + "': " + path + " is built on " +
-                 (other.empty() ? std::string("an unknown DDS vendor (its --version names none)") : other) +
-                 ", this launch on " + own +
-                 ": a secure run cannot mix DDS vendors, because Fast DDS 2.9 and Cyclone DDS 0.10 encode the "
-                 "Diffie-Hellman public key of the PKI-DH handshake differently, so their participants never "
-                 "authenticate each other (docs/security.md); run every process on one vendor, or drop --secure"};
+    return Error{
+        "--secure with --agent-exe '" + spec + "': " + path + " is built on " +
+        (other.empty() ? std::string("an unknown DDS vendor (its --version names none)") : other) +
+        ", this launch on " + own +
+        ": a secure run cannot mix DDS vendors, because Fast DDS 2.9 and Cyclone DDS 0.10 encode the "
+        "Diffie-Hellman public key of the PKI-DH handshake differently, so their participants never "
+        "authenticate each other (docs/security.md); run every process on one vendor, or drop --secure"};
   }
   return {};
 }

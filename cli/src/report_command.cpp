@@ -54,14 +54,15 @@ Result<std::vector<std::string>> playSeeds(const ReportOptions& o, const std::ve
   plan.episodes = o.episodes;
   plan.on_written = [&](const SimOptions& played, const world::Scenario& scenario) {
     if (!o.quiet)
-      std::cerr << "report: seed " << played.seed << ", " << played.coalition << " + " << scenario.planner.kind
-                << " played\n";
+      std::cerr << "report: seed " << played.seed << ", " << played.coalition << " + "
+                << scenario.planner.kind << " played\n";
   };
   std::vector<std::string> dirs;
   for (std::uint64_t seed : seeds) {
     plan.seed = seed;
     plan.out = fs::path(o.out) / "runs" / ("seed-" + std::to_string(seed));
-    if (const MethodRuns played = playMethodRuns(loaded.value(), plan); !played.status) return played.status.error();
+    if (const MethodRuns played = playMethodRuns(loaded.value(), plan); !played.status)
+      return played.status.error();
     dirs.push_back(plan.out.string());
   }
   return dirs;
@@ -72,8 +73,10 @@ Result<std::vector<std::string>> runFolders(const ReportOptions& o) {
   std::vector<std::string> dirs = o.runs;
   if (!o.seeds.empty()) {
     const auto seeds = parseSeeds(o.seeds);
-    if (seeds.empty()) return Error{"--seeds '" + o.seeds + "': expected A-B or A,B,C (non-negative integers)"};
-    if (o.scenario.empty() || o.out.empty()) return Error{"--seeds plays the runs first: it needs --scenario and --out"};
+    if (seeds.empty())
+      return Error{"--seeds '" + o.seeds + "': expected A-B or A,B,C (non-negative integers)"};
+    if (o.scenario.empty() || o.out.empty())
+      return Error{"--seeds plays the runs first: it needs --scenario and --out"};
     auto played = playSeeds(o, seeds);
     if (!played) return played.error();
     dirs.insert(dirs.end(), played.value().begin(), played.value().end());
@@ -98,14 +101,14 @@ Status oneScenario(const std::vector<LoadedRun>& runs) {
   for (const LoadedRun& r : runs)
     for (const LoadedRun& other : runs)
       if (r.run.scenario != other.run.scenario)
-        return Error{"the runs play different scenarios ('" + r.run.scenario + "' in " + r.dir.string() + ", '" +
-                     other.run.scenario + "' in " + other.dir.string() + ")"};
+        return Error{"the runs play different scenarios ('" + r.run.scenario + "' in " + r.dir.string() +
+                     ", '" + other.run.scenario + "' in " + other.dir.string() + ")"};
   return {};
 }
 
 // OUT/table1.md, the same on stdout; unless quiet, what was written on stderr.
-void writeTable(const fs::path& out, const std::vector<LoadedRun>& runs, const std::vector<std::string>& pictures,
-                bool quiet) {
+void writeTable(const fs::path& out, const std::vector<LoadedRun>& runs,
+                const std::vector<std::string>& pictures, bool quiet) {
   const std::string table = report::table1Markdown(runs);
   std::ofstream(out / "table1.md") << table;
   std::cout << table;

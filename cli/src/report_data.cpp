@@ -81,7 +81,8 @@ void writeTrajectories(const LoadedRun& drawn, const fs::path& data, GridFrame& 
   };
   for (const auto& [tick, poses] : drawn.drawn)
     for (const Pose& p : poses)
-      paths[p.id].push_back({p.x, p.y, p.role == 1 ? colourOf(static_cast<int>(p.id)) : colourOf(p.group), p.role});
+      paths[p.id].push_back(
+          {p.x, p.y, p.role == 1 ? colourOf(static_cast<int>(p.id)) : colourOf(p.group), p.role});
   std::ofstream pursuers(data / "grid_pursuers.dat"), evaders(data / "grid_evaders.dat");
   for (const auto& [id, points] : paths) {
     std::ofstream& f = points.front()[3] == 1 ? evaders : pursuers;
@@ -112,7 +113,8 @@ void writeCurveData(const std::vector<LoadedRun>& runs, const fs::path& data) {
                   [&, k](const LoadedRun& r, std::uint32_t tick) -> std::optional<double> {
                     const auto& m = tick_means.at(&r);
                     auto it = m.find(tick);
-                    if (it == m.end() || (k < 2 && tick == 0)) return std::nullopt;  // tick 0 reports nothing yet
+                    if (it == m.end() || (k < 2 && tick == 0))
+                      return std::nullopt;  // tick 0 reports nothing yet
                     return it->second[static_cast<std::size_t>(k)];
                   });
   }

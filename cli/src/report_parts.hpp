@@ -63,7 +63,7 @@ double captureMean(const runtime::EpisodeRecord& e, std::uint32_t max_ticks);
 // ---- report_table.cpp
 
 std::string table1Markdown(const std::vector<LoadedRun>& runs);  // table1.md, beside the paper's values
-std::string fixed(double v, int digits);                           // "%.*f"
+std::string fixed(double v, int digits);                         // "%.*f"
 
 // ---- report_data.cpp (the files under OUT/data that the pictures plot)
 
@@ -84,7 +84,7 @@ Result<GridFrame> writeGridData(const std::string& scenario, std::uint32_t episo
 
 // The PNG files the pictures are drawn into, in OUT.
 inline constexpr std::array<const char*, 5> kPictures = {"fig4_capture_time", "fig5_omega", "fig6_reward",
-                                                          "fig7_evader_utility", "grid_trajectories"};
+                                                         "fig7_evader_utility", "grid_trajectories"};
 
 // OUT/data/report.gp drawn by gnuplot into OUT/kPictures[k].png; the PNG paths, or why not (gnuplot
 // missing or failing, with its log; a PNG not written).

@@ -1,7 +1,7 @@
 // `pursuit report`: the pictures, one gnuplot script (OUT/data/report.gp) that draws every PNG from the data
 // files (report_parts.hpp). The script is written here rather than kept as a resource file because nearly all
-// of it depends on the runs: a curve per group, a band only with several runs, colours shared with the paper's
-// lines, titles naming the scenario, the grid's frame, the paths. Calling thread only.
+// of it depends on the runs: a curve per group, a band only with several runs, colours shared with the
+// paper's lines, titles naming the scenario, the grid's frame, the paths. Calling thread only.
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -27,7 +27,8 @@ struct CurveFigure {
 constexpr const char* kPerTick = "tick of the episode (mean over the episodes still running)";
 constexpr std::array<CurveFigure, 4> kCurveFigures = {{
     {"Figure 4: mean capture time per episode", "episode", "capture time (ticks)", "set yrange [0:*]"},
-    {"Figure 5: the pursuers' task processing degree Ω per tick", kPerTick, "Ω (eq. 1)", "set yrange [0:1.05]"},
+    {"Figure 5: the pursuers' task processing degree Ω per tick", kPerTick, "Ω (eq. 1)",
+     "set yrange [0:1.05]"},
     {"Figure 6: the pursuers' mean reward per tick", kPerTick, "reward", "set autoscale y"},
     {"Figure 7: the evaders' mean utility per tick", kPerTick, "evader utility (free neighbours / 4)",
      "set yrange [0:1.05]"},
@@ -49,7 +50,8 @@ std::string quoted(const fs::path& p) {
 
 // Figure 4's dashed lines: the paper's mean capture times, in the colour of the method they belong to.
 void paperMeans(std::ostream& gp, const std::map<std::string, int>& colour_of) {
-  for (const auto& [p, method] : {std::pair{runtime::paperTable1()[0], "agr"}, {runtime::paperTable1()[1], "yamam"}}) {
+  for (const auto& [p, method] :
+       {std::pair{runtime::paperTable1()[0], "agr"}, {runtime::paperTable1()[1], "yamam"}}) {
     const auto c = colour_of.find(method);
     gp << ", " << p.capture_time << " with lines dt 2 lw 1.5 lc "
        << (c == colour_of.end() ? std::string("rgb '#555555'") : std::to_string(c->second)) << " title \""
@@ -60,7 +62,8 @@ void paperMeans(std::ostream& gp, const std::map<std::string, int>& colour_of) {
 // Figure 4 + f: a line per group, its 95 % band filled when it has several runs.
 void curveFigure(std::ostream& gp, const Plot& plot, std::size_t f) {
   const CurveFigure& figure = kCurveFigures[f];
-  const std::string seeds_note = plot.runs.size() > plot.groups.size() ? ", mean over the runs with a 95 % band" : "";
+  const std::string seeds_note =
+      plot.runs.size() > plot.groups.size() ? ", mean over the runs with a 95 % band" : "";
   gp << "set output " << quoted(plot.out / (std::string(kPictures[f]) + ".png")) << "\n"
      << "set title \"" << figure.title << " (" << plot.runs.front().run.scenario << seeds_note << ")\"\n"
      << "set xlabel \"" << figure.xlabel << "\"\nset ylabel \"" << figure.ylabel << "\"\n"
@@ -72,7 +75,8 @@ void curveFigure(std::ostream& gp, const Plot& plot, std::size_t f) {
     const fs::path file =
         plot.data / ("fig" + std::to_string(4 + f) + "_" + fileLabel(members.front()->run) + ".dat");
     if (colour > 1) gp << ", ";
-    if (members.size() > 1) gp << quoted(file) << " using 1:3:4 with filledcurves lc " << colour << " notitle, ";
+    if (members.size() > 1)
+      gp << quoted(file) << " using 1:3:4 with filledcurves lc " << colour << " notitle, ";
     gp << quoted(file) << " using 1:2 with lines lw 2 lc " << colour << " title \"" << name
        << (members.size() > 1 ? " (" + std::to_string(members.size()) + " runs)" : std::string()) << "\"";
     ++colour;
@@ -92,17 +96,19 @@ void gridFigure(std::ostream& gp, const Plot& plot, std::uint32_t episode, const
      << "]\nset yrange [" << grid.height - 0.5 << ":-0.5]\nset xlabel 'x'\nset ylabel 'y'\n"
      << "set linetype 1 lc rgb '#999999'\nset linetype 2 lc rgb '#d62728'\nset linetype 3 lc rgb '#1f77b4'\n"
      << "set linetype 4 lc rgb '#2ca02c'\nset linetype 5 lc rgb '#9467bd'\nset linetype 6 lc rgb '#ff7f0e'\n"
-     << "plot " << quoted(plot.data / "grid_obstacles.dat") << " using 1:2 with points pt 5 ps 0.9 lc rgb '#303030' "
+     << "plot " << quoted(plot.data / "grid_obstacles.dat")
+     << " using 1:2 with points pt 5 ps 0.9 lc rgb '#303030' "
      << "title 'obstacle', " << quoted(plot.data / "grid_pursuers.dat")
      << " using 1:2:3 with lines lw 1.5 lc variable title 'pursuer (colour: its group; grey: none)', "
-     << quoted(plot.data / "grid_evaders.dat") << " using 1:2:3 with linespoints lw 3 dt 2 pt 7 ps 0.4 lc variable "
+     << quoted(plot.data / "grid_evaders.dat")
+     << " using 1:2:3 with linespoints lw 3 dt 2 pt 7 ps 0.4 lc variable "
      << "title 'evader (colour of its group)'\n";
 }
 
 std::string script(const Plot& plot, std::uint32_t episode, const GridFrame& grid) {
   std::ostringstream gp;
-  gp << "set terminal pngcairo size 1100,700 font 'DejaVu Sans,12'\nset grid\nset key outside bottom center horizontal\n"
-     << "set style fill transparent solid 0.2 noborder\n";
+  gp << "set terminal pngcairo size 1100,700 font 'DejaVu Sans,12'\nset grid\n"
+     << "set key outside bottom center horizontal\nset style fill transparent solid 0.2 noborder\n";
   for (std::size_t f = 0; f < kCurveFigures.size(); ++f) curveFigure(gp, plot, f);
   gridFigure(gp, plot, episode, grid);
   return gp.str();
@@ -143,10 +149,11 @@ Result<std::vector<std::string>> drawPictures(const std::vector<LoadedRun>& runs
   if (rc != 0) {
     std::ostringstream log;
     log << std::ifstream(log_file).rdbuf();
-    return Error{"gnuplot " +
-                 (rc < 0 ? std::string("could not be started (is gnuplot installed? apt-get install gnuplot-nox)")
-                         : "failed (exit " + std::to_string(rc) + ")") +
-                 "; script " + script_file.string() + ":" + (log.str().empty() ? "" : "\n" + log.str())};
+    return Error{
+        "gnuplot " +
+        (rc < 0 ? std::string("could not be started (is gnuplot installed? apt-get install gnuplot-nox)")
+                : "failed (exit " + std::to_string(rc) + ")") +
+        "; script " + script_file.string() + ":" + (log.str().empty() ? "" : "\n" + log.str())};
   }
   std::vector<std::string> written;
   for (const char* name : kPictures) {

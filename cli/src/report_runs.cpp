@@ -108,11 +108,14 @@ std::vector<Group> grouped(const std::vector<LoadedRun>& runs) {
   std::vector<Group> groups;
   for (const LoadedRun& r : runs) {
     auto it = std::find_if(groups.begin(), groups.end(), [&](auto& g) { return g.first == label(r.run); });
-    if (it == groups.end()) groups.push_back({label(r.run), {&r}});
-    else it->second.push_back(&r);
+    if (it == groups.end())
+      groups.push_back({label(r.run), {&r}});
+    else
+      it->second.push_back(&r);
   }
   std::stable_sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) {
-    const bool ya = a.second.front()->run.coalition == "yamam", yb = b.second.front()->run.coalition == "yamam";
+    const bool ya = a.second.front()->run.coalition == "yamam",
+               yb = b.second.front()->run.coalition == "yamam";
     return ya != yb ? ya : a.first < b.first;
   });
   return groups;

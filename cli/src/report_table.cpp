@@ -16,7 +16,8 @@ std::string percent(double v) {
 }
 
 // One row per group: the means over its runs, the band of the mean capture time when there are several.
-void measuredRows(std::ostream& md, const std::vector<Group>& groups, std::map<std::string, double>& capture_of) {
+void measuredRows(std::ostream& md, const std::vector<Group>& groups,
+                  std::map<std::string, double>& capture_of) {
   for (const auto& [name, members] : groups) {
     std::vector<double> capture, median, captured, omega, utility;
     std::string seeds;
@@ -32,9 +33,9 @@ void measuredRows(std::ostream& md, const std::vector<Group>& groups, std::map<s
     const Band c = bandOf(capture);
     capture_of[members.front()->run.coalition] = c.mean;
     md << "| " << name << " | " << members.size() << " (" << seeds << ") | " << fixed(c.mean, 1) << " | "
-       << (c.n > 1 ? fixed(std::max(0.0, c.mean - c.half), 1) + "–" + fixed(c.mean + c.half, 1) : std::string("—"))
-       << " | "
-       << fixed(bandOf(median).mean, 1) << " | " << percent(bandOf(captured).mean) << " | "
+       << (c.n > 1 ? fixed(std::max(0.0, c.mean - c.half), 1) + "–" + fixed(c.mean + c.half, 1)
+                   : std::string("—"))
+       << " | " << fixed(bandOf(median).mean, 1) << " | " << percent(bandOf(captured).mean) << " | "
        << fixed(bandOf(omega).mean, 3) << " | " << percent(bandOf(utility).mean) << " |\n";
   }
 }
@@ -58,13 +59,14 @@ std::string table1Markdown(const std::vector<LoadedRun>& runs) {
   std::map<std::string, double> capture_of;  // coalition → its mean capture time
   measuredRows(md, groups, capture_of);
   for (const auto& p : runtime::paperTable1())
-    md << "| " << p.label << " | 40 episodes | " << fixed(p.capture_time, 3) << " | | | | " << fixed(p.omega, 2)
-       << " | " << fixed(p.evader_utility_percent, 2) << " % |\n";
+    md << "| " << p.label << " | 40 episodes | " << fixed(p.capture_time, 3) << " | | | | "
+       << fixed(p.omega, 2) << " | " << fixed(p.evader_utility_percent, 2) << " % |\n";
   const double paper_ratio = runtime::paperTable1()[1].capture_time / runtime::paperTable1()[0].capture_time;
   if (capture_of.count("yamam") && capture_of.count("agr") && capture_of["agr"] > 0)
-    md << "\nCapture-time ratio yamam/agr: " << fixed(capture_of["yamam"] / capture_of["agr"], 3) << " (the paper's "
-       << fixed(paper_ratio, 3) << ").\n";
-  md << "\nMean capture time: over every evader of every episode, an evader not captured counting the episode's "
+    md << "\nCapture-time ratio yamam/agr: " << fixed(capture_of["yamam"] / capture_of["agr"], 3)
+       << " (the paper's " << fixed(paper_ratio, 3) << ").\n";
+  md << "\nMean capture time: over every evader of every episode, an evader not captured counting the "
+        "episode's "
         "limit; with several runs, the mean of the runs' means and Student's 95 % interval of it.\n";
   return md.str();
 }

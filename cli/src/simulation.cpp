@@ -20,8 +20,8 @@ struct Simulator::State {
       : scenario(s), distances(scenario.grid) {
     if (scenario.grid.cellCount() <= kPrecomputedCells) distances.precomputeAll();
     dds::TopicSet agent_topics;
-    for (protocol::Topic t : {protocol::Topic::kMap, protocol::Topic::kState, protocol::Topic::kAdvert, protocol::Topic::kProposal,
-                         protocol::Topic::kCommit})
+    for (protocol::Topic t : {protocol::Topic::kMap, protocol::Topic::kState, protocol::Topic::kAdvert,
+                              protocol::Topic::kProposal, protocol::Topic::kCommit})
       agent_topics.add(t);
     dds::TopicSet world_topics;
     world_topics.add(protocol::Topic::kIntent).add(protocol::Topic::kCommit);
@@ -89,16 +89,19 @@ Status Simulator::playEpisode() {
   const std::size_t before = state_->world->result().episodes.size();
   state_->pump(before + 1);
   if (state_->world->result().episodes.size() == before)
-    return Error{"scenario '" + state_->scenario.name + "': episode " + std::to_string(before + 1) + " stalled at tick " +
-                 std::to_string(state_->world->currentTick()) +
-                 ": the world waits for a message no agent sends (one over a wire bound, such as a coalition of more "
-                 "than " + std::to_string(protocol::bounds::kMembers) + " pursuers, is refused)"};
+    return Error{
+        "scenario '" + state_->scenario.name + "': episode " + std::to_string(before + 1) +
+        " stalled at tick " + std::to_string(state_->world->currentTick()) +
+        ": the world waits for a message no agent sends (one over a wire bound, such as a coalition of more "
+        "than " +
+        std::to_string(protocol::bounds::kMembers) + " pursuers, is refused)"};
   return {};
 }
 
 const RunResult& Simulator::result() const { return state_->world->result(); }
 
-Result<RunResult> runSimulation(const world::Scenario& scenario, const SimOptions& options, std::ostream* trace) {
+Result<RunResult> runSimulation(const world::Scenario& scenario, const SimOptions& options,
+                                std::ostream* trace) {
   Simulator simulator(scenario, options, trace);
   for (std::uint32_t e = 1; e <= options.episodes; ++e)
     if (Status played = simulator.playEpisode(); !played) return played.error();

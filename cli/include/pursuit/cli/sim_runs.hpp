@@ -18,10 +18,10 @@ struct MethodRunsOptions {
   std::vector<std::string> methods;  // yamam | agr, played in this order, each by a Simulator of its own
   std::string planner, agr_planner;  // as plannerFor() takes them; empty: the paper's pairing
   std::uint32_t episodes = 1;
-  std::uint64_t seed = 1;            // every method's
+  std::uint64_t seed = 1;  // every method's
   bool random_spawn = false;
-  std::filesystem::path out;         // empty: no files; one method: out/; several: out/METHOD/
-  bool quiet = true;                 // no Progress line ("sim METHOD + PLANNER") on stderr
+  std::filesystem::path out;  // empty: no files; one method: out/; several: out/METHOD/
+  bool quiet = true;          // no Progress line ("sim METHOD + PLANNER") on stderr
   // Told of each method: its folder made, before its first episode; its files written, after its last.
   std::function<void(const SimOptions&, const world::Scenario&)> on_start, on_written;
 };

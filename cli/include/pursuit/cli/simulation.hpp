@@ -14,17 +14,17 @@ namespace pursuit::cli {
 
 using runtime::EpisodeRecord;
 using runtime::EpochRecord;
-using runtime::RunResult;
-using runtime::Summary;
 using runtime::formatTable1;
+using runtime::RunResult;
 using runtime::summarize;
+using runtime::Summary;
 using runtime::toJson;
 
 struct SimOptions {
   std::string coalition = "yamam";  // yamam | agr
   std::uint32_t episodes = 1;       // 0: as many as playEpisode() is called for
   std::uint64_t seed = 1;
-  bool random_spawn = false;        // seeded random free start cells per episode instead of the scenario's
+  bool random_spawn = false;  // seeded random free start cells per episode instead of the scenario's
 };
 
 // The world and its agents, kept across episodes (skills, Q-tables, Tying persist). Not thread-safe.
@@ -49,6 +49,7 @@ class Simulator {
 
 // Runs `options.episodes` episodes; one JSON line per tick goes to `trace` when it is not null. Fails as
 // Simulator::playEpisode() does.
-Result<RunResult> runSimulation(const world::Scenario& scenario, const SimOptions& options, std::ostream* trace);
+Result<RunResult> runSimulation(const world::Scenario& scenario, const SimOptions& options,
+                                std::ostream* trace);
 
 }  // namespace pursuit::cli
