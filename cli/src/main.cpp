@@ -30,6 +30,21 @@ struct SimArgs {
   bool quiet = false;
 };
 
+// What every command that takes a method, a planner or a spawn accepts (world/ and agents/ know the same).
+const std::vector<std::string> kMethods = {"yamam", "agr"};
+const std::vector<std::string> kPlanners = {"qlearning", "shortest", "greedy"};
+const std::vector<std::string> kSpawns = {"scenario", "random"};
+
+// The scenario (required) and the number of episodes, of `sim`, `world` and `launch`.
+void addRunOptions(CLI::App* command, std::string& scenario, std::uint32_t& episodes) {
+  command->add_option("--scenario", scenario, "Scenario YAML file")->required();
+  command->add_option("--episodes", episodes, "Number of episodes")->check(CLI::Range(1u, 1000000u));
+}
+
+void addDomainOption(CLI::App* command, int& domain) {
+  command->add_option("--domain", domain, "DDS domain id (0..231)")->check(CLI::Range(0, 231));
+}
+
 // A duration in milliseconds and the range it may take.
 struct MillisecondsOption {
   const char* name;
@@ -145,28 +160,27 @@ int runSim(const SimArgs& args) {
 // `sim`: the world and every agent in this process.
 CLI::App* addSimCommand(CLI::App& app, SimArgs& sim) {
   CLI::App* sim_cmd = app.add_subcommand("sim", "Run the world and every agent in this process");
-  sim_cmd->add_option("--scenario", sim.scenario, "Scenario YAML file")->required();
-  sim_cmd->add_option("--episodes", sim.episodes, "Number of episodes")->check(CLI::Range(1u, 1000000u));
+  addRunOptions(sim_cmd, sim.scenario, sim.episodes);
   sim_cmd
       ->add_option("--coalition", sim.coalitions,
                    "yamam or agr (default: the scenario's); 'yamam,agr' runs both with the same seeds")
       ->delimiter(',')
-      ->check(CLI::IsMember({"yamam", "agr"}));
+      ->check(CLI::IsMember(kMethods));
   sim_cmd
       ->add_option("--planner", sim.planner,
                    "qlearning, shortest or greedy, for every method (default: YAMAM the scenario's, AGR "
                    "--agr-planner's)")
-      ->check(CLI::IsMember({"qlearning", "shortest", "greedy"}));
+      ->check(CLI::IsMember(kPlanners));
   sim_cmd
       ->add_option(
           "--agr-planner", sim.agr_planner,
           "AGR's planner (default: shortest, the paper's MDP planner for AGR, unless --planner is given)")
-      ->check(CLI::IsMember({"qlearning", "shortest", "greedy"}));
+      ->check(CLI::IsMember(kPlanners));
   sim_cmd->add_option("--seed", sim.seed, "Run seed (default: the scenario's)");
   sim_cmd
       ->add_option("--spawn", sim.spawn,
                    "scenario: the fixed start cells; random: seeded random cells per episode")
-      ->check(CLI::IsMember({"scenario", "random"}));
+      ->check(CLI::IsMember(kSpawns));
   sim_cmd->add_option("--out", sim.out,
                       "Folder for results.json and trace.jsonl (one subfolder per method when several)");
   addQuietOption(sim_cmd, sim.quiet);
@@ -222,21 +236,19 @@ CLI::App* addSolveCommand(CLI::App& app, pursuit::cli::SolveOptions& solve) {
 // `world`: the lockstep referee as a DDS process.
 CLI::App* addWorldCommand(CLI::App& app, pursuit::cli::WorldArgs& world) {
   CLI::App* world_cmd = app.add_subcommand("world", "Run the world (the lockstep referee) as a DDS process");
-  world_cmd->add_option("--scenario", world.scenario, "Scenario YAML file")->required();
-  world_cmd->add_option("--episodes", world.episodes, "Number of episodes")->check(CLI::Range(1u, 1000000u));
+  addRunOptions(world_cmd, world.scenario, world.episodes);
   world_cmd->add_option("--seed", world.seed, "Run seed (default: the scenario's)");
-  world_cmd->add_option("--spawn", world.spawn, "scenario or random")
-      ->check(CLI::IsMember({"scenario", "random"}));
+  world_cmd->add_option("--spawn", world.spawn, "scenario or random")->check(CLI::IsMember(kSpawns));
   world_cmd
       ->add_option("--coalition", world.coalition,
                    "yamam or agr, as the agents run it (recorded in results.json)")
-      ->check(CLI::IsMember({"yamam", "agr"}));
+      ->check(CLI::IsMember(kMethods));
   world_cmd
       ->add_option("--planner", world.planner,
                    "qlearning, shortest or greedy (default: the scenario's); announced with the map, the "
                    "agents take it")
-      ->check(CLI::IsMember({"qlearning", "shortest", "greedy"}));
-  world_cmd->add_option("--domain", world.domain, "DDS domain id (0..231)")->check(CLI::Range(0, 231));
+      ->check(CLI::IsMember(kPlanners));
+  addDomainOption(world_cmd, world.domain);
   world_cmd->add_option("--out", world.out, "Folder for results.json and trace.jsonl");
   world_cmd
       ->add_option("--intent-timeout-ms", world.intent_timeout_ms,
@@ -274,16 +286,16 @@ CLI::App* addAgentCommand(CLI::App& app, pursuit::cli::AgentArgs& agent) {
                    "resolved by a random nonce, no allocator)")
       ->required();
   agent_cmd->add_option("--scenario", agent.scenario, "Scenario YAML file")->required();
-  agent_cmd->add_option("--domain", agent.domain, "DDS domain id (0..231)")->check(CLI::Range(0, 231));
+  addDomainOption(agent_cmd, agent.domain);
   agent_cmd->add_option("--seed", agent.seed, "Run seed (default: the world's, announced with its map)");
   agent_cmd
       ->add_option("--coalition", agent.coalition,
                    "yamam or agr (default: the world's; a different one refuses to join)")
-      ->check(CLI::IsMember({"yamam", "agr"}));
+      ->check(CLI::IsMember(kMethods));
   agent_cmd
       ->add_option("--planner", agent.planner,
                    "qlearning, shortest or greedy (default: the world's; a different one refuses to join)")
-      ->check(CLI::IsMember({"qlearning", "shortest", "greedy"}));
+      ->check(CLI::IsMember(kPlanners));
   addLivenessOptions(agent_cmd, agent.liveness);
   addWorldTimeoutOptions(agent_cmd, agent.startup_ms, agent.world_timeout_ms);
   addNetworkOptions(agent_cmd, agent.network);
@@ -302,24 +314,21 @@ CLI::App* addAgentCommand(CLI::App& app, pursuit::cli::AgentArgs& agent) {
 CLI::App* addLaunchCommand(CLI::App& app, pursuit::cli::LaunchArgs& launch, std::string& restart) {
   CLI::App* launch_cmd =
       app.add_subcommand("launch", "Start the world and one process per agent, show progress, print Table 1");
-  launch_cmd->add_option("--scenario", launch.scenario, "Scenario YAML file")->required();
-  launch_cmd->add_option("--episodes", launch.episodes, "Number of episodes")
-      ->check(CLI::Range(1u, 1000000u));
+  addRunOptions(launch_cmd, launch.scenario, launch.episodes);
   launch_cmd->add_option("--seed", launch.seed, "Run seed (default: the scenario's)");
   launch_cmd->add_option("--coalition", launch.coalition, "yamam or agr (default: the scenario's)")
-      ->check(CLI::IsMember({"yamam", "agr"}));
+      ->check(CLI::IsMember(kMethods));
   launch_cmd
       ->add_option("--planner", launch.planner,
                    "qlearning, shortest or greedy (default: YAMAM the scenario's, AGR --agr-planner's)")
-      ->check(CLI::IsMember({"qlearning", "shortest", "greedy"}));
+      ->check(CLI::IsMember(kPlanners));
   launch_cmd
       ->add_option("--agr-planner", launch.agr_planner,
                    "AGR's planner (default: shortest, the paper's MDP planner for AGR, unless --planner is "
                    "given)")
-      ->check(CLI::IsMember({"qlearning", "shortest", "greedy"}));
-  launch_cmd->add_option("--spawn", launch.spawn, "scenario or random")
-      ->check(CLI::IsMember({"scenario", "random"}));
-  launch_cmd->add_option("--domain", launch.domain, "DDS domain id (0..231)")->check(CLI::Range(0, 231));
+      ->check(CLI::IsMember(kPlanners));
+  launch_cmd->add_option("--spawn", launch.spawn, "scenario or random")->check(CLI::IsMember(kSpawns));
+  addDomainOption(launch_cmd, launch.domain);
   launch_cmd->add_option("--out", launch.out, "Folder for results.json and trace.jsonl (default out/launch)");
   launch_cmd->add_option(
       "--agent-exe", launch.agent_exes,
@@ -367,7 +376,7 @@ CLI::App* addLaunchCommand(CLI::App& app, pursuit::cli::LaunchArgs& launch, std:
 CLI::App* addViewCommand(CLI::App& app, pursuit::cli::ViewArgs& view) {
   CLI::App* view_cmd =
       app.add_subcommand("view", "Watch a running domain: the map, then one line per world state");
-  view_cmd->add_option("--domain", view.domain, "DDS domain id (0..231)")->check(CLI::Range(0, 231));
+  addDomainOption(view_cmd, view.domain);
   view_cmd->add_flag("--once", view.once, "Exit as soon as the map has arrived");
   view_cmd->add_option("--timeout", view.timeout_s, "Give up (exit 1) after this many seconds (0: never)");
   addNetworkOptions(view_cmd, view.network);
