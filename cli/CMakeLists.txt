@@ -20,6 +20,6 @@ target_link_libraries(pursuit_app PUBLIC pursuit::core pursuit::runtime pursuit:
                       nlohmann_json::nlohmann_json
                       PRIVATE spdlog::spdlog)
 
-add_executable(pursuit src/main.cpp)
+add_executable(pursuit src/main.cpp src/command_line.cpp)
 target_compile_definitions(pursuit PRIVATE PURSUIT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(pursuit PRIVATE pursuit::app CLI11::CLI11 spdlog::spdlog)
