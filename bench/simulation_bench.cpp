@@ -21,7 +21,8 @@ void BM_Simulation(benchmark::State& state, const char* planner, const char* met
   const double agents = static_cast<double>(s.pursuers.size() + s.evaders.size());
   cli::Simulator simulator(s, {method, 0, 7, random_spawn}, nullptr);  // set-up (distance fields) not timed
   for (int warm = 0; warm < 5; ++warm)
-    if (const auto played = simulator.playEpisode(); !played) return state.SkipWithError(played.error().message.c_str());
+    if (const auto played = simulator.playEpisode(); !played)
+      return state.SkipWithError(played.error().message.c_str());
   double steps = 0;
   for (auto _ : state) {
     if (const auto played = simulator.playEpisode(); !played) {

@@ -51,7 +51,8 @@ TEST(Simulation, PeerExperienceChangesTheTrajectories) {
   w::Scenario own = peers;
   own.planner.experience = "own";
   const cli::SimOptions o{"yamam", 2, 7, false};
-  EXPECT_NE(digests(cli::runSimulation(peers, o, nullptr).value()), digests(cli::runSimulation(own, o, nullptr).value()));
+  EXPECT_NE(digests(cli::runSimulation(peers, o, nullptr).value()),
+            digests(cli::runSimulation(own, o, nullptr).value()));
 }
 
 TEST(Simulation, ResultsFollowTheContract) {
