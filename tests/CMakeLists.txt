@@ -26,54 +26,71 @@ pursuit_unit_test(coordinator_tests
 )
 
 # The exhaustive exploration of the agreement, compiled once for coordinator_tests and the mutants below.
-add_library(agreement_explorer OBJECT coordinator/agreement_explorer.cpp)
-target_include_directories(agreement_explorer PUBLIC $<TARGET_PROPERTY:pursuit_coordinator,INTERFACE_INCLUDE_DIRECTORIES>)
+add_library(agreement_explorer OBJECT
+  coordinator/agreement_explorer_model.cpp
+  coordinator/agreement_explorer_agents.cpp
+  coordinator/agreement_explorer_properties.cpp
+  coordinator/agreement_explorer_report.cpp
+)
+target_include_directories(agreement_explorer
+  PUBLIC $<TARGET_PROPERTY:pursuit_coordinator,INTERFACE_INCLUDE_DIRECTORIES>)
 target_link_libraries(agreement_explorer PUBLIC pursuit::world)
 target_link_libraries(coordinator_tests PRIVATE agreement_explorer)
 
-# Seeded mutations of the agreement's rules (PURSUIT_AGREEMENT_MUTATION in coordinator/src/agreement.cpp). A
-# mutant is agreement.cpp compiled with the mutation, linked with every other object of pursuit::coordinator
-# (its own agreement.cpp object filtered out, so no symbol is defined twice and coordinator/CMakeLists.txt
-# stays as it is), the exploration and the rule-by-rule unit tests, all compiled once. Its test passes only
-# when the mutant is caught: by the exploration (AgreementMutant.IsCaught) or, where no honest schedule can
-# tell (a check against a dishonest peer, the vote an advert carries), by the UNIT_TEST named failing.
-add_library(agreement_mutant_suite OBJECT coordinator/agreement_exhaustive_test.cpp coordinator/agreement_test.cpp)
+# Seeded mutations of the agreement's rules (detail::Mutation, coordinator/src/agreement_detail.hpp), all in
+# one executable: the rule sources of pursuit::coordinator (its AGREEMENT_RULE_SOURCES) compiled once more
+# with PURSUIT_AGREEMENT_MUTANTS, linked with every other object of pursuit::coordinator (their production
+# objects filtered out, so no symbol is defined twice), the exploration and the rule-by-rule unit tests.
+# Each mutant is a test that runs it with --mutant=<rule> and passes only when the mutant is caught: by the
+# exploration (AgreementMutant.IsCaught) or, where no honest schedule can tell (a check against a dishonest
+# peer, the vote an advert carries), by the UNIT_TEST named failing (--caught-by).
+add_library(agreement_mutant_suite OBJECT
+  coordinator/agreement_exhaustive_test.cpp coordinator/agreement_test.cpp)
 target_compile_definitions(agreement_mutant_suite PRIVATE PURSUIT_AGREEMENT_MUTANT_SUITE)
-target_link_libraries(agreement_mutant_suite PUBLIC agreement_explorer GTest::gtest GTest::gtest_main)
-function(pursuit_agreement_mutant rule number)
+target_link_libraries(agreement_mutant_suite PUBLIC agreement_explorer GTest::gtest)
+get_target_property(agreement_rule_sources pursuit_coordinator AGREEMENT_RULE_SOURCES)
+set(agreement_rule_objects "")
+foreach(source IN LISTS agreement_rule_sources)
+  get_filename_component(name ${source} NAME)
+  string(REPLACE "." "[.]" name ${name})
+  list(APPEND agreement_rule_objects "/${name}[.]o[bj]*$")
+endforeach()
+list(JOIN agreement_rule_objects "|" agreement_rule_objects)
+add_executable(agreement_mutants coordinator/agreement_mutants_main.cpp ${agreement_rule_sources}
+               $<FILTER:$<TARGET_OBJECTS:pursuit_coordinator>,EXCLUDE,${agreement_rule_objects}>)
+target_include_directories(agreement_mutants PRIVATE ${PROJECT_SOURCE_DIR}/coordinator/src)
+target_compile_definitions(agreement_mutants PRIVATE PURSUIT_AGREEMENT_MUTANTS)
+target_link_libraries(agreement_mutants PRIVATE agreement_mutant_suite agreement_explorer GTest::gtest)
+function(pursuit_agreement_mutant rule)
   cmake_parse_arguments(MUTANT "" "UNIT_TEST" "" ${ARGN})
   set(test coordinator.agreement_mutant_${rule})
-  add_executable(agreement_mutant_${rule} ${PROJECT_SOURCE_DIR}/coordinator/src/agreement.cpp
-                 $<FILTER:$<TARGET_OBJECTS:pursuit_coordinator>,EXCLUDE,/agreement[.]cpp[.]o[bj]*$>)
-  target_compile_definitions(agreement_mutant_${rule} PRIVATE PURSUIT_AGREEMENT_MUTATION=${number})
-  target_link_libraries(agreement_mutant_${rule} PRIVATE agreement_mutant_suite agreement_explorer)
   if(MUTANT_UNIT_TEST)
-    add_test(NAME ${test} COMMAND agreement_mutant_${rule} --gtest_filter=${MUTANT_UNIT_TEST})
-    set_tests_properties(${test} PROPERTIES WILL_FAIL TRUE)
+    add_test(NAME ${test} COMMAND agreement_mutants --mutant=${rule} --caught-by=${MUTANT_UNIT_TEST})
   else()
-    add_test(NAME ${test} COMMAND agreement_mutant_${rule} --gtest_filter=AgreementMutant.IsCaught)
+    add_test(NAME ${test} COMMAND agreement_mutants --mutant=${rule})
   endif()
   set_tests_properties(${test} PROPERTIES LABELS unit TIMEOUT 120)
 endfunction()
-pursuit_agreement_mutant(R1 15)
-pursuit_agreement_mutant(R1_vote 1 UNIT_TEST Agreement.FalselySuspectingADecidedMemberReopensUntilItIsLiveAgain)
-# Mutation 2 (R2 ignores the votes) is safe in every explored schedule (a vote it ignores was never decided
+pursuit_agreement_mutant(R1)
+pursuit_agreement_mutant(R1_vote UNIT_TEST Agreement.FalselySuspectingADecidedMemberReopensUntilItIsLiveAgain)
+# R2_votes (R2 ignores the votes) is safe in every explored schedule (a vote it ignores was never decided
 # on, R7 and R8 keep the agreement), so the exploration cannot tell; the rule's unit test can.
-pursuit_agreement_mutant(R2_votes 2 UNIT_TEST Agreement.ALaterRoundProposesTheHighestVoteWhoseViewLiesInsideItsView)
-pursuit_agreement_mutant(R2 16)
-pursuit_agreement_mutant(R3 3)
-pursuit_agreement_mutant(R3_view_digest 5)
-pursuit_agreement_mutant(R4 4)
-pursuit_agreement_mutant(R5 6)
-pursuit_agreement_mutant(R6 7)
-pursuit_agreement_mutant(R6_proposed 8)
-pursuit_agreement_mutant(R7 9)
-pursuit_agreement_mutant(R8 10)
-pursuit_agreement_mutant(R8_view_digest 11
-                         UNIT_TEST Agreement.CommitWithTheRightCoalitionButAWrongViewDigestIsRefused)
-pursuit_agreement_mutant(R8_never_adopts 12)
-pursuit_agreement_mutant(start 13)
-pursuit_agreement_mutant(unknown_proposer 14 UNIT_TEST Agreement.ProposalFromAnIdThatIsNoPursuerIsRefused)
+pursuit_agreement_mutant(R2_votes
+  UNIT_TEST Agreement.ALaterRoundProposesTheHighestVoteWhoseViewLiesInsideItsView)
+pursuit_agreement_mutant(R2)
+pursuit_agreement_mutant(R3)
+pursuit_agreement_mutant(R3_view_digest)
+pursuit_agreement_mutant(R4)
+pursuit_agreement_mutant(R5)
+pursuit_agreement_mutant(R6)
+pursuit_agreement_mutant(R6_proposed)
+pursuit_agreement_mutant(R7)
+pursuit_agreement_mutant(R8)
+pursuit_agreement_mutant(R8_view_digest
+  UNIT_TEST Agreement.CommitWithTheRightCoalitionButAWrongViewDigestIsRefused)
+pursuit_agreement_mutant(R8_never_adopts)
+pursuit_agreement_mutant(start)
+pursuit_agreement_mutant(unknown_proposer UNIT_TEST Agreement.ProposalFromAnIdThatIsNoPursuerIsRefused)
 
 pursuit_unit_test(agents_tests
   agents/capture_slots_test.cpp

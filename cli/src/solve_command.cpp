@@ -106,7 +106,7 @@ Result<coordinator::CoalitionProblem> parseCoalitionProblem(const std::string& t
         p.tying.push_back(std::move(t));
       }
     }
-    if (auto problem = coordinator::validateProblem(p)) throw Bad{*problem};
+    if (const Status valid = coordinator::validateProblem(p); !valid) throw Bad{valid.error().message};
     return p;
   } catch (const Bad& bad) {
     return Error{bad.message};

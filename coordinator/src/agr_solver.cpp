@@ -26,11 +26,7 @@ class AgrSolver final : public CoalitionSolver {
       }
       if (nearest >= 0) groups[nearest].push_back(static_cast<int>(i));
     }
-    Solution out;
-    out.coalition = makeCoalition(problem, s, groups);
-    out.coalitions = countCoalitions(s);
-    out.visited = 1;
-    return out;
+    return solutionOf(problem, s, groups, 1);
   }
 };
 

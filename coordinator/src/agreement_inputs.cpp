@@ -56,33 +56,35 @@ std::uint64_t Agreement::coalitionDigest(const Coalition& coalition) {
   return h.value();
 }
 
-std::optional<std::string> Agreement::invalidAdvert(const SkillAdvertMsg& m) const {
-  if (!knownPursuer(m.agent_id)) return "unknown pursuer";
-  if (m.tasks_achieved > m.tasks_affected) return "tasks_achieved exceeds tasks_affected";
+Status Agreement::invalidAdvert(const SkillAdvertMsg& m) const {
+  if (!knownPursuer(m.agent_id)) return Error{"unknown pursuer"};
+  if (m.tasks_achieved > m.tasks_affected) return Error{"tasks_achieved exceeds tasks_affected"};
   if (std::abs(m.omega - pursuerProcessingDegree(m.tasks_achieved, m.tasks_affected)) > 1e-9)
-    return "omega does not match its ts/ta";
+    return Error{"omega does not match its ts/ta"};
   const Cell at = inputs_.pursuers.at(m.agent_id);
-  if (m.distances.size() != inputs_.evaders.size()) return "Dist does not list every active evader";
+  if (m.distances.size() != inputs_.evaders.size()) return Error{"Dist does not list every active evader"};
   for (const auto& e : inputs_.evaders) {
     auto it = std::find_if(m.distances.begin(), m.distances.end(), [&](auto& d) { return d.evader == e.id; });
-    if (it == m.distances.end()) return "Dist misses evader " + std::to_string(e.id);
+    if (it == m.distances.end()) return Error{"Dist misses evader " + std::to_string(e.id)};
     if (!(std::abs(it->distance - world::euclideanDistance(at, e.pos)) <= 1e-6))
-      return "Dist to evader " + std::to_string(e.id) + " does not match the positions";
+      return Error{"Dist to evader " + std::to_string(e.id) + " does not match the positions"};
   }
   if (m.vote_round < -1 || (m.vote_round >= 0 && static_cast<std::uint32_t>(m.vote_round) >= m.round))
-    return "vote of round " + std::to_string(m.vote_round) + " is not earlier than its round " + std::to_string(m.round);
-  if (m.vote_round == -1 && !m.vote_view.empty()) return "vote view without a vote";
+    return Error{"vote of round " + std::to_string(m.vote_round) + " is not earlier than its round " +
+                 std::to_string(m.round)};
+  if (m.vote_round == -1 && !m.vote_view.empty()) return Error{"vote view without a vote"};
+  const auto known = [&](std::uint32_t id) { return knownPursuer(id); };
   if (m.vote_round >= 0 && (m.vote_view.empty() || !isSortedSet(m.vote_view) ||
-                            !std::all_of(m.vote_view.begin(), m.vote_view.end(), [&](std::uint32_t id) { return knownPursuer(id); })))
-    return "its vote's view is not a set of known pursuers";
+                            !std::all_of(m.vote_view.begin(), m.vote_view.end(), known)))
+    return Error{"its vote's view is not a set of known pursuers"};
   for (const auto& t : m.tying) {
-    if (!(t.value >= 0.0 && t.value <= 1.0)) return "tying value outside [0, 1]";
-    if (!isSortedSet(t.pursuers)) return "tying group not a sorted set";
-    if (!contains(t.pursuers, m.agent_id)) return "tying entry of a group it was not in";
+    if (!(t.value >= 0.0 && t.value <= 1.0)) return Error{"tying value outside [0, 1]"};
+    if (!isSortedSet(t.pursuers)) return Error{"tying group not a sorted set"};
+    if (!contains(t.pursuers, m.agent_id)) return Error{"tying entry of a group it was not in"};
     for (std::uint32_t id : t.pursuers)
-      if (!knownPursuer(id)) return "tying group names unknown pursuer " + std::to_string(id);
+      if (!knownPursuer(id)) return Error{"tying group names unknown pursuer " + std::to_string(id)};
   }
-  return std::nullopt;
+  return {};
 }
 
 std::uint64_t Agreement::skillsDigest(const SkillAdvertMsg& m) { return viewDigest(0, {m}); }

@@ -1,7 +1,7 @@
 // `enumerate`: Algorithm 1 of the paper — every coalition of eq. (4) is visited and scored; the first
 // maximum met wins, and since coalitions are visited in lexicographic order that is the tie rule of DESIGN §4.
-#include "solvers.hpp"
 #include "scoring.hpp"
+#include "solvers.hpp"
 
 namespace pursuit::coordinator::detail {
 namespace {
@@ -53,23 +53,10 @@ class Enumeration {
   std::vector<std::vector<int>> groups_;
 };
 
-class EnumerateSolver final : public CoalitionSolver {
- public:
-  std::string_view name() const override { return "enumerate"; }
-  Solution solve(const CoalitionProblem& problem) const override {
-    const ScoredProblem s = prepare(problem);
-    Enumeration e(s);
-    e.run();
-    Solution out;
-    out.coalition = makeCoalition(problem, s, e.best);
-    out.coalitions = countCoalitions(s);
-    out.visited = e.visited;
-    return out;
-  }
-};
-
 }  // namespace
 
-std::unique_ptr<CoalitionSolver> makeEnumerateSolver() { return std::make_unique<EnumerateSolver>(); }
+std::unique_ptr<CoalitionSolver> makeEnumerateSolver() {
+  return std::make_unique<SearchSolver<Enumeration>>("enumerate");
+}
 
 }  // namespace pursuit::coordinator::detail

@@ -253,23 +253,10 @@ class BranchAndBound {
   std::int64_t best_score_ = 0;
 };
 
-class ExactSolver final : public CoalitionSolver {
- public:
-  std::string_view name() const override { return "exact"; }
-  Solution solve(const CoalitionProblem& problem) const override {
-    const ScoredProblem s = prepare(problem);
-    BranchAndBound search(s);
-    search.run();
-    Solution out;
-    out.coalition = makeCoalition(problem, s, search.best);
-    out.coalitions = countCoalitions(s);
-    out.visited = search.visited;
-    return out;
-  }
-};
-
 }  // namespace
 
-std::unique_ptr<CoalitionSolver> makeExactSolver() { return std::make_unique<ExactSolver>(); }
+std::unique_ptr<CoalitionSolver> makeExactSolver() {
+  return std::make_unique<SearchSolver<BranchAndBound>>("exact");
+}
 
 }  // namespace pursuit::coordinator::detail

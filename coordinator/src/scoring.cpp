@@ -37,52 +37,57 @@ std::vector<T> sortedById(std::vector<T> items) {
 
 }  // namespace
 
-std::optional<std::string> validateProblem(const CoalitionProblem& p) {
-  if (p.width < 1 || p.height < 1) return "grid: width and height must be at least 1";
+Status validateProblem(const CoalitionProblem& p) {
+  if (p.width < 1 || p.height < 1) return Error{"grid: width and height must be at least 1"};
   const SkillWeights& w = p.weights;
-  for (auto [name, value] : {std::pair{"weights.omega", w.omega}, {"weights.dist", w.dist}, {"weights.tying", w.tying}})
-    if (!(value >= 0) || !std::isfinite(value)) return std::string(name) + ": must be a finite number >= 0";
-  if (!(w.sum() > 0)) return "weights: at least one weight must be positive";
+  for (auto [name, value] :
+       {std::pair{"weights.omega", w.omega}, {"weights.dist", w.dist}, {"weights.tying", w.tying}})
+    if (!(value >= 0) || !std::isfinite(value))
+      return Error{std::string(name) + ": must be a finite number >= 0"};
+  if (!(w.sum() > 0)) return Error{"weights: at least one weight must be positive"};
   std::set<std::uint32_t> pursuer_ids;
   for (std::size_t i = 0; i < p.pursuers.size(); ++i) {
     const auto& q = p.pursuers[i];
     const std::string at = "pursuers[" + std::to_string(i) + "]";
-    if (!pursuer_ids.insert(q.id).second) return at + ".id: duplicate id " + std::to_string(q.id);
+    if (!pursuer_ids.insert(q.id).second) return Error{at + ".id: duplicate id " + std::to_string(q.id)};
     if (q.pos.x < 0 || q.pos.x >= p.width || q.pos.y < 0 || q.pos.y >= p.height)
-      return at + ": position (" + std::to_string(q.pos.x) + ", " + std::to_string(q.pos.y) + ") is off the grid";
+      return Error{at + ": position (" + std::to_string(q.pos.x) + ", " + std::to_string(q.pos.y) +
+                   ") is off the grid"};
     if (q.tasks_achieved > q.tasks_affected)
-      return at + ".tasks_achieved: " + std::to_string(q.tasks_achieved) + " exceeds tasks_affected " +
-             std::to_string(q.tasks_affected);
+      return Error{at + ".tasks_achieved: " + std::to_string(q.tasks_achieved) + " exceeds tasks_affected " +
+                   std::to_string(q.tasks_affected)};
   }
   std::map<std::uint32_t, std::uint32_t> required_of;
   for (std::size_t j = 0; j < p.evaders.size(); ++j) {
     const auto& e = p.evaders[j];
     const std::string at = "evaders[" + std::to_string(j) + "]";
     if (!required_of.emplace(e.id, e.required).second)  // evader ids are their own namespace here
-      return at + ".id: duplicate id " + std::to_string(e.id);
+      return Error{at + ".id: duplicate id " + std::to_string(e.id)};
     if (e.pos.x < 0 || e.pos.x >= p.width || e.pos.y < 0 || e.pos.y >= p.height)
-      return at + ": position (" + std::to_string(e.pos.x) + ", " + std::to_string(e.pos.y) + ") is off the grid";
-    if (e.required < 1) return at + ".required: must be at least 1";
+      return Error{at + ": position (" + std::to_string(e.pos.x) + ", " + std::to_string(e.pos.y) +
+                   ") is off the grid"};
+    if (e.required < 1) return Error{at + ".required: must be at least 1"};
   }
   std::set<std::pair<std::uint32_t, std::vector<std::uint32_t>>> seen;
   for (std::size_t k = 0; k < p.tying.size(); ++k) {
     const auto& t = p.tying[k];
     const std::string at = "tying[" + std::to_string(k) + "]";
     auto it = required_of.find(t.evader);
-    if (it == required_of.end()) return at + ".evader: unknown evader id " + std::to_string(t.evader);
+    if (it == required_of.end()) return Error{at + ".evader: unknown evader id " + std::to_string(t.evader)};
     if (t.pursuers.size() != it->second)
-      return at + ".pursuers: " + std::to_string(t.pursuers.size()) + " members, evader " +
-             std::to_string(t.evader) + " requires " + std::to_string(it->second);
+      return Error{at + ".pursuers: " + std::to_string(t.pursuers.size()) + " members, evader " +
+                   std::to_string(t.evader) + " requires " + std::to_string(it->second)};
     std::vector<std::uint32_t> members = t.pursuers;
     std::sort(members.begin(), members.end());
     if (std::adjacent_find(members.begin(), members.end()) != members.end())
-      return at + ".pursuers: a pursuer is listed twice";
+      return Error{at + ".pursuers: a pursuer is listed twice"};
     for (std::uint32_t id : members)
-      if (!pursuer_ids.count(id)) return at + ".pursuers: unknown pursuer id " + std::to_string(id);
-    if (!(t.value >= 0 && t.value <= 1)) return at + ".value: must be in [0, 1]";
-    if (!seen.emplace(t.evader, members).second) return at + ": the same group and evader are listed twice";
+      if (!pursuer_ids.count(id)) return Error{at + ".pursuers: unknown pursuer id " + std::to_string(id)};
+    if (!(t.value >= 0 && t.value <= 1)) return Error{at + ".value: must be in [0, 1]"};
+    if (!seen.emplace(t.evader, members).second)
+      return Error{at + ": the same group and evader are listed twice"};
   }
-  return std::nullopt;
+  return {};
 }
 
 std::vector<EvaderInput> selectEvaders(const CoalitionProblem& problem) {

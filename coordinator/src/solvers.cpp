@@ -1,11 +1,17 @@
+// The solver factory and the Solution every solver returns.
 #include "solvers.hpp"
 
 namespace pursuit::coordinator::detail {
 
-CoalitionCount countCoalitions(const ScoredProblem& s) {
+Solution solutionOf(const CoalitionProblem& problem, const ScoredProblem& s,
+                    const std::vector<std::vector<int>>& groups, std::uint64_t visited) {
   std::vector<std::uint32_t> required;
   for (const auto& e : s.evaders) required.push_back(e.required);
-  return coalitionCount(s.pursuers.size(), required);
+  Solution out;
+  out.coalition = makeCoalition(problem, s, groups);
+  out.coalitions = coalitionCount(s.pursuers.size(), required);
+  out.visited = visited;
+  return out;
 }
 
 }  // namespace pursuit::coordinator::detail

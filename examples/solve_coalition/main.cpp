@@ -96,8 +96,8 @@ std::vector<c::Agreement> agree(const c::CoalitionProblem& problem) {
 int main() {
   const auto solver = c::makeCoalitionSolver("exact");
   c::CoalitionProblem problem = workedExample();
-  if (auto error = c::validateProblem(problem)) {
-    std::fprintf(stderr, "solve_coalition: invalid instance: %s\n", error->c_str());
+  if (const auto valid = c::validateProblem(problem); !valid) {
+    std::fprintf(stderr, "solve_coalition: invalid instance: %s\n", valid.error().message.c_str());
     return 1;
   }
   const c::Solution plain = solver->solve(problem);

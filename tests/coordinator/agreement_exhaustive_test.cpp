@@ -1,7 +1,8 @@
 // Every interleaving of the agreement (DESIGN §5) for three pursuers and one epoch, under each budget of
-// faults below; agreement_explorer.cpp states the model, why its bounds suffice and the properties checked.
-// tests/CMakeLists.txt also compiles this file with PURSUIT_AGREEMENT_MUTANT_SUITE for the executables
-// built from seeded mutations of coordinator/src/agreement.cpp, where some exploration must find a violation.
+// faults below; agreement_explorer_model.cpp states the model and why its bounds suffice,
+// agreement_explorer_properties.cpp the properties checked. tests/CMakeLists.txt also compiles this file with
+// PURSUIT_AGREEMENT_MUTANT_SUITE for agreement_mutants (the agreement's rules with seeded mutations), where
+// some exploration must find a violation.
 #include <gtest/gtest.h>
 
 #include <iostream>

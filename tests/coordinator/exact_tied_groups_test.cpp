@@ -215,7 +215,7 @@ TEST(ExactTiedGroups, SameOptimumAsEnumerateAndBruteForce) {
   int branched = 0;
   for (std::uint64_t seed = 1; seed <= 4000; ++seed) {
     const c::CoalitionProblem p = smallInstance(seed);
-    ASSERT_FALSE(c::validateProblem(p).has_value()) << *c::validateProblem(p);
+    ASSERT_TRUE(c::validateProblem(p).ok()) << c::validateProblem(p).error().message;
     const auto a = exact->solve(p);
     const auto b = enumerate->solve(p);
     const Optimum brute = BruteForce(p).run();
@@ -326,7 +326,7 @@ std::int64_t subsetCase(const c::CoalitionProblem& p, const std::vector<const pr
 
 TEST(ExactTiedGroups, LargeInstanceSolvesFewAssignments) {
   const c::CoalitionProblem p = largeInstance();
-  ASSERT_FALSE(c::validateProblem(p).has_value()) << *c::validateProblem(p);
+  ASSERT_TRUE(c::validateProblem(p).ok()) << c::validateProblem(p).error().message;
   const auto s = c::makeCoalitionSolver("exact")->solve(p);
   // A coalition: every evader gets 3 distinct pursuers, none serves twice, and the score is its own.
   ASSERT_EQ(s.coalition.groups.size(), 50u);

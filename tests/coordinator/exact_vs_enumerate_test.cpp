@@ -66,7 +66,7 @@ TEST(ExactVsEnumerate, SameOptimumOnRandomInstances) {
   int with_tying = 0, with_skips = 0, with_ties = 0;
   for (std::uint64_t seed = 1; seed <= 3000; ++seed) {
     const c::CoalitionProblem p = randomInstance(seed);
-    ASSERT_FALSE(c::validateProblem(p).has_value()) << *c::validateProblem(p);
+    ASSERT_TRUE(c::validateProblem(p).ok()) << c::validateProblem(p).error().message;
     const auto a = exact->solve(p);
     const auto b = enumerate->solve(p);
     ASSERT_EQ(a.coalition.groups, b.coalition.groups) << "seed " << seed;

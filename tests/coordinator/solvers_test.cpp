@@ -100,11 +100,11 @@ TEST(Solvers, UnknownNameGivesNull) { EXPECT_EQ(c::makeCoalitionSolver("greedy")
 
 TEST(Validation, NamesTheBadField) {
   auto expectError = [](c::CoalitionProblem p, const std::string& needle) {
-    const auto error = c::validateProblem(p);
-    ASSERT_TRUE(error.has_value()) << needle;
-    EXPECT_NE(error->find(needle), std::string::npos) << *error;
+    const pursuit::Status valid = c::validateProblem(p);
+    ASSERT_FALSE(valid.ok()) << needle;
+    EXPECT_NE(valid.error().message.find(needle), std::string::npos) << valid.error().message;
   };
-  EXPECT_FALSE(c::validateProblem(workedExample()).has_value());
+  EXPECT_TRUE(c::validateProblem(workedExample()).ok());
   auto p = workedExample();
   p.pursuers[3].id = 2;
   expectError(p, "pursuers[3].id");
@@ -171,7 +171,7 @@ TEST(Score, IsTheSumOfTheGroupsTaskSkillDegree) {
     std::vector<c::Group> g = {{5, {ids.begin(), ids.begin() + psi}}, {9, {ids.begin() + psi, ids.begin() + 2 * psi}}};
     for (auto& group : g) std::sort(group.pursuers.begin(), group.pursuers.end());
     if (instance % 2 == 0) p.tying.push_back({9, g[1].pursuers, uniform(0, 10) / 10.0});
-    ASSERT_FALSE(c::validateProblem(p)) << *c::validateProblem(p);
+    ASSERT_TRUE(c::validateProblem(p).ok()) << c::validateProblem(p).error().message;
     const double tsd_sum = c::coalitionTaskSkillDegree(p, g) * static_cast<double>(g.size());
     ASSERT_TRUE(std::isfinite(tsd_sum)) << "grid " << p.width << "x" << p.height;
     const double terms = 2.0 * psi + 1;
@@ -187,7 +187,7 @@ TEST(Score, OneByOneGridHasNoZeroOverZero) {
   p.width = p.height = 1;
   p.pursuers = {{0, {0, 0}, 1, 2}, {1, {0, 0}, 0, 0}};
   p.evaders = {{7, {0, 0}, 2}};
-  ASSERT_FALSE(c::validateProblem(p));
+  ASSERT_TRUE(c::validateProblem(p).ok());
   for (const char* name : {"exact", "enumerate"}) {
     const auto s = c::makeCoalitionSolver(name)->solve(p);
     ASSERT_EQ(s.coalition.groups.size(), 1u) << name;

@@ -22,7 +22,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   const c::CoalitionProblem& p = problem.value();
-  assert(!c::validateProblem(p));
+  assert(c::validateProblem(p).ok());
   const auto selected = c::selectEvaders(p);
   assert(selected.size() <= p.evaders.size());
   if (p.pursuers.size() > kMaxPursuersToSolve) return 0;

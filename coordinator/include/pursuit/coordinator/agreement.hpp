@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "pursuit/coordinator/coalition.hpp"
+#include "pursuit/core/result.hpp"
 #include "pursuit/protocol/messages.hpp"
 
 namespace pursuit::coordinator {
@@ -105,7 +106,7 @@ class Agreement {
   // (commits are not on it: a pursuer reads one only to catch up).
   std::uint32_t deliveries() const { return delivered_; }
   std::uint32_t solves() const { return solves_; }  // optimum computations in this epoch
-  // For model checking (tests/coordinator/agreement_explorer.cpp): a hash of what the handlers read, so that
+  // For model checking (tests/coordinator/agreement_explorer*.cpp): a hash of what the handlers read, so that
   // two agents with the same digest answer alike every event that honest peers can cause. Left out: the
   // deadline (a checker fires the timer at deadline()); deliveries() and solves() (never read; deliveries()
   // only fills the informative RoleCommitMsg::deliveries); the optima cached per view; what a phase does not
@@ -123,6 +124,8 @@ class Agreement {
   static std::uint64_t skillsDigest(const SkillAdvertMsg& m);
 
  private:
+  friend class StateHash;  // stateDigest() (agreement_state_digest.cpp)
+
   // A proposal this agent made: the coalition of `view` (the round's view, or an earlier vote's).
   struct Vote {
     std::uint32_t round = 0;
@@ -156,7 +159,7 @@ class Agreement {
   bool sameProposal(const RoleProposalMsg& m) const;
   std::optional<Vote> chosenVote(const std::vector<SkillAdvertMsg>& adverts, const std::vector<std::uint32_t>& view) const;
   Verdict verify(const RoleCommitMsg& m, AgreementDecision& d);
-  std::optional<std::string> invalidAdvert(const SkillAdvertMsg& m) const;
+  Status invalidAdvert(const SkillAdvertMsg& m) const;  // a failure names what is wrong in it
   bool knownPursuer(std::uint32_t id) const { return inputs_.pursuers.count(id) > 0; }
   bool viewIsLive(const std::vector<std::uint32_t>& view) const;
   void replay(std::uint64_t now, AgreementOutput& out);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "pursuit/coordinator/skills.hpp"
+#include "pursuit/core/result.hpp"
 #include "pursuit/protocol/messages.hpp"
 
 namespace pursuit::coordinator {
@@ -57,8 +58,8 @@ struct Solution {
 };
 
 // Refuses what DESIGN §4 and the `solve` contract call invalid: duplicate ids, ts > ta, positions off
-// the grid, tying groups of the wrong size, unknown ids, values outside [0, 1], ... The message names the field.
-std::optional<std::string> validateProblem(const CoalitionProblem& problem);
+// the grid, tying groups of the wrong size, unknown ids, values outside [0, 1], ... The error names the field.
+Status validateProblem(const CoalitionProblem& problem);
 
 // Selected evaders, in ascending evader id: an evader whose Ψ no longer fits in the pursuers left is skipped.
 std::vector<EvaderInput> selectEvaders(const CoalitionProblem& problem);
