@@ -13,7 +13,8 @@
 //   R7 not decided, an advert or proposal of a later round from a peer: that round (a decided agent
 //      ignores later rounds: it reopens only on losing a member of its decided view, R6)
 //   R8 not decided, a commit whose view is live and is the optimum of that view's adverts: adopt it;
-//      kDecided, such a commit with a larger view (then a lower coalition digest): adopt it (a healed partition)
+//      kDecided, such a commit with a larger view (then a lower coalition digest): adopt it
+//      (a healed partition)
 // Termination: once messages arrive and leases are accurate, every live agent reaches the highest round,
 // sees the same adverts there (the same view and votes), proposes the same coalition and decides (R2, R3).
 // This file: start() and the steps of R1 to R7; the handlers are in agreement_handlers.cpp, R8 (commits) in
@@ -29,8 +30,8 @@
 namespace pursuit::coordinator {
 namespace {
 
-using detail::Mutation;
 using detail::mutated;
+using detail::Mutation;
 
 void merge(AgreementOutput& into, AgreementOutput&& from) {
   if (from.advert) into.advert = std::move(from.advert);
@@ -44,10 +45,14 @@ void merge(AgreementOutput& into, AgreementOutput&& from) {
 
 std::string_view phaseName(AgreementPhase phase) {
   switch (phase) {
-    case AgreementPhase::kIdle: return "idle";
-    case AgreementPhase::kAdvertised: return "advertised";
-    case AgreementPhase::kProposed: return "proposed";
-    case AgreementPhase::kDecided: return "decided";
+    case AgreementPhase::kIdle:
+      return "idle";
+    case AgreementPhase::kAdvertised:
+      return "advertised";
+    case AgreementPhase::kProposed:
+      return "proposed";
+    case AgreementPhase::kDecided:
+      return "decided";
   }
   return "?";
 }
@@ -65,7 +70,8 @@ AgreementOutput Agreement::start(const EpochInputs& inputs, const OwnSkills& own
   // Tying of groups that cannot form in this epoch (a member is not among its pursuers: lost, or left the
   // grid) is not advertised: the peers would refuse the advert as naming an unknown pursuer.
   std::erase_if(own_.tying, [&](const TyingEntry& t) {
-    return std::any_of(t.pursuers.begin(), t.pursuers.end(), [&](std::uint32_t id) { return !knownPursuer(id); });
+    return std::any_of(t.pursuers.begin(), t.pursuers.end(),
+                       [&](std::uint32_t id) { return !knownPursuer(id); });
   });
   live_.clear();
   for (std::uint32_t id : live)
@@ -90,8 +96,10 @@ void Agreement::replay(std::uint64_t now, AgreementOutput& out) {
     auto current = std::move(early);
     early.clear();
     for (const auto& m : current) {
-      if (m.epoch > inputs_.epoch) early.push_back(m);
-      else if (m.epoch == inputs_.epoch) merge(out, (this->*handle)(m, now));
+      if (m.epoch > inputs_.epoch)
+        early.push_back(m);
+      else if (m.epoch == inputs_.epoch)
+        merge(out, (this->*handle)(m, now));
     }
   };
   take(early_adverts_, &Agreement::onAdvert);
@@ -136,7 +144,8 @@ void Agreement::run(std::uint64_t now, AgreementOutput& out) {
 
 bool Agreement::step(std::uint64_t now, AgreementOutput& out) {
   switch (phase_) {
-    case AgreementPhase::kIdle: return false;
+    case AgreementPhase::kIdle:
+      return false;
     case AgreementPhase::kAdvertised:
       if (adoptCommit(out)) return true;  // R8
       if (auto later = laterRound()) {    // R7
@@ -235,8 +244,10 @@ void Agreement::propose(AgreementOutput& out) {
   mismatch_ = false;
   for (std::uint32_t id : proposed_->round_view) {
     auto it = r.proposals.find(id);
-    if (it == r.proposals.end()) ++awaited_proposals_;
-    else mismatch_ = mismatch_ || !sameProposal(it->second);
+    if (it == r.proposals.end())
+      ++awaited_proposals_;
+    else
+      mismatch_ = mismatch_ || !sameProposal(it->second);
   }
 }
 
@@ -253,9 +264,9 @@ std::optional<Agreement::Vote> Agreement::chosenVote(const std::vector<SkillAdve
   for (const auto& a : adverts) {
     if (a.vote_round < 0) continue;
     if (!best || a.vote_round > best->vote_round ||
-        (a.vote_round == best->vote_round &&
-         (a.vote_view.size() > best->vote_view.size() ||
-          (a.vote_view.size() == best->vote_view.size() && a.vote_coalition_digest < best->vote_coalition_digest))))
+        (a.vote_round == best->vote_round && (a.vote_view.size() > best->vote_view.size() ||
+                                              (a.vote_view.size() == best->vote_view.size() &&
+                                               a.vote_coalition_digest < best->vote_coalition_digest))))
       best = &a;
   }
   if (!best) return std::nullopt;
@@ -284,7 +295,8 @@ void Agreement::decide(AgreementOutput& out) {
 }
 
 // The optimum of a view's adverts, computed once per view (its digest names its inputs).
-const Coalition& Agreement::optimumOf(std::uint64_t view_digest, const std::vector<SkillAdvertMsg>& view_adverts) {
+const Coalition& Agreement::optimumOf(std::uint64_t view_digest,
+                                      const std::vector<SkillAdvertMsg>& view_adverts) {
   auto it = optima_.find(view_digest);
   if (it == optima_.end()) {
     ++solves_;

@@ -10,8 +10,8 @@
 
 namespace pursuit::coordinator {
 
-using detail::Mutation;
 using detail::mutated;
+using detail::Mutation;
 using detail::who;
 
 RoleCommitMsg Agreement::commitMessage() const {
@@ -72,8 +72,10 @@ bool Agreement::adoptCommit(AgreementOutput& out) {
   const RoleCommitMsg* best_commit = nullptr;
   for (auto it = commits_.begin(); it != commits_.end();) {
     const RoleCommitMsg& m = it->second;
-    const bool held = decision_ && decision_->coalition_digest == m.coalition_digest && decision_->view == m.view;
-    if (held || (!viewIsLive(m.view) && !mutated(Mutation::kR8))) {  // kept: a member may be suspected falsely
+    const bool held =
+        decision_ && decision_->coalition_digest == m.coalition_digest && decision_->view == m.view;
+    if (held ||
+        (!viewIsLive(m.view) && !mutated(Mutation::kR8))) {  // kept: a member may be suspected falsely
       ++it;
       continue;
     }
@@ -85,8 +87,9 @@ bool Agreement::adoptCommit(AgreementOutput& out) {
     }
     if (verdict != Verdict::kValid) {
       out.rejected.push_back("commit from " + who(m.agent_id) + " refused: " +
-                             (verdict == Verdict::kWrongView ? "its view digest is not that of its view's adverts"
-                                                             : "it is not the optimum of its view"));
+                             (verdict == Verdict::kWrongView
+                                  ? "its view digest is not that of its view's adverts"
+                                  : "it is not the optimum of its view"));
       it = commits_.erase(it);
       continue;
     }
@@ -98,7 +101,8 @@ bool Agreement::adoptCommit(AgreementOutput& out) {
   }
   if (!best_commit) return false;
   decision_view_digest_ = best_commit->view_digest;
-  vote_ = Vote{best_commit->round, best_commit->view, best_commit->view_digest, best_commit->coalition_digest};
+  vote_ =
+      Vote{best_commit->round, best_commit->view, best_commit->view_digest, best_commit->coalition_digest};
   round_ = std::max(round_, best_commit->round);
   decision_ = std::move(best);
   phase_ = AgreementPhase::kDecided;

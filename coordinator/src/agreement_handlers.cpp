@@ -14,8 +14,8 @@ constexpr std::size_t kMaxEarly = 4096;  // messages of a later epoch kept befor
 
 }  // namespace
 
-using detail::Mutation;
 using detail::mutated;
+using detail::Mutation;
 using detail::who;
 
 AgreementOutput Agreement::onAdvert(const SkillAdvertMsg& m, std::uint64_t now) {
@@ -25,7 +25,8 @@ AgreementOutput Agreement::onAdvert(const SkillAdvertMsg& m, std::uint64_t now) 
     return out;
   }
   if (m.epoch < inputs_.epoch) {
-    out.rejected.push_back("advert from " + who(m.agent_id) + " refused: stale epoch " + std::to_string(m.epoch));
+    out.rejected.push_back("advert from " + who(m.agent_id) + " refused: stale epoch " +
+                           std::to_string(m.epoch));
     return out;
   }
   if (const Status valid = invalidAdvert(m); !valid) {
@@ -35,13 +36,14 @@ AgreementOutput Agreement::onAdvert(const SkillAdvertMsg& m, std::uint64_t now) 
   if (m.agent_id == self_) return out;
   const std::uint64_t skills = skillsDigest(m);
   if (auto [known, fresh] = skills_of_.emplace(m.agent_id, skills); !fresh && known->second != skills) {
-    out.rejected.push_back("advert from " + who(m.agent_id) + " refused: it changed its skills within epoch " +
-                           std::to_string(m.epoch));
+    out.rejected.push_back("advert from " + who(m.agent_id) +
+                           " refused: it changed its skills within epoch " + std::to_string(m.epoch));
     return out;
   }
   if (!rounds_[m.round].adverts.emplace(m.agent_id, m).second) return out;  // a duplicate
   if (phase_ != AgreementPhase::kDecided) ++delivered_;
-  if (phase_ == AgreementPhase::kAdvertised && m.round == round_ && live_.count(m.agent_id)) --awaited_adverts_;
+  if (phase_ == AgreementPhase::kAdvertised && m.round == round_ && live_.count(m.agent_id))
+    --awaited_adverts_;
   commits_dirty_ = commits_dirty_ || !commits_.empty();
   run(now, out);
   return out;
@@ -61,12 +63,13 @@ AgreementOutput Agreement::onProposal(const RoleProposalMsg& m, std::uint64_t no
   auto [known, fresh] = rounds_[m.round].proposals.emplace(m.agent_id, m);
   if (!fresh) {
     if (known->second.view_digest != m.view_digest || known->second.coalition_digest != m.coalition_digest)
-      out.rejected.push_back("proposal from " + who(m.agent_id) + " refused: a second, different one in round " +
-                             std::to_string(m.round));
+      out.rejected.push_back("proposal from " + who(m.agent_id) +
+                             " refused: a second, different one in round " + std::to_string(m.round));
     return out;
   }
   if (phase_ != AgreementPhase::kDecided) ++delivered_;
-  if (phase_ == AgreementPhase::kProposed && m.round == round_ && contains(proposed_->round_view, m.agent_id)) {
+  if (phase_ == AgreementPhase::kProposed && m.round == round_ &&
+      contains(proposed_->round_view, m.agent_id)) {
     --awaited_proposals_;
     mismatch_ = mismatch_ || !sameProposal(m);
   }
@@ -84,7 +87,8 @@ AgreementOutput Agreement::onCommit(const RoleCommitMsg& m, std::uint64_t now) {
   // The sender need not be in the view: an agent the others had lost adopts their coalition and idles.
   if (!knownPursuer(m.agent_id) || m.view.empty() || !isSortedSet(m.view) ||
       !std::all_of(m.view.begin(), m.view.end(), [&](std::uint32_t id) { return knownPursuer(id); })) {
-    out.rejected.push_back("commit from " + who(m.agent_id) + " refused: its view is not a set of known pursuers");
+    out.rejected.push_back("commit from " + who(m.agent_id) +
+                           " refused: its view is not a set of known pursuers");
     return out;
   }
   // Nothing to catch up on when it is a decision already known, or the decision held.
@@ -99,8 +103,11 @@ AgreementOutput Agreement::onPeerLost(std::uint32_t id, std::uint64_t now) {
   AgreementOutput out;
   if (id == self_ || !live_.erase(id)) return out;
   switch (phase_) {
-    case AgreementPhase::kIdle: return out;
-    case AgreementPhase::kAdvertised: countAwaitedAdverts(); break;
+    case AgreementPhase::kIdle:
+      return out;
+    case AgreementPhase::kAdvertised:
+      countAwaitedAdverts();
+      break;
     case AgreementPhase::kProposed:  // R6
       view_lost_ = view_lost_ || (contains(proposed_->round_view, id) && !mutated(Mutation::kR6Proposed));
       break;

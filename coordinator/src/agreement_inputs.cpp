@@ -26,10 +26,12 @@ CoalitionProblem Agreement::problemOf(const EpochInputs& inputs, const std::vect
   std::map<std::pair<std::uint32_t, std::vector<std::uint32_t>>, double> tying;
   for (const auto& a : adverts)
     for (const auto& t : a.tying) {
-      if (!std::all_of(t.pursuers.begin(), t.pursuers.end(), [&](std::uint32_t m) { return contains(ids, m); }))
+      if (!std::all_of(t.pursuers.begin(), t.pursuers.end(),
+                       [&](std::uint32_t m) { return contains(ids, m); }))
         continue;
-      if (std::none_of(p.evaders.begin(), p.evaders.end(),
-                       [&](const EvaderInput& e) { return e.id == t.evader && e.required == t.pursuers.size(); }))
+      if (std::none_of(p.evaders.begin(), p.evaders.end(), [&](const EvaderInput& e) {
+            return e.id == t.evader && e.required == t.pursuers.size();
+          }))
         continue;
       double& v = tying[{t.evader, t.pursuers}];
       v = std::max(v, t.value);

@@ -32,7 +32,9 @@ class StateHash {
       h_.word(id).word(static_cast<std::uint64_t>(at.x)).word(static_cast<std::uint64_t>(at.y));
     h_.word(in.evaders.size());
     for (const auto& e : in.evaders)
-      h_.word(e.id).word(static_cast<std::uint64_t>(e.pos.x)).word(static_cast<std::uint64_t>(e.pos.y))
+      h_.word(e.id)
+          .word(static_cast<std::uint64_t>(e.pos.x))
+          .word(static_cast<std::uint64_t>(e.pos.y))
           .word(e.required);
     h_.word(a_.own_.tasks_achieved).word(a_.own_.tasks_affected);
     tying(a_.own_.tying);
@@ -65,7 +67,8 @@ class StateHash {
       h_.word(a_.awaited_proposals_).word(a_.mismatch_);
     }
     h_.word(a_.view_lost_).word(a_.commits_dirty_).word(a_.vote_.has_value());
-    if (const auto& v = a_.vote_) h_.word(v->round).ids(v->view).word(v->view_digest).word(v->coalition_digest);
+    if (const auto& v = a_.vote_)
+      h_.word(v->round).ids(v->view).word(v->view_digest).word(v->coalition_digest);
     h_.word(a_.decision_.has_value());
     if (const auto& d = a_.decision_) {
       h_.word(d->epoch).word(d->round).ids(d->view).word(Agreement::coalitionDigest(d->coalition));
@@ -77,8 +80,8 @@ class StateHash {
   // The commits held (a sender is read only to name it when its commit is refused) and the early messages.
   void held() {
     h_.word(a_.commits_.size());
-    for (const auto& [key, m] : a_.commits_) h_.word(m.epoch).word(m.round).word(m.view_digest)
-        .word(m.coalition_digest).ids(m.view);
+    for (const auto& [key, m] : a_.commits_)
+      h_.word(m.epoch).word(m.round).word(m.view_digest).word(m.coalition_digest).ids(m.view);
     h_.word(a_.early_adverts_.size());
     for (const auto& m : a_.early_adverts_) advert(m);
     h_.word(a_.early_proposals_.size());
@@ -92,7 +95,12 @@ class StateHash {
     for (const auto& t : entries) h_.word(t.evader).ids(t.pursuers).real(t.value);
   }
   void advert(const SkillAdvertMsg& m) {
-    h_.word(m.epoch).word(m.round).word(m.agent_id).word(m.tasks_achieved).word(m.tasks_affected).real(m.omega);
+    h_.word(m.epoch)
+        .word(m.round)
+        .word(m.agent_id)
+        .word(m.tasks_achieved)
+        .word(m.tasks_affected)
+        .real(m.omega);
     h_.word(m.distances.size());
     for (const auto& d : m.distances) h_.word(d.evader).real(d.distance);
     tying(m.tying);

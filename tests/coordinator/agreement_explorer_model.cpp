@@ -188,28 +188,39 @@ std::vector<Event> Explorer::enabled(const World& w) const {
 
 World Explorer::next(const World& from, const Event& e) {
   World w = from;
-  int changed = -1;  // the agent given an input
-  auto give = [&](int agent, const Input& in) {
-    const Step& s = apply(agent, w.local[agent], in);
-    w.local[agent] = s.next;
-    changed = agent;
-    for (const Sent* m : s.sent)
-      for (int to = 0; to < n_; ++to)
-        if (to != agent && live(w, to)) w.flights.push_back({to, m, true});
-    if (!leftRound(agent, from, in))
-      rejected_.insert(rejected_.end(), s.rejected.begin(), s.rejected.end());
-    if (!s.threw.empty()) threw_ = s.threw;
-    report_.adoptions += s.adopted;
-  };
-  bool failure = true;
+  const bool progresses = e.kind == Event::kStart || e.kind == Event::kDeliver ||
+                          e.kind == Event::kDeliverTwice || e.kind == Event::kTimer;
+  // A failure event: every fault, and a timer that fires early (its messages were on their way).
+  const bool failure = !progresses || (e.kind == Event::kTimer && !quiescent(from));
+  if (e.kind == Event::kTimer && !failure) ++report_.justified_timeouts;
+  settle(w, progresses ? progress(w, from, e) : fault(w, from, e));
+  if (failure) {
+    w.failed = true;
+    w.failure_round = highestLiveRound(w);
+  }
+  return w;
+}
+
+// The input to `agent`: its step, the deliveries of what it sent, what it refused or threw.
+int Explorer::give(World& w, const World& from, int agent, const Input& in) {
+  const Step& s = apply(agent, w.local[agent], in);
+  w.local[agent] = s.next;
+  for (const Sent* m : s.sent)
+    for (int to = 0; to < n_; ++to)
+      if (to != agent && live(w, to)) w.flights.push_back({to, m, true});
+  if (!leftRound(agent, from, in)) rejected_.insert(rejected_.end(), s.rejected.begin(), s.rejected.end());
+  if (!s.threw.empty()) threw_ = s.threw;
+  report_.adoptions += s.adopted;
+  return agent;
+}
+
+// A start, a delivery or a timer; the agent given the input.
+int Explorer::progress(World& w, const World& from, const Event& e) {
+  Input in;
   switch (e.kind) {
-    case Event::kStart: {
-      Input in;
+    case Event::kStart:
       in.live = w.lease[e.agent];
-      give(e.agent, in);
-      failure = false;
-      break;
-    }
+      return give(w, from, e.agent, in);
     case Event::kDeliver:
     case Event::kDeliverTwice: {
       const Flight flight = w.flights[e.flight];
@@ -218,17 +229,26 @@ World Explorer::next(const World& from, const Event& e) {
         w.flights.push_back({flight.to, flight.message, false, false});
         w.duplicate_used = true;
       }
-      Input in;
       in.kind = Input::kDeliver;
       in.message = flight.message;
-      give(flight.to, in);
-      failure = false;
-      break;
+      return give(w, from, flight.to, in);
     }
+    case Event::kTimer:
+      in.kind = Input::kTimer;
+      return give(w, from, e.agent, in);
+    default:
+      return -1;
+  }
+}
+
+// A loss, the crash, a lease that runs out, the suspicion or its end; the agent given an input, or -1.
+int Explorer::fault(World& w, const World& from, const Event& e) {
+  Input in;
+  switch (e.kind) {
     case Event::kLose:
       w.loss_used = true;
       w.flights.erase(w.flights.begin() + e.flight);
-      break;
+      return -1;
     case Event::kCrash:
       w.crashed = e.agent;
       std::erase_if(w.flights, [&](const Flight& f) { return f.to == e.agent; });
@@ -241,50 +261,41 @@ World Explorer::next(const World& from, const Event& e) {
         }
         w.suspecter = w.suspected = -1;
       }
-      break;
-    case Event::kLeaseRunsOut: {
-      Input in;
+      return -1;
+    case Event::kLeaseRunsOut:
       in.kind = Input::kLost;
       in.peer = ids_[w.crashed];
-      give(e.agent, in);
+      give(w, from, e.agent, in);
       w.lease[e.agent] &= ~bit(w.crashed);
       w.lease_pending &= ~bit(e.agent);
       dropFromCrashed(w, e.agent);
-      break;
-    }
-    case Event::kSuspect: {
-      Input in;
+      return e.agent;
+    case Event::kSuspect:
       in.kind = Input::kLost;
       in.peer = ids_[e.peer];
-      give(e.agent, in);
+      give(w, from, e.agent, in);
       w.lease[e.agent] &= ~bit(e.peer);
       w.suspecter = e.agent;
       w.suspected = e.peer;
       w.suspicion = 1;
-      break;
-    }
-    case Event::kHeardAgain: {
-      Input in;
+      return e.agent;
+    case Event::kHeardAgain:
       in.kind = Input::kAlive;
       in.peer = ids_[w.suspected];
-      give(e.agent, in);
+      give(w, from, e.agent, in);
       w.lease[e.agent] |= bit(w.suspected);
       w.suspicion = 2;
       w.suspecter = w.suspected = -1;
-      break;
-    }
-    case Event::kTimer: {
-      failure = !quiescent(from);  // early: the messages it waited for were on their way
-      if (!failure) ++report_.justified_timeouts;
-      Input in;
-      in.kind = Input::kTimer;
-      give(e.agent, in);
-      break;
-    }
+      return e.agent;
+    default:
+      return -1;
   }
-  // A delivery that would change nothing (the receiver's digest, its output) is made at once: the
-  // receiver's stores only grow and its round only rises, so it would change nothing later either. (Only a
-  // new flight, or one to the agent that changed, can have become such a delivery.)
+}
+
+// A delivery that would change nothing (the receiver's digest, its output) is made at once: the receiver's
+// stores only grow and its round only rises, so it would change nothing later either. (Only a new flight, or
+// one to the agent that `changed`, can have become such a delivery.) Adverts of forgotten rounds are dropped.
+void Explorer::settle(World& w, int changed) {
   w.forgotten = forgottenRounds(w);
   std::size_t kept = 0;
   for (std::size_t f = 0; f < w.flights.size(); ++f) {
@@ -306,11 +317,6 @@ World Explorer::next(const World& from, const Event& e) {
   }
   w.flights.resize(kept);
   std::sort(w.flights.begin(), w.flights.end());
-  if (failure) {
-    w.failed = true;
-    w.failure_round = highestLiveRound(w);
-  }
-  return w;
 }
 
 // The rounds below every live agent's round that no decision, commit held or commit in flight names. No

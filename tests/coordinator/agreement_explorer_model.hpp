@@ -230,6 +230,10 @@ class Explorer {
   void dropFromCrashed(World& w, int at) const;
   std::vector<Event> enabled(const World& w) const;
   World next(const World& from, const Event& e);
+  int give(World& w, const World& from, int agent, const Input& in);
+  int progress(World& w, const World& from, const Event& e);
+  int fault(World& w, const World& from, const Event& e);
+  void settle(World& w, int changed);
   std::uint64_t forgottenRounds(const World& w) const;
   std::uint64_t key(const World& w);
 

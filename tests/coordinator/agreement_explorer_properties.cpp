@@ -65,13 +65,12 @@ bool Explorer::checkState(const World& w) {
     if (!d) continue;
     for (int j = i + 1; j < n_; ++j) {
       const auto& o = local(w, j).decision;
-      if (!o || o->round != d->round || !contains(d->view, ids_[j]) || !contains(o->view, ids_[i]))
-        continue;
+      if (!o || o->round != d->round || !contains(d->view, ids_[j]) || !contains(o->view, ids_[i])) continue;
       // Each received the other's proposal of that round with both its digests (R3), or a commit of it.
       const std::string pair = "agents " + std::to_string(ids_[i]) + " and " + std::to_string(ids_[j]);
       if (o->coalition_digest != d->coalition_digest)
-        ok = violation("safety",
-                       pair + " decided different coalitions in round " + std::to_string(d->round), w);
+        ok = violation("safety", pair + " decided different coalitions in round " + std::to_string(d->round),
+                       w);
       else if (o->view != d->view)
         ok = violation("safety",
                        pair + " decided one coalition from the views " + idList(d->view) + " and " +

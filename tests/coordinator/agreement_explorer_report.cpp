@@ -111,8 +111,8 @@ std::string Explorer::summary(const World& w) const {
   std::ostringstream s;
   for (int i = 0; i < n_; ++i) {
     const Local& l = local(w, i);
-    s << "  agent " << ids_[i] << (live(w, i) ? "" : " (crashed)") << ": " << phaseName(l.phase)
-      << " round " << l.round << ", live";
+    s << "  agent " << ids_[i] << (live(w, i) ? "" : " (crashed)") << ": " << phaseName(l.phase) << " round "
+      << l.round << ", live";
     for (int j = 0; j < n_; ++j)
       if (l.live & bit(j)) s << " " << ids_[j];
     if (l.decision)

@@ -53,9 +53,12 @@ int main(int argc, char** argv) {
   std::string_view mutant, caught_by;
   for (int i = 1; i < argc; ++i) {
     const std::string_view arg = argv[i];
-    if (arg.starts_with("--mutant=")) mutant = arg.substr(9);
-    else if (arg.starts_with("--caught-by=")) caught_by = arg.substr(12);
-    else return usage("unknown argument " + std::string(arg));
+    if (arg.starts_with("--mutant="))
+      mutant = arg.substr(9);
+    else if (arg.starts_with("--caught-by="))
+      caught_by = arg.substr(12);
+    else
+      return usage("unknown argument " + std::string(arg));
   }
   const NamedMutation* chosen = nullptr;
   for (const NamedMutation& m : kMutations)
