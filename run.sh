@@ -92,7 +92,7 @@ fuzz_and_sanitizers() {  # every stage runs; fails when one failed
   clang_tree fuzz -DPURSUIT_DDS=fastdds -DPURSUIT_FUZZ=ON -DPURSUIT_BUILD_TESTS=OFF -- fuzz_scenario fuzz_solve fuzz_wire &&
     ctest --test-dir build/fuzz --output-on-failure -L fuzz || rc=1
   echo "== unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (build/asan)"
-  # The unit label but the agreement mutants (17 more builds of the protocol tests, which test the tests),
+  # The unit label but the agreement mutants (a second build of the agreement, which tests the tests),
   # cli.report (gnuplot's plotting), docker.compose_config (no code of ours) and the two largest exhaustive
   # explorations of the agreement (more than half of the tests' time under ASan; the three others and the
   # schedules run the same code).
