@@ -3,6 +3,8 @@ add_library(pursuit_app
   src/solve_command.cpp
   src/files.cpp
   src/process_commands.cpp
+  src/world_command.cpp
+  src/agent_command.cpp
   src/launch_command.cpp
   src/supervisor.cpp
   src/view_command.cpp

@@ -5,6 +5,7 @@ add_library(pursuit_runtime
   src/world_server.cpp
   src/world_presence.cpp
   src/agent_node.cpp
+  src/agent_roles.cpp
   src/joining.cpp
 )
 add_library(pursuit::runtime ALIAS pursuit_runtime)

@@ -138,8 +138,8 @@ int runLaunch(const LaunchArgs& args) {
     }
   }
   const std::string out = args.out.empty() ? "out/launch" : args.out;
-  if (auto error = checkLiveness(args.liveness)) {
-    std::cerr << "pursuit launch: " << *error << "\n";
+  if (auto liveness = checkLiveness(args.liveness); !liveness) {
+    std::cerr << "pursuit launch: " << liveness.error().message << "\n";
     return kUsageError;
   }
   if (!resolveNetworkOrSay(args.network, "launch")) return kUsageError;

@@ -26,14 +26,21 @@ Result<RunSettings> settingsFromWorld(const world::Scenario& ours, const protoco
                  " (leave --planner out to take the world's)"};
   s.seed = seed.value_or(map.seed);
   if (seed && *seed != map.seed)
-    s.notes.push_back("--seed " + std::to_string(*seed) + " here, the world's run has seed " + std::to_string(map.seed) +
-                      ": playing with " + std::to_string(*seed) + " as told; the run will not reproduce `pursuit sim`");
+    s.notes.push_back("--seed " + std::to_string(*seed) + " here, the world's run has seed " +
+                      std::to_string(map.seed) + ": playing with " + std::to_string(*seed) +
+                      " as told; the run will not reproduce `pursuit sim`");
   return s;
 }
 
-IdClaim::IdClaim(const world::Scenario& scenario, world::Role role, std::uint64_t nonce, IdClaimOptions options,
-                 Clock::time_point now)
-    : role_(role), nonce_(nonce), options_(options), deadline_(now + options.settle), next_announcement_(now) {
+IdClaim::IdClaim(const world::Scenario& scenario, world::Role role, std::uint64_t nonce,
+                 IdClaimOptions options, Clock::time_point now)
+    : role_(role),
+      nonce_(nonce),
+      options_(options),
+      deadline_(now + options.settle),
+      next_announcement_(now),
+      taken_(options.lease),
+      rivals_(options.lease) {
   if (role == world::Role::kPursuer)
     for (const auto& p : scenario.pursuers) ids_.push_back(p.id);
   else
@@ -46,11 +53,11 @@ void IdClaim::handle(const protocol::AgentStatusMsg& m, Clock::time_point now) {
   if (m.stage == protocol::AgentStage::kClaiming) {
     // A claim that arrives after its sender's first heartbeat under its id (the vendors deliver per
     // instance, not in writing order) is stale: that claimer holds an id already.
-    if (m.role == static_cast<std::uint8_t>(role_) && !settled_.count(m.nonce)) rivals_[m.nonce] = now;
+    if (m.role == static_cast<std::uint8_t>(role_) && !settled_.count(m.nonce)) rivals_.renew(m.nonce, now);
   } else if (std::binary_search(ids_.begin(), ids_.end(), m.agent_id)) {
-    taken_[m.agent_id] = now;
+    taken_.renew(m.agent_id, now);
     settled_.insert(m.nonce);
-    rivals_.erase(m.nonce);  // a claimer that took its id no longer ranks among the claimers
+    rivals_.forget(m.nonce);  // a claimer that took its id no longer ranks among the claimers
   }
 }
 
@@ -65,21 +72,21 @@ void IdClaim::exclude(std::uint32_t id) { excluded_.insert(id); }
 std::optional<protocol::AgentStatusMsg> IdClaim::poll(Clock::time_point now) {
   if (id_ || !error_.empty()) return std::nullopt;
   if (now >= deadline_) {
-    auto recent = [&](Clock::time_point seen) { return now - seen <= options_.lease; };
+    taken_.expire(now);
+    rivals_.expire(now);
     std::vector<std::uint32_t> free;
     for (std::uint32_t id : ids_)
-      if (!excluded_.count(id) && !on_grid_.count(id) && (!taken_.count(id) || !recent(taken_.at(id))))
-        free.push_back(id);
+      if (!excluded_.count(id) && !on_grid_.count(id) && !taken_.live(id)) free.push_back(id);
     std::size_t rank = 0;  // claimers of the role with a lower nonce
-    for (const auto& [nonce, seen] : rivals_) rank += nonce < nonce_ && recent(seen);
+    for (std::uint64_t nonce : rivals_.liveKeys()) rank += nonce < nonce_;
     if (rank < free.size()) {
       id_ = free[rank];
       return std::nullopt;
     }
     const char* role = role_ == world::Role::kPursuer ? "pursuer" : "evader";
-    error_ = "--id auto: no free " + std::string(role) + " id: the scenario has " + std::to_string(ids_.size()) + ", " +
-             std::to_string(ids_.size() - free.size()) + " are taken and " + std::to_string(rank) +
-             " other claimers come first";
+    error_ = "--id auto: no free " + std::string(role) + " id: the scenario has " +
+             std::to_string(ids_.size()) + ", " + std::to_string(ids_.size() - free.size()) +
+             " are taken and " + std::to_string(rank) + " other claimers come first";
     return std::nullopt;
   }
   if (now < next_announcement_) return std::nullopt;

@@ -8,10 +8,10 @@
 #include <vector>
 
 #include "pursuit/cli/exit_codes.hpp"
+#include "pursuit/core/result.hpp"
 #include "pursuit/dds/network.hpp"
 #include "pursuit/dds/security.hpp"
 #include "pursuit/runtime/liveness.hpp"
-#include "pursuit/core/result.hpp"
 
 namespace pursuit::cli {
 
@@ -20,8 +20,9 @@ struct Liveness {
   std::uint32_t heartbeat_ms = static_cast<std::uint32_t>(runtime::kDefaultHeartbeat.count());
   std::uint32_t lease_ms = static_cast<std::uint32_t>(runtime::kDefaultLease.count());
 };
-// Nullopt when usable, else what is wrong (a lease no longer than the heartbeat loses every peer).
-std::optional<std::string> checkLiveness(const Liveness& l);
+// Success when usable, else an Error saying what is wrong (a lease no longer than the heartbeat loses every
+// peer).
+Status checkLiveness(const Liveness& l);
 
 // How long the world waits for its agents, and an agent for the world's map (DESIGN §7): one start-up
 // allowance on both sides. 50 processes on a 2-core host take 10-20 s to discover each other.
@@ -30,8 +31,8 @@ inline constexpr std::uint32_t kDefaultStartupMs = 60000;
 // The planner a run of `method` uses (the paper's pairing, Table 1): `planner` when given, else AGR's
 // `agr_planner` (default shortest, the paper's MDP planner for AGR) for AGR and `scenario_planner` for
 // YAMAM.
-std::string plannerFor(const std::string& method, const std::string& scenario_planner, const std::string& planner,
-                       const std::string& agr_planner);
+std::string plannerFor(const std::string& method, const std::string& scenario_planner,
+                       const std::string& planner, const std::string& agr_planner);
 
 struct WorldArgs {
   std::string scenario;
@@ -46,9 +47,10 @@ struct WorldArgs {
   std::uint32_t startup_ms = kDefaultStartupMs;
   std::uint32_t min_tick_ms = 0;  // pacing, 0: none
   bool quiet = false;             // no progress lines
-  Liveness liveness;  // the world uses the lease only
+  Liveness liveness;              // the world uses the lease only
   dds::NetworkOptions network;
-  std::string secure;  // --secure DIR (scripts/make-certs.sh): DDS Security with its certificates; empty: none
+  std::string
+      secure;  // --secure DIR (scripts/make-certs.sh): DDS Security with its certificates; empty: none
   // --begun-fd N (hidden; launch's supervisor): one byte written to this inherited descriptor, which is then
   // closed, when the first episode begins; -1: none. Its closing without the byte: the run never began.
   int begun_fd = -1;
@@ -61,17 +63,18 @@ inline constexpr std::uint32_t kDefaultWorldTimeoutMs = 10000;
 
 struct AgentArgs {
   std::string role;
-  std::string id;         // an id of the scenario, or "auto": a free id of the role, claimed over DDS
+  std::string id;  // an id of the scenario, or "auto": a free id of the role, claimed over DDS
   std::string scenario;
   int domain = 0;
   std::optional<std::uint64_t> seed;  // default: the world's
   std::string coalition;              // default: the world's
   std::string planner;                // default: the world's
   Liveness liveness;
-  std::uint32_t startup_ms = kDefaultStartupMs;          // no map for this long: exit 3 (0: never)
+  std::uint32_t startup_ms = kDefaultStartupMs;             // no map for this long: exit 3 (0: never)
   std::uint32_t world_timeout_ms = kDefaultWorldTimeoutMs;  // then no state for this long: exit 3 (0: never)
   dds::NetworkOptions network;
-  std::string secure;  // --secure DIR (scripts/make-certs.sh): DDS Security with its certificates; empty: none
+  std::string
+      secure;  // --secure DIR (scripts/make-certs.sh): DDS Security with its certificates; empty: none
 };
 
 // `launch --restart` (docs/decisions.md): what launch does when an agent's process dies (exits non-zero or
@@ -94,18 +97,19 @@ struct LaunchArgs {
   std::string spawn = "scenario";
   int domain = 0;
   std::string out;
-  std::vector<std::string> agent_exes;  // [odd=|even=|ID,ID=]PATH
-  std::string self;                     // this executable, for the children
-  std::uint32_t timeout_s = 0;          // 0: no limit
-  std::string log_level = "warn";       // passed on to every child
-  bool quiet = false;                   // no progress: passed on to the world
-  Liveness liveness;                    // passed on to every child
+  std::vector<std::string> agent_exes;                      // [odd=|even=|ID,ID=]PATH
+  std::string self;                                         // this executable, for the children
+  std::uint32_t timeout_s = 0;                              // 0: no limit
+  std::string log_level = "warn";                           // passed on to every child
+  bool quiet = false;                                       // no progress: passed on to the world
+  Liveness liveness;                                        // passed on to every child
   std::uint32_t world_timeout_ms = kDefaultWorldTimeoutMs;  // passed on to every agent
   std::uint32_t startup_ms = kDefaultStartupMs;             // passed on to the world and every agent
   std::uint32_t min_tick_ms = 0;                            // passed on to the world (pacing; 0: none)
   RestartPolicy restart;                                    // for the agents' processes
-  dds::NetworkOptions network;          // passed on to every child
-  std::string secure;  // --secure DIR (scripts/make-certs.sh): DDS Security with its certificates; empty: none
+  dds::NetworkOptions network;                              // passed on to every child
+  std::string
+      secure;  // --secure DIR (scripts/make-certs.sh): DDS Security with its certificates; empty: none
 };
 
 struct ViewArgs {
@@ -113,15 +117,18 @@ struct ViewArgs {
   bool once = false;            // exit as soon as the map arrived
   std::uint32_t timeout_s = 0;  // 0: until the run is over
   dds::NetworkOptions network;
-  std::string secure;  // --secure DIR (scripts/make-certs.sh): DDS Security with its certificates; empty: none
+  std::string
+      secure;  // --secure DIR (scripts/make-certs.sh): DDS Security with its certificates; empty: none
 };
 
-// The DDS Security files of `identity` in `--secure dir` (none when `dir` is empty), or nullopt after printing
-// "pursuit COMMAND: <why>", naming the file and what is wrong with it (exit 2).
-std::optional<dds::SecurityFiles> securityOrSay(const std::string& dir, const std::string& identity, const char* command);
+// The DDS Security files of `identity` in `--secure dir` (none when `dir` is empty), or nullopt after
+// printing "pursuit COMMAND: <why>", naming the file and what is wrong with it (exit 2).
+std::optional<dds::SecurityFiles> securityOrSay(const std::string& dir, const std::string& identity,
+                                                const char* command);
 
 // The options resolved for the built vendor, or nullopt after printing "pursuit COMMAND: <why>" (exit 2).
-std::optional<dds::NetworkConfig> resolveNetworkOrSay(const dds::NetworkOptions& options, const char* command);
+std::optional<dds::NetworkConfig> resolveNetworkOrSay(const dds::NetworkOptions& options,
+                                                      const char* command);
 
 int runWorld(const WorldArgs& args);
 int runView(const ViewArgs& args);

@@ -5,16 +5,15 @@
 
 #include <chrono>
 #include <cstdint>
-#include <map>
 #include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "pursuit/core/result.hpp"
 #include "pursuit/protocol/messages.hpp"
 #include "pursuit/runtime/liveness.hpp"
 #include "pursuit/world/game.hpp"
-#include "pursuit/core/result.hpp"
 #include "pursuit/world/scenario.hpp"
 
 namespace pursuit::runtime {
@@ -37,9 +36,9 @@ Result<RunSettings> settingsFromWorld(const world::Scenario& ours, const protoco
                                       const std::string& planner = {});
 
 struct IdClaimOptions {
-  std::chrono::milliseconds settle{2000};     // how long claimers listen before they take an id
-  std::chrono::milliseconds heartbeat = kDefaultHeartbeat;   // claim announcements
-  std::chrono::milliseconds lease = kDefaultLease;      // an id or claimer not heard from for longer is gone
+  std::chrono::milliseconds settle{2000};                   // how long claimers listen before they take an id
+  std::chrono::milliseconds heartbeat = kDefaultHeartbeat;  // claim announcements
+  std::chrono::milliseconds lease = kDefaultLease;  // an id or claimer not heard from for longer is gone
 };
 
 // `--id auto`: a free id of `role` in the scenario, without a central allocator. A claimer announces
@@ -73,11 +72,11 @@ class IdClaim {
   std::uint64_t nonce_;
   IdClaimOptions options_;
   Clock::time_point deadline_, next_announcement_;
-  std::map<std::uint32_t, Clock::time_point> taken_;   // id → last heard
-  std::map<std::uint64_t, Clock::time_point> rivals_;  // nonces of other claimers of the role → last heard
-  std::set<std::uint64_t> settled_;                    // nonces heard under an id: no longer claimers
-  std::set<std::uint32_t> excluded_;                   // given up by this process: taken for good
-  std::set<std::uint32_t> on_grid_;                    // of the role, in the latest world state
+  LeaseTable<std::uint32_t> taken_;   // ids heard from agents that hold them
+  LeaseTable<std::uint64_t> rivals_;  // nonces of other claimers of the role
+  std::set<std::uint64_t> settled_;   // nonces heard under an id: no longer claimers
+  std::set<std::uint32_t> excluded_;  // given up by this process: taken for good
+  std::set<std::uint32_t> on_grid_;   // of the role, in the latest world state
   std::optional<std::uint32_t> id_;
   std::string error_;
 };

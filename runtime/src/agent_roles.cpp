@@ -1,0 +1,282 @@
+// The common part of an AgentNode and its two roles (agent_roles.hpp). One thread drives them.
+#include "agent_roles.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <climits>
+#include <optional>
+
+#include "pursuit/agents/agents.hpp"
+#include "pursuit/coordinator/agreement.hpp"
+#include "pursuit/coordinator/tying_table.hpp"
+
+namespace pursuit::runtime {
+
+using dds::Clock;
+using world::Role;
+
+AgentCore::AgentCore(const world::Scenario& sc, std::uint32_t i, AgentNodeOptions o, dds::Bus& b)
+    : scenario(sc), id(i), options(std::move(o)), bus(b), refusals("agent " + std::to_string(i)) {
+  if (!options.games) {
+    own_games = std::make_unique<GameCache>();
+    games = own_games.get();
+  } else {
+    games = options.games;
+  }
+  if (!options.shared) {
+    own_distances = std::make_unique<world::GeodesicDistances>(sc.grid, options.distance_fields);
+    distances = own_distances.get();
+  } else {
+    distances = options.shared;
+  }
+  for (const auto& p : sc.pursuers) roles[p.id] = Role::kPursuer;
+  for (const auto& e : sc.evaders) {
+    roles[e.id] = Role::kEvader;
+    required[e.id] = e.required;
+  }
+}
+
+bool AgentCore::isPursuer(std::uint32_t agent) const {
+  auto r = roles.find(agent);
+  return r != roles.end() && r->second == Role::kPursuer;
+}
+
+void AgentCore::sendIntent(std::uint32_t tick, world::Action action, std::int64_t group,
+                           const WorldReport& report, Clock::time_point at) {
+  protocol::MoveIntentMsg m;
+  m.agent_id = id;
+  m.episode = episode;
+  m.tick = tick;
+  m.action = static_cast<std::uint8_t>(action);
+  m.group = static_cast<std::int32_t>(group);
+  m.played = report.played;
+  m.omega = report.omega;
+  m.reward = report.reward;
+  m.refused = static_cast<std::uint32_t>(std::min<std::uint64_t>(refusals.total(), UINT32_MAX));
+  bus.publish(m);
+  last_write = at;
+  acted = true;
+}
+
+std::uint64_t AgentCore::ms(Clock::time_point t) {
+  return static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::milliseconds>(t.time_since_epoch()).count());
+}
+
+const std::set<std::uint32_t>& AgentRole::livePeers() const {
+  static const std::set<std::uint32_t> none;
+  return none;
+}
+
+namespace {
+
+class EvaderRole final : public AgentRole {
+ public:
+  EvaderRole(AgentCore& core, const world::EvaderSpec& spec)
+      : core_(core), evader_(spec.id, spec.policy, core.options.seed) {}
+
+  void answer(const protocol::WorldStateMsg& m, const world::Game& game, const WorldReport& report,
+              Clock::time_point now) override {
+    core_.sendIntent(m.tick, evader_.decide(game, *core_.distances), group(), report, now);
+  }
+
+ private:
+  AgentCore& core_;
+  agents::EvaderAgent evader_;
+};
+
+// A pursuer first agrees on the epoch's coalition with its peers (coordinator::Agreement) and answers a
+// state only once it has committed. Liveness (DESIGN §5): any message of a peer renews its lease; the
+// leases count only while the agreement is open (a new epoch, or a reopened one, grants every pursuer on the
+// grid a fresh one); a decided pursuer learns of a loss from the world state.
+class PursuerRole final : public AgentRole {
+ public:
+  explicit PursuerRole(AgentCore& core)
+      : core_(core),
+        pursuer_(core.id, core.scenario.planner, core.options.seed),
+        agreement_(core.id,
+                   coordinator::AgreementOptions{
+                       static_cast<std::uint64_t>(core.options.round_timeout.count()),
+                       core.options.coalition == "agr" ? "agr" : core.scenario.coalition.solver}),
+        tying_(core.scenario.coalition.tying_step, core.scenario.coalition.tying_first),
+        peers_(core.options.lease) {}
+
+  void startEpisode(std::uint32_t episode) override { pursuer_.startEpisode(episode); }
+  void endRole() override { pursuer_.endRole(); }
+  std::int64_t group() const override { return pursuer_.evader(); }
+  const coordinator::Agreement* agreement() const override { return &agreement_; }
+  const std::set<std::uint32_t>& livePeers() const override { return peers_.liveKeys(); }
+
+  WorldReport observe(const protocol::WorldStateMsg& m, const world::Game& game, bool follows) override {
+    WorldReport report;
+    report.omega = pursuer_.processingDegree();
+    if (!follows || pursuer_.evader() == agents::kNoGroup) return report;
+    const world::TickReport tick_report{m.captured, m.refused};
+    report.played = true;
+    report.reward = pursuer_.observe(game, tick_report, *core_.distances);
+    report.omega = pursuer_.processingDegree();
+    const auto prey = static_cast<std::uint32_t>(pursuer_.evader());
+    if (std::find(m.captured.begin(), m.captured.end(), prey) != m.captured.end()) {
+      tying_.recordCapture(prey, pursuer_.group());  // eq. (3), on the group that captured
+      pursuer_.endRole();
+    }
+    return report;
+  }
+
+  void answer(const protocol::WorldStateMsg& m, const world::Game&, const WorldReport& report,
+              Clock::time_point now) override {
+    if (!agreement_started_ || agreement_.epoch() != m.task_epoch)
+      startAgreement(m, now);
+    else
+      loseWhoLeftTheGrid(m, now);
+    pending_ = m;
+    pending_report_ = report;
+    tryAct(now);
+  }
+
+  void onPeer(const protocol::Message& message, Clock::time_point now) override {
+    if (auto* status = std::get_if<protocol::AgentStatusMsg>(&message)) {
+      // Evaders' heartbeats are for the world; they stop here, before any coalition logic. Only an agent
+      // that joined the run plays it; one still claiming an id or waiting for the world does not.
+      if (status->agent_id != core_.id && core_.isPursuer(status->agent_id) &&
+          status->stage == protocol::AgentStage::kJoined)
+        heard(status->agent_id, now);
+    } else {  // the coalition topics; the agreement keeps those of an epoch it has not begun
+      const std::uint32_t sender = protocol::keyOf(message);
+      if (!core_.isPursuer(sender))
+        return core_.refuse("a coalition message from an id that is not a pursuer of the scenario",
+                            "id " + std::to_string(sender));
+      if (core_.options.heartbeats && sender != core_.id) heard(sender, now);  // any message renews the lease
+      const auto t = AgentCore::ms(now);
+      if (auto* a = std::get_if<protocol::SkillAdvertMsg>(&message))
+        publish(agreement_.onAdvert(*a, t), now);
+      else if (auto* p = std::get_if<protocol::RoleProposalMsg>(&message))
+        publish(agreement_.onProposal(*p, t), now);
+      else if (auto* c = std::get_if<protocol::RoleCommitMsg>(&message))
+        publish(agreement_.onCommit(*c, t), now);
+    }
+    tryAct(now);
+  }
+
+  void tick(Clock::time_point now) override {
+    expireLeases(now);
+    if (agreement_started_) publish(agreement_.onTimer(AgentCore::ms(now)), now);
+    tryAct(now);
+  }
+
+ private:
+  void publish(const coordinator::AgreementOutput& out, Clock::time_point now) {
+    for (const auto& why : out.rejected)
+      core_.refuse("a coalition message breaking the agreement's rules", why);
+    if (out.advert) core_.bus.publish(*out.advert);
+    if (out.proposal) core_.bus.publish(*out.proposal);
+    if (out.commit) core_.bus.publish(*out.commit);
+    if (out.advert || out.proposal || out.commit) core_.last_peer_write = core_.last_write = now;
+    if (out.decided) {
+      const auto& d = *agreement_.decision();
+      spdlog::info("agent {}: committed epoch {} round {} (view of {}): {}", core_.id, d.epoch, d.round,
+                   d.view.size(),
+                   d.evader < 0 ? std::string("no role") : "pursue evader " + std::to_string(d.evader));
+    }
+    const bool open = agreement_.phase() == coordinator::AgreementPhase::kAdvertised ||
+                      agreement_.phase() == coordinator::AgreementPhase::kProposed;
+    if (open && !agreement_open_) grantLeases(now);  // the agreement (re)opens: one lease for everyone
+    agreement_open_ = open;
+  }
+
+  // Every pursuer on the grid gets a lease from now: it was silent while the coalition held, as it should.
+  void grantLeases(Clock::time_point now) {
+    for (std::uint32_t p : grid_pursuers_)
+      if (p != core_.id) peers_.grant(p, now);
+  }
+
+  // Any message of a pursuer proves it alive; one on the grid that the agreement had given up on is back.
+  void heard(std::uint32_t peer, Clock::time_point now) {
+    peers_.renew(peer, now);
+    if (agreement_started_ && grid_pursuers_.count(peer) && !agreement_.isLive(peer))
+      publish(agreement_.onPeerAlive(peer, AgentCore::ms(now)), now);
+  }
+
+  void startAgreement(const protocol::WorldStateMsg& m, Clock::time_point now) {
+    const world::Scenario& sc = core_.scenario;
+    coordinator::EpochInputs in;
+    in.epoch = m.task_epoch;
+    in.width = sc.grid.width();
+    in.height = sc.grid.height();
+    in.weights = {sc.coalition.weight_omega, sc.coalition.weight_dist, sc.coalition.weight_tying};
+    for (const auto& pose : m.agents) {
+      if (!core_.roles.count(pose.agent_id)) continue;
+      if (core_.isPursuer(pose.agent_id))
+        in.pursuers[pose.agent_id] = {pose.x, pose.y};
+      else
+        in.evaders.push_back({pose.agent_id, {pose.x, pose.y}, core_.required.at(pose.agent_id)});
+    }
+    coordinator::OwnSkills own{pursuer_.skills().tasks_achieved, pursuer_.skills().tasks_affected, {}};
+    for (const auto& t : tying_.entries())
+      if (std::binary_search(t.pursuers.begin(), t.pursuers.end(), core_.id)) own.tying.push_back(t);
+    agreement_started_ = true;
+    agreement_open_ = false;       // so that publish() grants the leases of the new epoch
+    std::set<std::uint32_t> live;  // the pursuers on the grid: the world hears them (DESIGN §5)
+    for (const auto& [pid, cell] : in.pursuers) live.insert(pid);
+    grid_pursuers_ = live;
+    publish(agreement_.start(in, own, live, AgentCore::ms(now)), now);
+  }
+
+  // A pursuer of the epoch missing from the world state has been lost by the world (DESIGN §7): a decided
+  // member of it reopens the epoch, so that a spare pursuer can take its place.
+  void loseWhoLeftTheGrid(const protocol::WorldStateMsg& m, Clock::time_point now) {
+    std::set<std::uint32_t> grid;
+    for (const auto& pose : m.agents)
+      if (core_.isPursuer(pose.agent_id)) grid.insert(pose.agent_id);
+    std::vector<std::uint32_t> left;
+    for (std::uint32_t p : grid_pursuers_)
+      if (!grid.count(p)) left.push_back(p);
+    grid_pursuers_ = std::move(grid);
+    for (std::uint32_t p : left) {
+      spdlog::warn("agent {}: pursuer {} left the grid (lost by the world)", core_.id, p);
+      peers_.drop(p);
+      publish(agreement_.onPeerLost(p, AgentCore::ms(now)), now);
+    }
+  }
+
+  // Answers the pending state once the coalition of its epoch is committed.
+  void tryAct(Clock::time_point now) {
+    if (!pending_ || !agreement_.decision() || agreement_.epoch() != pending_->task_epoch) return;
+    const auto& d = *agreement_.decision();
+    pursuer_.setRole(d.evader, d.members, d.coalition.groups);
+    const world::Game& game = core_.gameOf(*pending_);
+    core_.sendIntent(pending_->tick, pursuer_.decide(game, *core_.distances), group(), pending_report_, now);
+    pending_.reset();
+  }
+
+  // While the agreement is open, a pursuer silent for longer than the lease is lost to it.
+  void expireLeases(Clock::time_point now) {
+    for (std::uint32_t peer : peers_.expire(now)) {
+      if (!agreement_open_) continue;
+      spdlog::warn("agent {}: pursuer {} lost (silent for longer than the {} ms lease)", core_.id, peer,
+                   core_.options.lease.count());
+      publish(agreement_.onPeerLost(peer, AgentCore::ms(now)), now);
+    }
+  }
+
+  AgentCore& core_;
+  agents::PursuerAgent pursuer_;
+  coordinator::Agreement agreement_;
+  coordinator::TyingTable tying_;
+  LeaseTable<std::uint32_t> peers_;        // the other pursuers' leases
+  std::set<std::uint32_t> grid_pursuers_;  // pursuers on the grid in the last world state answered
+  bool agreement_started_ = false;
+  bool agreement_open_ = false;                     // the agreement is not decided (leases count)
+  std::optional<protocol::WorldStateMsg> pending_;  // a state to answer once the coalition is committed
+  WorldReport pending_report_;
+};
+
+}  // namespace
+
+std::unique_ptr<AgentRole> makeEvaderRole(AgentCore& core, const world::EvaderSpec& evader) {
+  return std::make_unique<EvaderRole>(core, evader);
+}
+std::unique_ptr<AgentRole> makePursuerRole(AgentCore& core) { return std::make_unique<PursuerRole>(core); }
+
+}  // namespace pursuit::runtime
