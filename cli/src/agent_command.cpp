@@ -128,8 +128,8 @@ class AgentProcess {
         heartbeat_(args.liveness.heartbeat_ms) {}
 
   int run() {
-    for (;
-         ;) {  // once, unless an `--id auto` id turns out to be held by another process before the run starts
+    // Once, unless an `--id auto` id turns out to be held by another process before the run starts.
+    for (;;) {
       if (Exit exit = takeId()) return *exit;
       if (Exit exit = awaitMap()) return *exit;
       const auto& world_map = std::get<protocol::GridMapMsg>(map_->message);

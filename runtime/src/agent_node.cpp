@@ -1,3 +1,5 @@
+// AgentNode (agent_node.hpp): the intake common to both roles (the world's map and states, heartbeats, an
+// id played twice) over its AgentRole (agent_roles.hpp), and GameCache. One thread drives a node.
 #include "pursuit/runtime/agent_node.hpp"
 
 #include <spdlog/spdlog.h>
