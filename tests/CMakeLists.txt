@@ -87,6 +87,7 @@ pursuit_unit_test(runtime_tests
   runtime/agent_liveness_test.cpp
   runtime/lost_agents_test.cpp
   runtime/world_timing_test.cpp
+  runtime/lease_table_test.cpp
 )
 # What a sample must be to be read (refusalOf); the memory bus and the DDS backends' Inbox with writers on
 # other threads (ThreadSanitizer in build/tsan).
