@@ -14,6 +14,7 @@ add_library(pursuit_runtime
   src/intent_check.cpp
   src/tick_intents.cpp
   src/agent_node.cpp
+  src/agent_roles.cpp
   src/joining.cpp
 )
 add_library(pursuit::runtime ALIAS pursuit_runtime)

@@ -108,6 +108,7 @@ pursuit_unit_test(runtime_tests
   runtime/lost_agents_test.cpp
   runtime/world_timing_test.cpp
   runtime/trace_test.cpp
+  runtime/lease_table_test.cpp
 )
 target_link_libraries(runtime_tests PRIVATE pursuit_test_in_process)
 # What a sample must be to be read (refusalOf); the memory bus and the DDS backends' Inbox with writers on
