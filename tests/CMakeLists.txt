@@ -88,7 +88,7 @@ pursuit_unit_test(runtime_tests
   runtime/lost_agents_test.cpp
   runtime/world_timing_test.cpp
 )
-# What a sample must be to be read (refusalOf); the memory bus and the DDS backends' Inbox with writers on
+# What a sample must be to be read (wellFormed); the memory bus and the DDS backends' Inbox with writers on
 # other threads (ThreadSanitizer in build/tsan).
 pursuit_unit_test(bus_tests dds/validate_test.cpp dds/bus_threads_test.cpp)
 pursuit_unit_test(cli_tests

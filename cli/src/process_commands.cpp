@@ -301,7 +301,7 @@ int runAgent(const AgentArgs& args) {
   std::optional<dds::Delivery> map;
   auto keep = [&](dds::Delivery d) {
     const bool is_map = std::holds_alternative<protocol::GridMapMsg>(d.message);
-    if (is_map && !dds::refusalOf(d.message) && (!map || map->sender == d.sender)) map = std::move(d);
+    if (is_map && dds::wellFormed(d.message).ok() && (!map || map->sender == d.sender)) map = std::move(d);
     else keepEarly(early, std::move(d));
   };
 
@@ -323,13 +323,13 @@ int runAgent(const AgentArgs& args) {
         bus.receiveAll(dds::Clock::now() + kPoll, batch);
         const auto now = dds::Clock::now();
         for (dds::Delivery& d : batch) {
-          if (auto* st = std::get_if<protocol::AgentStatusMsg>(&d.message); st && !dds::refusalOf(d.message))
+          if (auto* st = std::get_if<protocol::AgentStatusMsg>(&d.message); st && dds::wellFormed(d.message).ok())
             claim.handle(*st, now);
-          if (auto* ws = std::get_if<protocol::WorldStateMsg>(&d.message); ws && !dds::refusalOf(d.message))
+          if (auto* ws = std::get_if<protocol::WorldStateMsg>(&d.message); ws && dds::wellFormed(d.message).ok())
             claim.handle(*ws);
           keep(std::move(d));
         }
-        if (auto announcement = claim.poll(dds::Clock::now())) bus.publish(*announcement);
+        if (auto announcement = claim.poll(dds::Clock::now())) (void)bus.publish(*announcement);
       }
       if (stopRequested()) return 130;
       if (!claim.error().empty()) {
@@ -380,7 +380,7 @@ int runAgent(const AgentArgs& args) {
         return kExitNoWorld;
       }
       if (now >= next_heartbeat) {
-        bus.publish(waiting);
+        (void)bus.publish(waiting);
         next_heartbeat = now + heartbeat;
       }
       if (now >= next_note) {
@@ -397,7 +397,7 @@ int runAgent(const AgentArgs& args) {
       std::cerr << "pursuit agent " << id << ": refusing to join the run: " << settings.error().message << "\n";
       waiting.stage = protocol::AgentStage::kRefused;  // so that the world's report names this agent and why
       for (int i = 0; i < 5 && !stopRequested(); ++i) {  // best effort: five heartbeats, a heartbeat apart
-        bus.publish(waiting);
+        (void)bus.publish(waiting);
         const auto next = dds::Clock::now() + heartbeat;
         while (dds::Clock::now() < next) bus.receive(next);
       }

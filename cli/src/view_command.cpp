@@ -45,9 +45,9 @@ int runView(const ViewArgs& args) {
     auto d = bus.value()->receive(std::min(deadline, dds::Clock::now() + std::chrono::milliseconds(100)));
     if (!d) continue;
     const protocol::Message* m = &d->message;
-    if (auto why = dds::refusalOf(*m)) {
-      refusals.refuse(d->sender, "a malformed " + std::string(protocol::topicName(protocol::topicOf(*m))) + " sample", *why,
-                      dds::Clock::now());
+    if (Status valid = dds::wellFormed(*m); !valid) {
+      refusals.refuse(d->sender, "a malformed " + std::string(protocol::topicName(protocol::topicOf(*m))) + " sample",
+                      valid.error().message, dds::Clock::now());
       continue;
     }
     if (std::holds_alternative<protocol::GridMapMsg>(*m) && !world) world = d->sender;

@@ -6,7 +6,7 @@
 namespace pursuit::dds::cyclonedds {
 namespace {
 
-// Points a C sequence at `v` (checked against the IDL bound by refusalOf before it gets here); the sequence
+// Points a C sequence at `v` (checked against the IDL bound by wellFormed before it gets here); the sequence
 // does not own the buffer.
 template <typename Seq, typename T>
 void point(Seq& s, std::vector<T>& v) {
@@ -94,7 +94,7 @@ Message fromWire(const pursuit_WorldState& w) {
     m.agents.push_back({p.agent_id, p.role, p.x, p.y, p.group});
   }
   m.run_id = w.run_id;
-  m.phase = static_cast<Phase>(w.phase);  // an unknown phase is refused by refusalOf
+  m.phase = static_cast<Phase>(w.phase);  // an unknown phase is refused by wellFormed
   m.captured = copyOf(w.captured);
   m.refused = copyOf(w.refused);
   m.epoch_start_tick = w.epoch_start_tick;

@@ -11,10 +11,10 @@
 #include <mutex>
 #include <cstdlib>
 
-#include "../src/inbox.hpp"
+#include "../src/dds_backend.hpp"
 #include "convert.hpp"
-#include "pursuit/dds/dds_bus.hpp"
-#include "pursuit/dds/validate.hpp"
+#include "owned.hpp"
+#include "pursuit/dds/qos.hpp"
 
 namespace pursuit::dds {
 using namespace protocol;  // NOLINT(google-build-using-namespace): the messages this backend carries
@@ -30,28 +30,25 @@ template <> struct Descriptor<pursuit_RoleProposal> { static const dds_topic_des
 template <> struct Descriptor<pursuit_RoleCommit> { static const dds_topic_descriptor_t* get() { return &pursuit_RoleCommit_desc; } };
 template <> struct Descriptor<pursuit_AgentStatus> { static const dds_topic_descriptor_t* get() { return &pursuit_AgentStatus_desc; } };
 
-// DESIGN §7: reliable except the heartbeat; transient-local for map, state and the coalition topics;
-// keep-last 1 (per key).
-dds_qos_t* qosFor(Topic t, bool reader) {
-  dds_qos_t* q = dds_create_qos();
-  const bool reliable = t != Topic::kStatus;
-  const bool transient = t != Topic::kIntent && t != Topic::kStatus;
-  dds_qset_reliability(q, reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT, DDS_SECS(1));
-  dds_qset_durability(q, transient ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
-  // Writers keep the last sample per key; readers a few, so that a second writer of the same key (a stale
-  // or a hostile one) cannot push an agent's own sample out before the listener takes it.
-  // The world's topics (one instance each, and any participant may write them) keep more: a flood of a
-  // stranger's states must outrun the listener by 256 samples to push the world's out.
-  const bool world = t == Topic::kMap || t == Topic::kState;
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, reader ? (world ? 256 : 16) : 1);
-  if (reader) dds_qset_ignorelocal(q, DDS_IGNORELOCAL_PARTICIPANT);  // own messages are not delivered back
+using cyclonedds::Entity;
+using cyclonedds::QosPtr;
+
+// qosOf(t) (qos.hpp) for a writer or a reader.
+QosPtr qosFor(Topic t, bool reader) {
+  QosPtr q(dds_create_qos());
+  const TopicQos topic = qosOf(t);
+  dds_qset_reliability(q.get(), topic.reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
+                       DDS_SECS(1));
+  dds_qset_durability(q.get(),
+                      topic.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, reader ? topic.reader_depth : topic.writer_depth);
+  if (reader) dds_qset_ignorelocal(q.get(), DDS_IGNORELOCAL_PARTICIPANT);  // own messages are not delivered
   return q;
 }
 
-std::string why(dds_return_t rc) { return dds_strretcode(rc); }
-
 // The project's defaults, then CYCLONEDDS_URI, then the profile, then the command's network options
-// (network.hpp), so that each later source wins: reliable writers heartbeat every 50 ms while data is
+// (network.hpp), so that each later source wins: reliable writers heartbeat every kHeartbeatPeriod (qos.hpp)
+// while data is
 // unacknowledged, as the Fast DDS backend's do (Cyclone's default of 100 ms doubles the repair time of a
 // lost sample; at 10 % loss a lockstep tick waits on one most of the time), a reader asks for what it
 // misses 10 ms after a heartbeat (default 100 ms) and asks again after 200 ms when the repair itself was
@@ -70,7 +67,8 @@ std::string configFor(const NetworkConfig& net) {
   }
   auto domain = [](const std::string& body) { return "<CycloneDDS><Domain id=\"any\">" + body + "</Domain></CycloneDDS>"; };
   std::string sources = domain(
-      "<Internal><HeartbeatInterval>50ms</HeartbeatInterval><NackDelay>10ms</NackDelay>"
+      "<Internal><HeartbeatInterval>" + std::to_string(kHeartbeatPeriod.count()) +
+      "ms</HeartbeatInterval><NackDelay>10ms</NackDelay>"
       "<AutoReschedNackDelay>200ms</AutoReschedNackDelay></Internal>");
   if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri && *uri) sources += std::string(",") + uri;
   if (!net.profile.empty()) sources += ",file://" + net.profile;
@@ -109,52 +107,51 @@ void applySecurity(const SecurityFiles& files, dds_qos_t* qos) {
   dds_qset_prop(qos, "dds.sec.access.permissions", file(files.permissions).c_str());
 }
 
-class CycloneDdsBus final : public Bus {
+class CycloneDdsBus final : public detail::DdsBackend {
  public:
-  CycloneDdsBus() {
+  CycloneDdsBus() : DdsBackend("cyclonedds") {
     for (auto& c : contexts_) c.inbox = &inbox_;
   }
-  ~CycloneDdsBus() override {
-    if (participant_ > 0) dds_delete(participant_);
-    if (domain_ > 0) dds_delete(domain_);
-  }
 
-  std::optional<std::string> open(const DdsOptions& options) {
+  Status open(const DdsOptions& options) override {
     check_writes_ = options.check_writes;
     const std::string config = configFor(options.network);
-    domain_ = dds_create_domain(static_cast<dds_domainid_t>(options.domain), config.c_str());
-    if (domain_ < 0)
-      return "Cyclone DDS refused the configuration of domain " + std::to_string(options.domain) + " (" + why(domain_) +
-             "; its errors are printed above): " + config;
-    dds_qos_t* pq = dds_create_qos();
-    dds_qset_entity_name(pq, options.name.empty() ? "pursuit" : options.name.c_str());
-    applySecurity(options.security, pq);
-    participant_ = dds_create_participant(static_cast<dds_domainid_t>(options.domain), pq, nullptr);
-    dds_delete_qos(pq);
-    if (participant_ < 0)
-      return "Cyclone DDS refused to create a participant on domain " + std::to_string(options.domain) + ": " +
-             why(participant_) +
-             (options.security.enabled() ? " (with --secure: its security errors are printed above)" : "");
-    if (auto e = add<pursuit_GridMap>(Topic::kMap, options)) return e;
-    if (auto e = add<pursuit_WorldState>(Topic::kState, options)) return e;
-    if (auto e = add<pursuit_MoveIntent>(Topic::kIntent, options)) return e;
-    if (auto e = add<pursuit_SkillAdvert>(Topic::kAdvert, options)) return e;
-    if (auto e = add<pursuit_RoleProposal>(Topic::kProposal, options)) return e;
-    if (auto e = add<pursuit_RoleCommit>(Topic::kCommit, options)) return e;
-    if (auto e = add<pursuit_AgentStatus>(Topic::kStatus, options)) return e;
-    return std::nullopt;
+    const std::string domain = std::to_string(options.domain);
+    auto created = cyclonedds::own(dds_create_domain(static_cast<dds_domainid_t>(options.domain),
+                                                     config.c_str()),
+                                   "Cyclone DDS refused the configuration of domain " + domain + " (",
+                                   "; its errors are printed above): " + config);
+    if (!created) return created.error();
+    domain_ = std::move(created).value();
+    QosPtr pq(dds_create_qos());
+    dds_qset_entity_name(pq.get(), options.name.empty() ? "pursuit" : options.name.c_str());
+    applySecurity(options.security, pq.get());
+    created = cyclonedds::own(
+        dds_create_participant(static_cast<dds_domainid_t>(options.domain), pq.get(), nullptr),
+        "Cyclone DDS refused to create a participant on domain " + domain + ": ",
+        options.security.enabled() ? " (with --secure: its security errors are printed above)" : "");
+    if (!created) return created.error();
+    participant_ = std::move(created).value();
+    Status added = add<pursuit_GridMap>(Topic::kMap, options);
+    if (added) added = add<pursuit_WorldState>(Topic::kState, options);
+    if (added) added = add<pursuit_MoveIntent>(Topic::kIntent, options);
+    if (added) added = add<pursuit_SkillAdvert>(Topic::kAdvert, options);
+    if (added) added = add<pursuit_RoleProposal>(Topic::kProposal, options);
+    if (added) added = add<pursuit_RoleCommit>(Topic::kCommit, options);
+    if (added) added = add<pursuit_AgentStatus>(Topic::kStatus, options);
+    return added;
   }
 
-  bool publish(const Message& message) override {
-    if (auto why = check_writes_ ? refusalOf(message) : std::nullopt) {
-      spdlog::error("cyclonedds: not publishing on {}: {}", topicName(topicOf(message)), *why);
-      return false;
-    }
+  void flush(std::chrono::milliseconds timeout) override {
+    for (const Entity& w : writers_)
+      if (w) dds_wait_for_acks(w.get(), DDS_MSECS(timeout.count()));
+  }
+
+ private:
+  bool writes(Topic t) const override { return static_cast<bool>(writers_[static_cast<std::size_t>(t)]); }
+
+  Status write(const Message& message) override {
     const auto t = static_cast<std::size_t>(topicOf(message));
-    if (writers_[t] <= 0) {
-      spdlog::warn("cyclonedds: no writer on {} (not in DdsOptions::writes)", topicName(topicOf(message)));
-      return false;
-    }
     dds_return_t rc = DDS_RETCODE_OK;
     std::visit(
         [&](const auto& m) {
@@ -168,28 +165,18 @@ class CycloneDdsBus final : public Bus {
           else rc = write<cyclonedds::AgentStatusWire>(t, m);
         },
         message);
-    if (rc != DDS_RETCODE_OK) spdlog::warn("cyclonedds: write on {} failed: {}", topicName(topicOf(message)), why(rc));
-    return rc == DDS_RETCODE_OK;
+    const std::string topic(topicName(topicOf(message)));
+    Status written = cyclonedds::check(rc, "cyclonedds: write on " + topic + " failed: ");
+    if (!written) spdlog::warn("{}", written.error().message);
+    return written;
   }
 
-  std::optional<Delivery> receive(Clock::time_point deadline) override { return inbox_.pop(deadline); }
-  std::size_t receiveAll(Clock::time_point deadline, std::vector<Delivery>& out) override {
-    return inbox_.popAll(deadline, out);
-  }
-  std::string vendor() const override { return ddsVendor(); }
-  void flush(std::chrono::milliseconds timeout) override {
-    for (dds_entity_t w : writers_)
-      if (w > 0) dds_wait_for_acks(w, DDS_MSECS(timeout.count()));
-  }
-
- private:
   template <typename Wire, typename M>
   dds_return_t write(std::size_t t, const M& m) {
     Wire wire;
     cyclonedds::toWire(m, wire);
-    return dds_write(writers_[t], &wire.sample);
+    return dds_write(writers_[t].get(), &wire.sample);
   }
-
   // What a reader's listener needs: the inbox, and the participant of each writer it has read from (the
   // sample info names a writer by a local instance handle; its GUID takes a look-up, done once a writer).
   struct ReaderContext {
@@ -229,55 +216,54 @@ class CycloneDdsBus final : public Bus {
   }
 
   template <typename C>
-  std::optional<std::string> add(Topic t, const DdsOptions& options) {
+  Status add(Topic t, const DdsOptions& options) {
     // Not even the topic when this endpoint neither reads nor writes it: under DDS Security a topic outside
     // the permissions is refused.
-    if (!options.writes.has(t) && !options.topics.has(t)) return std::nullopt;
+    if (!options.writes.has(t) && !options.topics.has(t)) return {};
     const auto i = static_cast<std::size_t>(t);
     const std::string name(topicName(t));
-    const dds_entity_t topic = dds_create_topic(participant_, Descriptor<C>::get(), name.c_str(), nullptr, nullptr);
-    if (topic < 0) return "Cyclone DDS refused to create topic " + name + ": " + why(topic);
+    auto topic = cyclonedds::own(
+        dds_create_topic(participant_.get(), Descriptor<C>::get(), name.c_str(), nullptr, nullptr),
+        "Cyclone DDS refused to create topic " + name + ": ");
+    if (!topic) return topic.error();
+    topics_[i] = std::move(topic).value();
     if (options.writes.has(t)) {
-      dds_qos_t* wq = qosFor(t, false);
-      writers_[i] = dds_create_writer(participant_, topic, wq, nullptr);
-      dds_delete_qos(wq);
-      if (writers_[i] < 0)
-        return "Cyclone DDS refused to create a writer on " + name + ": " + why(writers_[i]) +
-               (options.security.enabled() ? " (the permissions do not let this identity publish it)" : "");
+      auto writer = cyclonedds::own(
+          dds_create_writer(participant_.get(), topics_[i].get(), qosFor(t, false).get(), nullptr),
+          "Cyclone DDS refused to create a writer on " + name + ": ",
+          options.security.enabled() ? " (the permissions do not let this identity publish it)" : "");
+      if (!writer) return writer.error();
+      writers_[i] = std::move(writer).value();
     }
     if (options.topics.has(t)) {
-      dds_listener_t* listener = dds_create_listener(&contexts_[i]);
-      dds_lset_data_available(listener, &CycloneDdsBus::onData<C>);
-      dds_qos_t* rq = qosFor(t, true);
-      const dds_entity_t reader = dds_create_reader(participant_, topic, rq, listener);
-      dds_delete_qos(rq);
-      dds_delete_listener(listener);
-      if (reader < 0)
-        return "Cyclone DDS refused to create a reader on " + name + ": " + why(reader) +
-               (options.security.enabled() ? " (the permissions do not let this identity subscribe to it)" : "");
+      cyclonedds::ListenerPtr listener(dds_create_listener(&contexts_[i]));
+      dds_lset_data_available(listener.get(), &CycloneDdsBus::onData<C>);
+      auto reader = cyclonedds::own(
+          dds_create_reader(participant_.get(), topics_[i].get(), qosFor(t, true).get(), listener.get()),
+          "Cyclone DDS refused to create a reader on " + name + ": ",
+          options.security.enabled() ? " (the permissions do not let this identity subscribe to it)" : "");
+      if (!reader) return reader.error();
+      readers_[i] = std::move(reader).value();
     }
-    return std::nullopt;
+    return {};
   }
 
-  dds_entity_t domain_ = 0;
-  dds_entity_t participant_ = 0;
-  std::array<dds_entity_t, kTopicCount> writers_{};
-  detail::Inbox inbox_;
-  bool check_writes_ = true;
   // Made with the bus, before Cyclone starts its threads (in open()): what the listeners read of them
   // happens before, through the threads' creation, and not through Cyclone's own (uninstrumented) atomics.
-  // They outlive the readers (the participant is deleted first).
+  // They outlive the readers (declared first, destroyed last).
   std::array<ReaderContext, kTopicCount> contexts_;
+  // Destroyed bottom up: readers, writers, topics, the participant, the domain.
+  Entity domain_;
+  Entity participant_;
+  std::array<Entity, kTopicCount> topics_;
+  std::array<Entity, kTopicCount> writers_;
+  std::array<Entity, kTopicCount> readers_;
 };
 
 }  // namespace
 
 std::string ddsVendor() { return std::string("cyclonedds ") + DDS_VERSION; }
 
-Result<std::unique_ptr<Bus>> makeDdsBus(const DdsOptions& options) {
-  auto bus = std::make_unique<CycloneDdsBus>();
-  if (auto error = bus->open(options)) return Error{*error};
-  return std::unique_ptr<Bus>(std::move(bus));
-}
+std::unique_ptr<detail::DdsBackend> detail::newDdsBackend() { return std::make_unique<CycloneDdsBus>(); }
 
 }  // namespace pursuit::dds

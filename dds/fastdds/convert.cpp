@@ -3,7 +3,7 @@
 #include <algorithm>
 
 namespace pursuit::dds::fastdds {
-// Samples are checked against the IDL's bounds before they are converted (refusalOf): nothing is cut here.
+// Samples are checked against the IDL's bounds before they are converted (wellFormed): nothing is cut here.
 
 ::pursuit::GridMap toWire(const GridMapMsg& m) {
   ::pursuit::GridMap w;
@@ -66,7 +66,7 @@ WorldStateMsg fromWire(const ::pursuit::WorldState& w) {
   m.digest = w.digest();
   for (const auto& p : w.agents()) m.agents.push_back({p.agent_id(), p.role(), p.x(), p.y(), p.group()});
   m.run_id = w.run_id();
-  m.phase = static_cast<Phase>(w.phase());  // an unknown phase is refused by refusalOf
+  m.phase = static_cast<Phase>(w.phase());  // an unknown phase is refused by wellFormed
   m.captured = w.captured();
   m.refused = w.refused();
   m.epoch_start_tick = w.epoch_start_tick();

@@ -1,14 +1,7 @@
 // The Fast DDS 2.9 backend of the bus: one DomainParticipant, a writer and (when subscribed) a reader per
 // topic of DESIGN §7. Listener callbacks run on Fast DDS threads and only convert and enqueue.
-#include <fastdds/dds/domain/DomainParticipant.hpp>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/publisher/Publisher.hpp>
-#include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
@@ -20,14 +13,14 @@
 #include <algorithm>
 #include <array>
 
-#include "../src/inbox.hpp"
+#include "../src/dds_backend.hpp"
 #include "checked_type.hpp"
 #include "convert.hpp"
+#include "owned.hpp"
 #if PURSUIT_FASTDDS_TID_CACHE
 #include "tid_cache.hpp"
 #endif
-#include "pursuit/dds/dds_bus.hpp"
-#include "pursuit/dds/validate.hpp"
+#include "pursuit/dds/qos.hpp"
 
 namespace pursuit::dds {
 using namespace protocol;  // NOLINT(google-build-using-namespace): the messages this backend carries
@@ -35,30 +28,23 @@ namespace {
 
 namespace f = eprosima::fastdds::dds;
 
-// DESIGN §7: every topic reliable except the heartbeat; transient-local for map, state and the coalition
-// topics; keep-last 1 (per key). Writers heartbeat every 50 ms so that late readers get the history at once
-// and a lost sample is repaired soon, unless the profile's default data_writer sets its own period.
-constexpr int kReaderDepth = 16;
-// The world's topics (map, state: one instance each, and any participant may write them) keep more: a
-// flood of a stranger's states must outrun the listener by this many samples to push the world's out.
-constexpr int kWorldReaderDepth = 256;
-
+// qosOf(t) (qos.hpp) on top of the profile's default data_writer and data_reader.
 void applyQos(Topic t, f::DataWriterQos& w, f::DataReaderQos& r) {
-  const bool reliable = t != Topic::kStatus;
-  const bool transient = t != Topic::kIntent && t != Topic::kStatus;
-  w.reliability().kind = reliable ? f::RELIABLE_RELIABILITY_QOS : f::BEST_EFFORT_RELIABILITY_QOS;
+  const TopicQos q = qosOf(t);
+  w.reliability().kind = q.reliable ? f::RELIABLE_RELIABILITY_QOS : f::BEST_EFFORT_RELIABILITY_QOS;
   r.reliability().kind = w.reliability().kind;
-  w.durability().kind = transient ? f::TRANSIENT_LOCAL_DURABILITY_QOS : f::VOLATILE_DURABILITY_QOS;
+  w.durability().kind = q.transient_local ? f::TRANSIENT_LOCAL_DURABILITY_QOS : f::VOLATILE_DURABILITY_QOS;
   r.durability().kind = w.durability().kind;
   w.history().kind = r.history().kind = f::KEEP_LAST_HISTORY_QOS;
-  w.history().depth = 1;
-  // Readers keep a few samples per key, so that a second writer of the same key (a stale or a hostile
-  // one) cannot push an agent's own sample out before the listener takes it.
-  const bool world = t == Topic::kMap || t == Topic::kState;
-  r.history().depth = world ? kWorldReaderDepth : kReaderDepth;
+  w.history().depth = q.writer_depth;
+  r.history().depth = q.reader_depth;
   // Unless a profile set another period (config/fastdds/localhost.xml does: many processes on one host).
-  if (w.reliable_writer_qos().times.heartbeatPeriod == f::DATAWRITER_QOS_DEFAULT.reliable_writer_qos().times.heartbeatPeriod)
-    w.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50'000'000);
+  auto& period = w.reliable_writer_qos().times.heartbeatPeriod;
+  if (period == f::DATAWRITER_QOS_DEFAULT.reliable_writer_qos().times.heartbeatPeriod) {
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(kHeartbeatPeriod).count();
+    period = eprosima::fastrtps::Duration_t(static_cast<int32_t>(ns / 1'000'000'000),
+                                            static_cast<uint32_t>(ns % 1'000'000'000));
+  }
   // No heartbeat piggybacked on every sample: each one makes every reader schedule an acknowledgement, a
   // wake-up of its event thread; the periodic heartbeat above acknowledges in batches.
   w.reliable_writer_qos().disable_heartbeat_piggyback = true;
@@ -66,7 +52,7 @@ void applyQos(Topic t, f::DataWriterQos& w, f::DataReaderQos& r) {
   // drop every agent past the tenth.
   for (auto* limits : {&w.resource_limits(), &r.resource_limits()}) {
     limits->max_instances = 4096;
-    limits->max_samples_per_instance = limits == &r.resource_limits() ? r.history().depth : 1;
+    limits->max_samples_per_instance = limits == &r.resource_limits() ? r.history().depth : w.history().depth;
     limits->max_samples = 4096 * kReaderDepth;
     limits->allocated_samples = 16;
   }
@@ -78,7 +64,7 @@ void applyQos(Topic t, f::DataWriterQos& w, f::DataReaderQos& r) {
 // The command's network options on top of the profile (network.hpp): unicast peers with a participant
 // range large enough for kParticipantsPerAddress processes behind one address, the interface, and a
 // discovery server (a CLIENT of server id 0).
-std::optional<std::string> applyNetwork(const NetworkConfig& net, f::DomainParticipantQos& qos) {
+Status applyNetwork(const NetworkConfig& net, f::DomainParticipantQos& qos) {
   namespace rtps = eprosima::fastrtps::rtps;
   auto& builtin = qos.wire_protocol().builtin;
   auto locator = [](const std::string& address, std::uint32_t port) {
@@ -92,12 +78,12 @@ std::optional<std::string> applyNetwork(const NetworkConfig& net, f::DomainParti
   if (!net.server_address.empty()) {
     rtps::RemoteServerAttributes server;
     if (!eprosima::fastdds::rtps::get_server_client_default_guidPrefix(0, server.guidPrefix))
-      return std::string("Fast DDS has no default GUID prefix for discovery server 0");
+      return Error{"Fast DDS has no default GUID prefix for discovery server 0"};
     server.metatrafficUnicastLocatorList.push_back(locator(net.server_address, net.server_port));
     builtin.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
     builtin.discovery_config.m_DiscoveryServers.push_back(server);
   }
-  if (net.peer_addresses.empty() && net.interface_name.empty()) return std::nullopt;
+  if (net.peer_addresses.empty() && net.interface_name.empty()) return {};
   // The UDP transports get the participant range and the interface; with the built-in transports, they
   // become an explicit UDPv4 transport plus shared memory (what the built-ins are).
   auto& transport = qos.transport();
@@ -113,8 +99,8 @@ std::optional<std::string> applyNetwork(const NetworkConfig& net, f::DomainParti
       if (!net.peer_addresses.empty()) u->maxInitialPeersRange = std::max<std::uint32_t>(u->maxInitialPeersRange, kParticipantsPerAddress);
       if (!net.interface_address.empty()) u->interfaceWhiteList = {net.interface_address};
     }
-  if (!udp) return std::string("the Fast DDS profile has no UDPv4 transport, which --peers and --interface need");
-  return std::nullopt;
+  if (!udp) return Error{"the Fast DDS profile has no UDPv4 transport, which --peers and --interface need"};
+  return {};
 }
 
 // DDS Security (security.hpp) as Fast DDS names it: the builtin PKI-DH authentication, Access-Permissions
@@ -149,8 +135,6 @@ void applySecurity(const SecurityFiles& files, f::DomainParticipantQos& qos) {
              user.end());
 }
 
-class FastDdsBus;
-
 template <typename Wire>
 class Listener final : public f::DataReaderListener {
  public:
@@ -177,15 +161,11 @@ class Listener final : public f::DataReaderListener {
   eprosima::fastrtps::rtps::GuidPrefix_t self_;
 };
 
-class FastDdsBus final : public Bus {
+class FastDdsBus final : public detail::DdsBackend {
  public:
-  ~FastDdsBus() override {
-    if (!participant_) return;
-    participant_->delete_contained_entities();
-    f::DomainParticipantFactory::get_instance()->delete_participant(participant_);
-  }
+  FastDdsBus() : DdsBackend("fastdds") {}
 
-  std::optional<std::string> open(const DdsOptions& options) {
+  Status open(const DdsOptions& options) override {
     check_writes_ = options.check_writes;
 #if PURSUIT_FASTDDS_TID_CACHE
     fastdds::installTidCache();
@@ -201,115 +181,127 @@ class FastDdsBus final : public Bus {
     // unlike load_profiles(), load_XML_profiles_file() fails on a malformed file.
     const NetworkConfig& net = options.network;
     if (!net.profile.empty()) {
-      if (factory->load_XML_profiles_file(net.profile) != ReturnCode_t::RETCODE_OK)
-        return "Fast DDS could not load --dds-profile " + net.profile + " (its XML errors are printed above)";
+      if (Status loaded = fastdds::check(factory->load_XML_profiles_file(net.profile),
+                                         "Fast DDS could not load --dds-profile " + net.profile +
+                                             " (its XML errors are printed above)");
+          !loaded)
+        return loaded;
       factory->set_default_participant_qos(f::PARTICIPANT_QOS_DEFAULT);  // the file's default profile
     }
     f::DomainParticipantQos qos = factory->get_default_participant_qos();
     qos.name(options.name.empty() ? "pursuit" : options.name);
-    if (auto e = applyNetwork(net, qos)) return e;
+    if (Status applied = applyNetwork(net, qos); !applied) return applied;
     applySecurity(options.security, qos);
-    participant_ = factory->create_participant(options.domain, qos);
-    if (!participant_)
-      return "Fast DDS refused to create a participant on domain " + std::to_string(options.domain) +
-             (options.security.enabled() ? " (with --secure: its security errors are printed above)" : "");
-    publisher_ = participant_->create_publisher(f::PUBLISHER_QOS_DEFAULT);
-    subscriber_ = participant_->create_subscriber(f::SUBSCRIBER_QOS_DEFAULT);
-    if (!publisher_ || !subscriber_) return std::string("Fast DDS refused to create a publisher or subscriber");
+    auto participant = fastdds::own(factory->create_participant(options.domain, qos),
+                                    "Fast DDS refused to create a participant on domain " +
+                                        std::to_string(options.domain) +
+                                        (options.security.enabled()
+                                             ? " (with --secure: its security errors are printed above)"
+                                             : ""));
+    if (!participant) return participant.error();
+    participant_ = std::move(participant).value();
+    const std::string refused = "Fast DDS refused to create a publisher or subscriber";
+    auto publisher = fastdds::own<fastdds::PublisherPtr>(
+        participant_->create_publisher(f::PUBLISHER_QOS_DEFAULT), participant_.get(), refused);
+    auto subscriber = fastdds::own<fastdds::SubscriberPtr>(
+        participant_->create_subscriber(f::SUBSCRIBER_QOS_DEFAULT), participant_.get(), refused);
+    if (!publisher) return publisher.error();
+    if (!subscriber) return subscriber.error();
+    publisher_ = std::move(publisher).value();
+    subscriber_ = std::move(subscriber).value();
     const auto self = participant_->guid().guidPrefix;
-    if (auto e = add<::pursuit::GridMap, ::pursuit::GridMapPubSubType>(Topic::kMap, options, self)) return e;
-    if (auto e = add<::pursuit::WorldState, ::pursuit::WorldStatePubSubType>(Topic::kState, options, self)) return e;
-    if (auto e = add<::pursuit::MoveIntent, ::pursuit::MoveIntentPubSubType>(Topic::kIntent, options, self)) return e;
-    if (auto e = add<::pursuit::SkillAdvert, ::pursuit::SkillAdvertPubSubType>(Topic::kAdvert, options, self)) return e;
-    if (auto e = add<::pursuit::RoleProposal, ::pursuit::RoleProposalPubSubType>(Topic::kProposal, options, self)) return e;
-    if (auto e = add<::pursuit::RoleCommit, ::pursuit::RoleCommitPubSubType>(Topic::kCommit, options, self)) return e;
-    if (auto e = add<::pursuit::AgentStatus, ::pursuit::AgentStatusPubSubType>(Topic::kStatus, options, self)) return e;
-    return std::nullopt;
+    namespace w = ::pursuit;  // the generated wire types
+    Status added = add<w::GridMap, w::GridMapPubSubType>(Topic::kMap, options, self);
+    if (added) added = add<w::WorldState, w::WorldStatePubSubType>(Topic::kState, options, self);
+    if (added) added = add<w::MoveIntent, w::MoveIntentPubSubType>(Topic::kIntent, options, self);
+    if (added) added = add<w::SkillAdvert, w::SkillAdvertPubSubType>(Topic::kAdvert, options, self);
+    if (added) added = add<w::RoleProposal, w::RoleProposalPubSubType>(Topic::kProposal, options, self);
+    if (added) added = add<w::RoleCommit, w::RoleCommitPubSubType>(Topic::kCommit, options, self);
+    if (added) added = add<w::AgentStatus, w::AgentStatusPubSubType>(Topic::kStatus, options, self);
+    return added;
   }
 
-  bool publish(const Message& message) override {
-    if (auto why = check_writes_ ? refusalOf(message) : std::nullopt) {
-      spdlog::error("fastdds: not publishing on {}: {}", topicName(topicOf(message)), *why);
-      return false;
-    }
-    const auto t = static_cast<std::size_t>(topicOf(message));
-    if (!writers_[t]) {
-      spdlog::warn("fastdds: no writer on {} (not in DdsOptions::writes)", topicName(topicOf(message)));
-      return false;
-    }
-    return std::visit(
-        [&](const auto& m) {
-          auto wire = fastdds::toWire(m);
-          const bool ok = writers_[t]->write(&wire);
-          if (!ok) spdlog::warn("fastdds: write on {} failed", topicName(topicOf(message)));
-          return ok;
-        },
-        message);
-  }
-
-  std::optional<Delivery> receive(Clock::time_point deadline) override { return inbox_.pop(deadline); }
-  std::size_t receiveAll(Clock::time_point deadline, std::vector<Delivery>& out) override {
-    return inbox_.popAll(deadline, out);
-  }
-  std::string vendor() const override { return ddsVendor(); }
   void flush(std::chrono::milliseconds timeout) override {
     const auto ms = timeout.count();
-    for (auto* w : writers_)
+    for (const auto& w : writers_)
       if (w && w->get_qos().reliability().kind == f::RELIABLE_RELIABILITY_QOS)
         w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<int32_t>(ms / 1000),
                                                                    static_cast<uint32_t>((ms % 1000) * 1000000)));
   }
 
  private:
+  bool writes(Topic t) const override { return writers_[static_cast<std::size_t>(t)] != nullptr; }
+
+  Status write(const Message& message) override {
+    const auto t = static_cast<std::size_t>(topicOf(message));
+    return std::visit(
+        [&](const auto& m) -> Status {
+          auto wire = fastdds::toWire(m);
+          if (writers_[t]->write(&wire)) return {};
+          const std::string topic(topicName(topicOf(message)));
+          spdlog::warn("fastdds: write on {} failed", topic);
+          return Error{"fastdds: write on " + topic + " failed"};
+        },
+        message);
+  }
+
   template <typename Wire, typename PubSub>
-  std::optional<std::string> add(Topic t, const DdsOptions& options, const eprosima::fastrtps::rtps::GuidPrefix_t& self) {
+  Status add(Topic t, const DdsOptions& options, const eprosima::fastrtps::rtps::GuidPrefix_t& self) {
     // Not even the topic when this endpoint neither reads nor writes it: under DDS Security a topic outside
     // the permissions is refused.
-    if (!options.writes.has(t) && !options.topics.has(t)) return std::nullopt;
+    if (!options.writes.has(t) && !options.topics.has(t)) return {};
     const auto i = static_cast<std::size_t>(t);
     f::TypeSupport type(new fastdds::CheckedType<PubSub>());  // a malformed sample is dropped, not thrown
-    if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK)
-      return "Fast DDS refused to register type " + type.get_type_name();
+    if (Status registered = fastdds::check(type.register_type(participant_.get()),
+                                           "Fast DDS refused to register type " + type.get_type_name());
+        !registered)
+      return registered;
     const std::string name(topicName(t));
-    topics_[i] = participant_->create_topic(name, type.get_type_name(), f::TOPIC_QOS_DEFAULT);
-    if (!topics_[i]) return "Fast DDS refused to create topic " + name;
+    auto topic = fastdds::own<fastdds::TopicPtr>(
+        participant_->create_topic(name, type.get_type_name(), f::TOPIC_QOS_DEFAULT), participant_.get(),
+        "Fast DDS refused to create topic " + name);
+    if (!topic) return topic.error();
+    topics_[i] = std::move(topic).value();
     // From the profile's default data_writer (a <times> it sets is kept), else Fast DDS's defaults.
     f::DataWriterQos wq = publisher_->get_default_datawriter_qos();
     f::DataReaderQos rq = subscriber_->get_default_datareader_qos();
     applyQos(t, wq, rq);
     if (options.writes.has(t)) {
-      writers_[i] = publisher_->create_datawriter(topics_[i], wq);
-      if (!writers_[i])
-        return "Fast DDS refused to create a writer on " + name +
-               (options.security.enabled() ? " (the permissions do not let this identity publish it)" : "");
+      auto writer = fastdds::own<fastdds::WriterPtr>(
+          publisher_->create_datawriter(topics_[i].get(), wq), publisher_.get(),
+          "Fast DDS refused to create a writer on " + name +
+              (options.security.enabled() ? " (the permissions do not let this identity publish it)" : ""));
+      if (!writer) return writer.error();
+      writers_[i] = std::move(writer).value();
     }
     if (options.topics.has(t)) {
       listeners_[i] = std::make_unique<Listener<Wire>>(inbox_, self);
-      if (!subscriber_->create_datareader(topics_[i], rq, listeners_[i].get()))
-        return "Fast DDS refused to create a reader on " + name +
-               (options.security.enabled() ? " (the permissions do not let this identity subscribe to it)" : "");
+      auto reader = fastdds::own<fastdds::ReaderPtr>(
+          subscriber_->create_datareader(topics_[i].get(), rq, listeners_[i].get()), subscriber_.get(),
+          "Fast DDS refused to create a reader on " + name +
+              (options.security.enabled() ? " (the permissions do not let this identity subscribe to it)"
+                                          : ""));
+      if (!reader) return reader.error();
+      readers_[i] = std::move(reader).value();
     }
-    return std::nullopt;
+    return {};
   }
 
-  f::DomainParticipant* participant_ = nullptr;
-  f::Publisher* publisher_ = nullptr;
-  f::Subscriber* subscriber_ = nullptr;
-  std::array<f::Topic*, kTopicCount> topics_{};
-  std::array<f::DataWriter*, kTopicCount> writers_{};
+  // Destroyed bottom up: readers (before their listeners), writers, topics, publisher and subscriber, and
+  // the participant last.
+  fastdds::ParticipantPtr participant_;
+  fastdds::PublisherPtr publisher_;
+  fastdds::SubscriberPtr subscriber_;
+  std::array<fastdds::TopicPtr, kTopicCount> topics_;
+  std::array<fastdds::WriterPtr, kTopicCount> writers_;
   std::array<std::unique_ptr<f::DataReaderListener>, kTopicCount> listeners_;
-  detail::Inbox inbox_;
-  bool check_writes_ = true;
+  std::array<fastdds::ReaderPtr, kTopicCount> readers_;
 };
 
 }  // namespace
 
 std::string ddsVendor() { return std::string("fastdds ") + FASTRTPS_VERSION_STR; }
 
-Result<std::unique_ptr<Bus>> makeDdsBus(const DdsOptions& options) {
-  auto bus = std::make_unique<FastDdsBus>();
-  if (auto error = bus->open(options)) return Error{*error};
-  return std::unique_ptr<Bus>(std::move(bus));
-}
+std::unique_ptr<detail::DdsBackend> detail::newDdsBackend() { return std::make_unique<FastDdsBus>(); }
 
 }  // namespace pursuit::dds

@@ -1,4 +1,6 @@
-// Internal to dds/: the queue between vendor listener threads (push) and the owner's loop (pop).
+// Internal to dds/: the receiving end of every bus, between the threads that deliver (vendor listeners,
+// the memory bus's publishers: push) and the owner's loop (pop). Unbounded: on DDS the reader's keep-last
+// depth (qos.hpp) applies before the listener takes a sample; the memory bus delivers at once.
 #pragma once
 
 #include <condition_variable>
@@ -51,9 +53,14 @@ class Inbox {
     queue_.clear();
     return n;
   }
+  // From any thread: how many messages are queued.
+  std::size_t size() const {
+    std::lock_guard lock(mutex_);
+    return queue_.size();
+  }
 
  private:
-  std::mutex mutex_;  // guards queue_
+  mutable std::mutex mutex_;  // guards queue_
   std::condition_variable ready_;
   std::deque<Delivery> queue_;
 };

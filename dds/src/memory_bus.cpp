@@ -1,31 +1,29 @@
+// The in-memory bus (memory_bus.hpp): publish() delivers into the other endpoints' Inbox, the same queue
+// the DDS listeners fill, under the hub's lock so that every endpoint sees one order. Thread-safe.
 #include "pursuit/dds/memory_bus.hpp"
 
-#include "pursuit/dds/validate.hpp"
-
-#include <condition_variable>
-#include <deque>
 #include <map>
 #include <mutex>
+#include <string>
 #include <vector>
+
+#include "inbox.hpp"
+#include "pursuit/dds/qos.hpp"
+#include "pursuit/dds/validate.hpp"
 
 namespace pursuit::dds {
 using namespace protocol;  // NOLINT(google-build-using-namespace): the messages this backend carries
-namespace {
-// Transient-local topics keep their last sample per key for endpoints that join later.
-bool transientLocal(Topic t) { return t != Topic::kIntent && t != Topic::kStatus; }
-}  // namespace
 
 struct MemoryBusHub::Shared {
   struct Endpoint {
     TopicSet topics;
     Sender self;  // its number, as the sender of what it publishes
-    std::deque<Delivery> queue;
-    std::condition_variable ready;
+    detail::Inbox inbox;
   };
-  mutable std::mutex mutex;  // guards everything below
+  mutable std::mutex mutex;  // guards everything below (taken before an endpoint's inbox lock)
   std::vector<Endpoint*> endpoints;
   std::uint32_t connected = 0;  // endpoints ever connected: the next one's number
-  std::map<std::pair<int, std::uint32_t>, Delivery> history;  // (topic, key) → last sample
+  std::map<std::pair<int, std::uint32_t>, Delivery> history;  // (topic, key) → last sample (qosOf)
 };
 
 namespace {
@@ -38,49 +36,36 @@ class MemoryBus final : public Bus {
     std::lock_guard lock(shared_->mutex);
     const std::uint32_t number = ++shared_->connected;  // from 1: an all-zero sender is "unknown"
     for (int b = 0; b < 4; ++b) endpoint_.self.prefix[11 - b] = static_cast<std::uint8_t>(number >> (8 * b));
+    std::vector<Delivery> late;  // the transient-local history, before anything published after it
     for (const auto& [key, m] : shared_->history)
-      if (topics.has(static_cast<Topic>(key.first))) endpoint_.queue.push_back(m);
+      if (topics.has(static_cast<Topic>(key.first))) late.push_back(m);
+    endpoint_.inbox.pushAll(late);
     shared_->endpoints.push_back(&endpoint_);
   }
   ~MemoryBus() override {
     std::lock_guard lock(shared_->mutex);
     std::erase(shared_->endpoints, &endpoint_);
   }
+  MemoryBus(const MemoryBus&) = delete;
+  MemoryBus& operator=(const MemoryBus&) = delete;
 
-  bool publish(const Message& m) override {
-    if (checked_ && refusalOf(m)) return false;  // as the DDS backends do (they also log it)
+  Status publish(const Message& m) override {
     const Topic t = topicOf(m);
+    if (checked_)  // as the DDS backends do (they also log it)
+      if (Status valid = wellFormed(m); !valid)
+        return Error{"not publishing on " + std::string(topicName(t)) + ": " + valid.error().message};
     const Delivery d{m, endpoint_.self};
     std::lock_guard lock(shared_->mutex);
-    if (transientLocal(t)) shared_->history[{static_cast<int>(t), keyOf(m)}] = d;
-    for (auto* e : shared_->endpoints) {
-      if (e == &endpoint_ || !e->topics.has(t)) continue;
-      e->queue.push_back(d);
-      e->ready.notify_one();
-    }
-    return true;
+    if (qosOf(t).transient_local) shared_->history[{static_cast<int>(t), keyOf(m)}] = d;
+    for (auto* e : shared_->endpoints)
+      if (e != &endpoint_ && e->topics.has(t)) e->inbox.push(d);
+    return {};
   }
 
-  std::optional<Delivery> receive(Clock::time_point deadline) override {
-    std::unique_lock lock(shared_->mutex);
-    if (endpoint_.queue.empty() && deadline > Clock::now())  // a deadline already past never sleeps
-      endpoint_.ready.wait_until(lock, deadline, [&] { return !endpoint_.queue.empty(); });
-    if (endpoint_.queue.empty()) return std::nullopt;
-    Delivery m = std::move(endpoint_.queue.front());
-    endpoint_.queue.pop_front();
-    return m;
-  }
-
+  std::optional<Delivery> receive(Clock::time_point deadline) override { return endpoint_.inbox.pop(deadline); }
   std::size_t receiveAll(Clock::time_point deadline, std::vector<Delivery>& out) override {
-    std::unique_lock lock(shared_->mutex);
-    if (endpoint_.queue.empty() && deadline > Clock::now())
-      endpoint_.ready.wait_until(lock, deadline, [&] { return !endpoint_.queue.empty(); });
-    const std::size_t n = endpoint_.queue.size();
-    for (Delivery& m : endpoint_.queue) out.push_back(std::move(m));
-    endpoint_.queue.clear();
-    return n;
+    return endpoint_.inbox.popAll(deadline, out);
   }
-
   std::string vendor() const override { return "memory"; }
 
  private:
@@ -102,7 +87,7 @@ std::unique_ptr<Bus> MemoryBusHub::connectUnchecked(TopicSet topics) {
 std::size_t MemoryBusHub::pending() const {
   std::lock_guard lock(shared_->mutex);
   std::size_t n = 0;
-  for (auto* e : shared_->endpoints) n += e->queue.size();
+  for (auto* e : shared_->endpoints) n += e->inbox.size();
   return n;
 }
 

@@ -107,9 +107,9 @@ struct AgentNode::State {
 
   void publish(const coordinator::AgreementOutput& out, Clock::time_point now) {
     for (const auto& why : out.rejected) refuse("a coalition message breaking the agreement's rules", why);
-    if (out.advert) bus.publish(*out.advert);
-    if (out.proposal) bus.publish(*out.proposal);
-    if (out.commit) bus.publish(*out.commit);
+    if (out.advert) (void)bus.publish(*out.advert);
+    if (out.proposal) (void)bus.publish(*out.proposal);
+    if (out.commit) (void)bus.publish(*out.commit);
     if (out.advert || out.proposal || out.commit) last_peer_write = last_write = now;
     if (out.decided) {
       const auto& d = *agreement.decision();
@@ -150,7 +150,7 @@ struct AgentNode::State {
     m.omega = report.omega;
     m.reward = report.reward;
     m.refused = static_cast<std::uint32_t>(std::min<std::uint64_t>(refusals.total(), UINT32_MAX));
-    bus.publish(m);
+    (void)bus.publish(m);
     last_write = now;
   }
 
@@ -333,7 +333,7 @@ struct AgentNode::State {
     m.scenario_digest = options.scenario_digest;
     m.seed = options.seed;
     if (pursuer) m.heard.assign(live_peers.begin(), live_peers.end());
-    bus.publish(m);
+    (void)bus.publish(m);
     ++heartbeats_sent;
     last_peer_write = last_write = now;
   }
@@ -382,8 +382,9 @@ void AgentNode::handle(const dds::Delivery& delivery, Clock::time_point now) {
   const protocol::Message& message = delivery.message;
   s.from = delivery.sender;
   s.now = now;
-  if (auto why = dds::refusalOf(message))
-    return s.refuse("a malformed " + std::string(protocol::topicName(protocol::topicOf(message))) + " sample", *why);
+  if (Status valid = dds::wellFormed(message); !valid)
+    return s.refuse("a malformed " + std::string(protocol::topicName(protocol::topicOf(message))) + " sample",
+                    valid.error().message);
   const protocol::Topic topic = protocol::topicOf(message);
   if (topic == protocol::Topic::kMap || topic == protocol::Topic::kState) {
     if (!s.world) s.world = delivery.sender;
@@ -435,7 +436,7 @@ std::optional<dds::Sender> AgentNode::world() const { return s_->world; }
 bool AgentNode::fromRunsWorld(const dds::Delivery& d) const {
   const protocol::Topic t = protocol::topicOf(d.message);
   return (t == protocol::Topic::kMap || t == protocol::Topic::kState) && (!s_->world || d.sender == *s_->world) &&
-         !dds::refusalOf(d.message);
+         dds::wellFormed(d.message).ok();
 }
 coordinator::AgreementPhase AgentNode::agreementPhase() const {
   return s_->pursuer ? s_->agreement.phase() : coordinator::AgreementPhase::kIdle;

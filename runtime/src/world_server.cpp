@@ -145,7 +145,7 @@ struct WorldServer::State {
     m.captured = last_report.captured;
     m.refused = last_report.refused;
     m.epoch_start_tick = epoch_start_tick;
-    bus.publish(m);
+    (void)bus.publish(m);
     intents.clear();
     deadline = now + options.intent_timeout;
     last_publish = now;
@@ -513,7 +513,7 @@ void WorldServer::start(Clock::time_point now) {
   map.planner = s_->scenario.planner.kind;
   map.scenario_text = world::scenarioText(s_->scenario);
   map.scenario_digest = s_->scenario_digest;
-  s_->bus.publish(map);
+  (void)s_->bus.publish(map);
   s_->next_map = now + kMapRepeat;
   s_->startup_deadline = now + s_->options.startup;
   if (!s_->options.use_leases) s_->beginEpisode(now);
@@ -523,8 +523,9 @@ void WorldServer::handle(const dds::Delivery& delivery, Clock::time_point now) {
   const protocol::Message& message = delivery.message;
   s_->from = delivery.sender;
   s_->now = now;
-  if (auto why = dds::refusalOf(message))
-    return s_->reject("a malformed " + std::string(protocol::topicName(protocol::topicOf(message))) + " sample", *why);
+  if (Status valid = dds::wellFormed(message); !valid)
+    return s_->reject("a malformed " + std::string(protocol::topicName(protocol::topicOf(message))) + " sample",
+                      valid.error().message);
   if (auto* other = std::get_if<protocol::GridMapMsg>(&message)) return s_->onOtherWorld(*other);
   if (auto* in = std::get_if<protocol::MoveIntentMsg>(&message)) s_->onIntent(*in, now);
   else if (auto* c = std::get_if<protocol::RoleCommitMsg>(&message)) s_->onCommit(*c, now);
@@ -538,7 +539,7 @@ void WorldServer::tick(Clock::time_point now) {
   if (s.stage == State::Stage::kWaitingForAgents) {
     if (now >= s.startup_deadline) return s.refuse(now);
     if (now >= s.next_map && s.presence.anyJoined()) {
-      s.bus.publish(s.map);
+      (void)s.bus.publish(s.map);
       s.next_map = now + kMapRepeat;
     }
     return;
@@ -552,7 +553,7 @@ void WorldServer::tick(Clock::time_point now) {
   }
   if ((s.stage == State::Stage::kRunning || s.stage == State::Stage::kEpisodeOver) && now >= s.next_repeat &&
       now < s.deadline && s.options.use_leases) {
-    s.bus.publish(s.last_state);  // the agents that answered ignore it; one that never read it answers now
+    (void)s.bus.publish(s.last_state);  // the agents that answered ignore it; one that never read it answers now
     s.next_repeat = now + s.options.intent_timeout / 4;
     ++s.repeats;
     spdlog::info("world: tick {} of episode {}: state sent again, intents still missing", s.game->tick(), s.episode);

@@ -51,7 +51,7 @@ TEST(MemoryBusThreads, DeliversEveryMessageOfConcurrentWritersInTheirOrder) {
   std::vector<std::thread> threads;
   for (std::uint32_t w = 0; w < kWriters; ++w)
     threads.emplace_back([&, w] {
-      for (std::uint32_t t = 0; t < kPerWriter; ++t) writers[w]->publish(intent(w, t));
+      for (std::uint32_t t = 0; t < kPerWriter; ++t) (void)writers[w]->publish(intent(w, t));
     });
   std::vector<d::Delivery> received;
   const auto deadline = d::Clock::now() + seconds(30);
@@ -71,7 +71,7 @@ TEST(MemoryBusThreads, EndpointsThatJoinAndLeaveWhileOthersPublishGetTheHistory)
     for (std::uint32_t tick = 0; !stop; ++tick) {
       proto::WorldStateMsg s;
       s.tick = tick;
-      world->publish(proto::Message(s));
+      (void)world->publish(proto::Message(s));
     }
   });
   // Each late joiner first receives the transient-local history: the last state published before it joined.

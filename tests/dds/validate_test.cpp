@@ -1,4 +1,4 @@
-// What a sample must be to be read at all (dds::refusalOf): the IDL's bounds, known enum values, finite
+// What a sample must be to be read at all (dds::wellFormed): the IDL's bounds, known enum values, finite
 // numbers in range. Each rule is broken once, and well-formed samples of every type pass.
 #include <gtest/gtest.h>
 
@@ -34,14 +34,14 @@ proto::WorldStateMsg goodState() {
 
 // The refusal names the field.
 void expectRefused(const proto::Message& m, const std::string& field) {
-  const auto why = d::refusalOf(m);
-  ASSERT_TRUE(why.has_value()) << "expected a refusal naming " << field;
-  EXPECT_NE(why->find(field), std::string::npos) << *why;
+  const pursuit::Status valid = d::wellFormed(m);
+  ASSERT_FALSE(valid.ok()) << "expected a refusal naming " << field;
+  EXPECT_NE(valid.error().message.find(field), std::string::npos) << valid.error().message;
 }
 
 }  // namespace
 
-TEST(RefusalOf, WellFormedSamplesOfEveryTypePass) {
+TEST(WellFormed, WellFormedSamplesOfEveryTypePass) {
   proto::SkillAdvertMsg advert;
   advert.omega = 0.5;
   advert.distances = {{100, 3.0}};
@@ -52,10 +52,10 @@ TEST(RefusalOf, WellFormedSamplesOfEveryTypePass) {
   for (const proto::Message& m : std::vector<proto::Message>{
            goodMap(), goodState(), proto::MoveIntentMsg{3, 1, 2, 4, 100, 1, 0.9, -0.01, 5}, advert,
            proto::RoleProposalMsg{1, 0, 3, 1, 2, 100, {0, 3}}, proto::RoleCommitMsg{1, 0, 3, 1, 2, {0, 3}, 0.4, 9}, status})
-    EXPECT_FALSE(d::refusalOf(m).has_value()) << *d::refusalOf(m);
+    if (const pursuit::Status valid = d::wellFormed(m); !valid) ADD_FAILURE() << valid.error().message;
 }
 
-TEST(RefusalOf, UnknownEnumValuesAreRefusedNotConverted) {
+TEST(WellFormed, UnknownEnumValuesAreRefusedNotConverted) {
   proto::WorldStateMsg state = goodState();
   state.phase = static_cast<proto::Phase>(4);  // the first value past kRefused
   expectRefused(state, "WorldState.phase");
@@ -75,12 +75,12 @@ TEST(RefusalOf, UnknownEnumValuesAreRefusedNotConverted) {
   expectRefused(status, "AgentStatus.role");
 }
 
-TEST(RefusalOf, SequencesOverTheirBoundAreRefusedNotCut) {
+TEST(WellFormed, SequencesOverTheirBoundAreRefusedNotCut) {
   proto::WorldStateMsg state = goodState();
   state.refused.assign(proto::bounds::kAgentIds + 1, 3);
   expectRefused(state, "WorldState.refused");
   state.refused.assign(proto::bounds::kAgentIds, 3);  // at the bound: fine
-  EXPECT_FALSE(d::refusalOf(state).has_value());
+  EXPECT_TRUE(d::wellFormed(state).ok());
   proto::SkillAdvertMsg advert;
   advert.tying = {{100, std::vector<std::uint32_t>(proto::bounds::kMembers + 1, 1), 0.1}};
   expectRefused(advert, "SkillAdvert.tying.pursuers");
@@ -96,7 +96,7 @@ TEST(RefusalOf, SequencesOverTheirBoundAreRefusedNotCut) {
   expectRefused(map, "GridMap.scenario");
 }
 
-TEST(RefusalOf, NumbersMustBeFiniteAndInRange) {
+TEST(WellFormed, NumbersMustBeFiniteAndInRange) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   expectRefused(proto::MoveIntentMsg{3, 1, 2, 1, -1, 1, 1.5, 0, 0}, "MoveIntent.omega");
@@ -115,7 +115,7 @@ TEST(RefusalOf, NumbersMustBeFiniteAndInRange) {
   expectRefused(proto::RoleProposalMsg{1, 0, 3, 1, 2, -2, {3}}, "RoleProposal.evader");
 }
 
-TEST(RefusalOf, AMapMustDescribeItsGrid) {
+TEST(WellFormed, AMapMustDescribeItsGrid) {
   proto::GridMapMsg map = goodMap();
   map.cells.pop_back();
   expectRefused(map, "GridMap.cells");
@@ -135,14 +135,17 @@ TEST(RefusalOf, AMapMustDescribeItsGrid) {
 }
 
 // The writers refuse what the readers would: nothing is cut to fit on the way out either.
-TEST(RefusalOf, APublishThatBreaksTheContractFails) {
+TEST(WellFormed, APublishThatBreaksTheContractFails) {
   d::MemoryBusHub hub;
   auto writer = hub.connect({});
   auto reader = hub.connect(d::TopicSet{}.add(proto::Topic::kState));
   proto::WorldStateMsg bad = goodState();
   bad.captured.assign(proto::bounds::kAgentIds + 1, 100);
-  EXPECT_FALSE(writer->publish(bad));
-  EXPECT_TRUE(writer->publish(goodState()));
+  const pursuit::Status refused = writer->publish(bad);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("WorldState.captured"), std::string::npos) << refused.error().message;
+  EXPECT_NE(refused.error().message.find("pursuit/world/state"), std::string::npos) << refused.error().message;
+  EXPECT_TRUE(writer->publish(goodState()).ok());
   auto got = reader->receive({});
   ASSERT_TRUE(got.has_value());
   EXPECT_EQ(std::get<proto::WorldStateMsg>(got->message).captured.size(), 1u);
@@ -150,7 +153,7 @@ TEST(RefusalOf, APublishThatBreaksTheContractFails) {
   // Each endpoint writes under a sender of its own, never the unknown (all-zero) one.
   EXPECT_TRUE(got->sender.known());
   auto other = hub.connect({});
-  EXPECT_TRUE(other->publish(goodState()));
+  EXPECT_TRUE(other->publish(goodState()).ok());
   auto second = reader->receive({});
   ASSERT_TRUE(second.has_value());
   EXPECT_NE(second->sender, got->sender);

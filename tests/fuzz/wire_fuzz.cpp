@@ -30,7 +30,8 @@ using eprosima::fastrtps::rtps::SerializedPayload_t;
 
 std::optional<std::string> refusal(const proto::Message& m) {
 #ifdef PURSUIT_FUZZ_REFUSAL_OF
-  return d::refusalOf(m);
+  const pursuit::Status valid = d::wellFormed(m);
+  return valid ? std::nullopt : std::optional<std::string>(valid.error().message);
 #else
   if (const auto* s = std::get_if<proto::WorldStateMsg>(&m); s && !proto::knownPhase(s->phase)) return "unknown phase";
   if (const auto* s = std::get_if<proto::AgentStatusMsg>(&m); s && !proto::knownStage(static_cast<std::uint8_t>(s->stage)))

@@ -112,11 +112,11 @@ TEST(UntrustedMessages, BadIntentsAreRefusedAndChangeNothing) {
     ++sent;
     // Each kind once per attacked tick: unknown agent, a past tick, a future tick, a move that is not one,
     // an evader claiming a role; they arrive before the honest intents.
-    attacker.publish(proto::MoveIntentMsg{999, state->episode, state->tick, 1, -1, false, 0, 0});
-    attacker.publish(proto::MoveIntentMsg{3, state->episode, state->tick - 1 > 0 ? state->tick - 2 : 0, 1, -1, false, 0, 0});
-    attacker.publish(proto::MoveIntentMsg{3, state->episode, state->tick + 5, 1, -1, false, 0, 0});
-    attacker.publish(proto::MoveIntentMsg{100, state->episode, state->tick, 9, -1, false, 0, 0});
-    attacker.publish(proto::MoveIntentMsg{101, state->episode, state->tick, 0, 7, true, 0.5, 0});
+    (void)attacker.publish(proto::MoveIntentMsg{999, state->episode, state->tick, 1, -1, false, 0, 0});
+    (void)attacker.publish(proto::MoveIntentMsg{3, state->episode, state->tick - 1 > 0 ? state->tick - 2 : 0, 1, -1, false, 0, 0});
+    (void)attacker.publish(proto::MoveIntentMsg{3, state->episode, state->tick + 5, 1, -1, false, 0, 0});
+    (void)attacker.publish(proto::MoveIntentMsg{100, state->episode, state->tick, 9, -1, false, 0, 0});
+    (void)attacker.publish(proto::MoveIntentMsg{101, state->episode, state->tick, 0, 7, true, 0.5, 0});
   });
   ASSERT_TRUE(run.world->finished());
   EXPECT_GT(sent, 5);
@@ -140,14 +140,14 @@ TEST(UntrustedMessages, ForgedCoalitionMessagesAreRefusedAndChangeNothing) {
     lie.tasks_achieved = lie.tasks_affected = 50;
     lie.omega = 1.0;
     for (auto& dist : lie.distances) dist.distance = 0.0;
-    attacker.publish(lie);
+    (void)attacker.publish(lie);
     proto::SkillAdvertMsg from_evader = *advert;
     from_evader.agent_id = 100;
-    attacker.publish(from_evader);
+    (void)attacker.publish(from_evader);
     proto::SkillAdvertMsg unknown = *advert;
     unknown.agent_id = 4242;
-    attacker.publish(unknown);
-    attacker.publish(proto::RoleCommitMsg{advert->epoch, 0, 5, 1, 2, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9}, 0.9});
+    (void)attacker.publish(unknown);
+    (void)attacker.publish(proto::RoleCommitMsg{advert->epoch, 0, 5, 1, 2, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9}, 0.9});
   });
   ASSERT_TRUE(attacked);
   ASSERT_TRUE(run.world->finished());
@@ -185,10 +185,10 @@ TEST(UntrustedMessages, WorldSamplesFromAStrangerAreRefusedAndChangeNothing) {
     proto::WorldStateMsg forged = *state;
     forged.tick += 1;
     for (auto& a : forged.agents) a.x = static_cast<std::int16_t>(a.x > 0 ? a.x - 1 : a.x + 1);
-    attacker.publish(forged);
+    (void)attacker.publish(forged);
     proto::WorldStateMsg over = *state;
     over.phase = proto::Phase::kRunOver;
-    attacker.publish(over);
+    (void)attacker.publish(over);
     proto::GridMapMsg second;
     second.width = static_cast<std::uint16_t>(run.scenario.grid.width());
     second.height = static_cast<std::uint16_t>(run.scenario.grid.height());
@@ -197,7 +197,7 @@ TEST(UntrustedMessages, WorldSamplesFromAStrangerAreRefusedAndChangeNothing) {
     second.coalition = "yamam";
     second.planner = "shortest";
     second.run_id = 77;
-    attacker.publish(second);
+    (void)attacker.publish(second);
   });
   ASSERT_TRUE(run.world->finished());
   EXPECT_GE(attacked, 10);
@@ -227,11 +227,11 @@ TEST(UntrustedMessages, MalformedSamplesAreRefusedNotConverted) {
   const int attacked = attackEveryFifthTick(run, [&](const proto::WorldStateMsg* state, d::Bus& attacker) {
     proto::WorldStateMsg bad = *state;
     bad.phase = static_cast<proto::Phase>(7);
-    attacker.publish(bad);
+    (void)attacker.publish(bad);
     bad = *state;
     bad.captured.assign(proto::bounds::kAgentIds + 1, 100);
-    attacker.publish(bad);
-    attacker.publish(proto::MoveIntentMsg{3, state->episode, state->tick, 1, -1, 7, 0.5, 0});
+    (void)attacker.publish(bad);
+    (void)attacker.publish(proto::MoveIntentMsg{3, state->episode, state->tick, 1, -1, 7, 0.5, 0});
   });
   ASSERT_TRUE(run.world->finished());
   EXPECT_GE(attacked, 10);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "pursuit/core/result.hpp"
 #include "pursuit/protocol/messages.hpp"
 
 namespace pursuit::dds {
@@ -45,12 +46,13 @@ struct Delivery {
 class Bus {
  public:
   virtual ~Bus() = default;
-  // Publishes on the message's topic. Thread-safe. False when the transport refused (logged by the backend)
-  // or the message breaks the IDL's bounds or enums (refusalOf, logged): nothing is cut to fit.
-  virtual bool publish(const protocol::Message& message) = 0;
+  // Publishes on the message's topic. Thread-safe. An Error naming the topic and the reason when the
+  // transport refused (logged by the DDS backends) or the message breaks the IDL's bounds or enums
+  // (wellFormed, logged by the DDS backends): nothing is cut to fit.
+  virtual Status publish(const protocol::Message& message) = 0;
   // The next message on a subscribed topic, in arrival order, with its writer; waits until `deadline`, then
   // nullopt. Own messages are not delivered back. Samples are delivered as decoded, unvalidated: the reader
-  // decides what it trusts (refusalOf, and who may write what). Called from the owner's loop only; vendor
+  // decides what it trusts (wellFormed, and who may write what). Called from the owner's loop only; vendor
   // threads merely enqueue.
   virtual std::optional<Delivery> receive(Clock::time_point deadline) = 0;
   // Every pending message, appended to `out` in arrival order: waits until `deadline` for the first one,

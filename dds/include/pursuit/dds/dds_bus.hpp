@@ -21,7 +21,7 @@ struct DdsOptions {
   // What this endpoint writes: a writer per topic here and none elsewhere (under DDS Security a writer
   // the permissions do not grant is refused). Default: every topic.
   TopicSet writes{(1u << protocol::kTopicCount) - 1};
-  // publish() refuses samples that break the IDL's bounds or enums (refusalOf). Off only in the tests'
+  // publish() refuses samples that break the IDL's bounds or enums (wellFormed). Off only in the tests'
   // hostile participant, which must be able to write what any stranger's type support can.
   bool check_writes = true;
 };

@@ -18,7 +18,7 @@ class MemoryBusHub {
 
   // A new endpoint reading `topics`; it first receives the history of the transient-local topics.
   std::unique_ptr<Bus> connect(TopicSet topics);
-  // The same, but its publish() does not check samples against the IDL (refusalOf): a hostile
+  // The same, but its publish() does not check samples against the IDL (wellFormed): a hostile
   // participant for the tests, which on DDS can write anything its own type support lets it.
   std::unique_ptr<Bus> connectUnchecked(TopicSet topics);
   // Messages waiting in all endpoints' queues.

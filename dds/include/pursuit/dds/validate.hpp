@@ -4,15 +4,13 @@
 // check what depends on the run (who may write, which agents exist); this is what the wire type alone says.
 #pragma once
 
-#include <optional>
-#include <string>
-
+#include "pursuit/core/result.hpp"
 #include "pursuit/protocol/messages.hpp"
 
 namespace pursuit::dds {
 
-// Why `m` is refused ("WorldState.phase 7 is not a phase"), or nullopt when it is well formed. The writers
-// check their own samples with it too: a publish that would break the contract fails instead.
-std::optional<std::string> refusalOf(const protocol::Message& m);
+// Success when `m` is well formed, else an Error saying why it is refused ("WorldState.phase 7 is not a
+// phase"). The writers check their own samples with it too: a publish that would break the contract fails.
+Status wellFormed(const protocol::Message& m);
 
 }  // namespace pursuit::dds

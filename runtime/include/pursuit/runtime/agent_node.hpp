@@ -57,7 +57,7 @@ class AgentNode {
 
   // A sample and its writer. The world topics are read only from the run's world: the participant that
   // wrote the first map (or state) this node read; a map or state from any other participant is refused
-  // (a second world on the domain, or a forgery), as is any malformed sample (dds::refusalOf).
+  // (a second world on the domain, or a forgery), as is any malformed sample (dds::wellFormed).
   void handle(const dds::Delivery& delivery, dds::Clock::time_point now);
   // The same for a message without a known writer (tests and in-process callers: an all-zero sender).
   void handle(const protocol::Message& message, dds::Clock::time_point now) { handle(dds::Delivery{message, {}}, now); }

@@ -47,7 +47,7 @@ class WorldServer {
   // episode begins once every agent joined and every pursuer hears every other (at once without leases).
   // At the start-up deadline with one of them missing, the run is refused (refusal() says why).
   void start(dds::Clock::time_point now);
-  // A sample and its writer: malformed ones are refused (dds::refusalOf), a map is another world's.
+  // A sample and its writer: malformed ones are refused (dds::wellFormed), a map is another world's.
   void handle(const dds::Delivery& delivery, dds::Clock::time_point now);
   // The same without a known writer (tests and in-process callers: an all-zero sender).
   void handle(const protocol::Message& message, dds::Clock::time_point now) { handle(dds::Delivery{message, {}}, now); }
