@@ -10,6 +10,7 @@
 
 #include "../../dds/src/inbox.hpp"
 #include "pursuit/dds/memory_bus.hpp"
+#include "pursuit/dds/qos.hpp"
 
 namespace proto = pursuit::protocol;
 namespace d = pursuit::dds;
@@ -110,4 +111,18 @@ TEST(InboxThreads, ThePopOfTheOwnersLoopGetsEveryBatchOfTheListenerThreads) {
 
   expectEveryIntentInOrder(received);
   EXPECT_FALSE(inbox.pop(d::Clock::now()).has_value());
+}
+
+// Depth: the memory bus queues like the DDS backends' Inbox, whose listeners take each sample off the
+// vendor reader (qosOf(topic).reader_depth per key) at once: an endpoint that lags loses nothing.
+TEST(MemoryBusDepth, AnEndpointThatLagsGetsEverySampleOfAKeyAsTheDdsInboxDoes) {
+  d::MemoryBusHub hub;
+  auto reader = hub.connect(d::TopicSet{}.add(proto::Topic::kIntent));
+  auto writer = hub.connect(d::TopicSet{});
+  const auto n = static_cast<std::uint32_t>(d::qosOf(proto::Topic::kIntent).reader_depth) + 5;
+  for (std::uint32_t t = 0; t < n; ++t) ASSERT_TRUE(writer->publish(intent(1, t)).ok());
+  std::vector<d::Delivery> received;
+  EXPECT_EQ(reader->receiveAll(d::Clock::now(), received), n);
+  for (std::uint32_t t = 0; t < received.size(); ++t)
+    EXPECT_EQ(std::get<proto::MoveIntentMsg>(received[t].message).tick, t);
 }
