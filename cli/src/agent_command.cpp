@@ -148,7 +148,7 @@ class AgentProcess {
   // heartbeats (the next one comes soon), and at most a bounded number.
   void keep(dds::Delivery d) {
     const bool is_map = std::holds_alternative<protocol::GridMapMsg>(d.message);
-    if (is_map && !dds::refusalOf(d.message) && (!map_ || map_->sender == d.sender)) {
+    if (is_map && dds::wellFormed(d.message).ok() && (!map_ || map_->sender == d.sender)) {
       map_ = std::move(d);
       return;
     }
@@ -175,13 +175,13 @@ class AgentProcess {
       bus_.receiveAll(dds::Clock::now() + kPoll, batch);
       const auto now = dds::Clock::now();
       for (dds::Delivery& d : batch) {
-        if (auto* st = std::get_if<protocol::AgentStatusMsg>(&d.message); st && !dds::refusalOf(d.message))
+        if (auto* st = std::get_if<protocol::AgentStatusMsg>(&d.message); st && dds::wellFormed(d.message).ok())
           claim.handle(*st, now);
-        if (auto* ws = std::get_if<protocol::WorldStateMsg>(&d.message); ws && !dds::refusalOf(d.message))
+        if (auto* ws = std::get_if<protocol::WorldStateMsg>(&d.message); ws && dds::wellFormed(d.message).ok())
           claim.handle(*ws);
         keep(std::move(d));
       }
-      if (auto announcement = claim.poll(dds::Clock::now())) bus_.publish(*announcement);
+      if (auto announcement = claim.poll(dds::Clock::now())) (void)bus_.publish(*announcement);
     }
     if (stopRequested()) return 130;
     if (!claim.error().empty()) {
@@ -235,7 +235,7 @@ class AgentProcess {
         return kExitNoWorld;
       }
       if (now >= next_heartbeat) {
-        bus_.publish(waiting);
+        (void)bus_.publish(waiting);
         next_heartbeat = now + heartbeat_;
       }
       if (now >= next_note) {
@@ -256,7 +256,7 @@ class AgentProcess {
     std::cerr << "pursuit agent " << id_ << ": refusing to join the run: " << why.message << "\n";
     const protocol::AgentStatusMsg refused = status(protocol::AgentStage::kRefused);
     for (int i = 0; i < 5 && !stopRequested(); ++i) {
-      bus_.publish(refused);
+      (void)bus_.publish(refused);
       const auto next = dds::Clock::now() + heartbeat_;
       while (dds::Clock::now() < next) bus_.receive(next);
     }

@@ -157,7 +157,7 @@ struct AgentNode::State {
     m.scenario_digest = core.options.scenario_digest;
     m.seed = core.options.seed;
     m.heard.assign(live.begin(), live.end());
-    core.bus.publish(m);
+    (void)core.bus.publish(m);
     ++heartbeats_sent;
     core.last_peer_write = core.last_write = now;
   }
@@ -193,9 +193,9 @@ void AgentNode::handle(const dds::Delivery& delivery, Clock::time_point now) {
   const protocol::Message& message = delivery.message;
   s.core.from = delivery.sender;
   s.core.now = now;
-  if (auto why = dds::refusalOf(message))
+  if (Status valid = dds::wellFormed(message); !valid)
     return s.core.refuse(
-        "a malformed " + std::string(protocol::topicName(protocol::topicOf(message))) + " sample", *why);
+        "a malformed " + std::string(protocol::topicName(protocol::topicOf(message))) + " sample", valid.error().message);
   const protocol::Topic topic = protocol::topicOf(message);
   if (topic == protocol::Topic::kMap || topic == protocol::Topic::kState) {
     if (!s.world) s.world = delivery.sender;
@@ -237,7 +237,7 @@ std::optional<dds::Sender> AgentNode::world() const { return s_->world; }
 bool AgentNode::fromRunsWorld(const dds::Delivery& d) const {
   const protocol::Topic t = protocol::topicOf(d.message);
   return (t == protocol::Topic::kMap || t == protocol::Topic::kState) &&
-         (!s_->world || d.sender == *s_->world) && !dds::refusalOf(d.message);
+         (!s_->world || d.sender == *s_->world) && dds::wellFormed(d.message).ok();
 }
 coordinator::AgreementPhase AgentNode::agreementPhase() const {
   const auto* agreement = s_->role->agreement();

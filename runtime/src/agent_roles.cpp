@@ -54,7 +54,7 @@ void AgentCore::sendIntent(std::uint32_t tick, world::Action action, std::int64_
   m.omega = report.omega;
   m.reward = report.reward;
   m.refused = static_cast<std::uint32_t>(std::min<std::uint64_t>(refusals.total(), UINT32_MAX));
-  bus.publish(m);
+  (void)bus.publish(m);
   last_write = at;
   acted = true;
 }
@@ -169,9 +169,9 @@ class PursuerRole final : public AgentRole {
   void publish(const coordinator::AgreementOutput& out, Clock::time_point now) {
     for (const auto& why : out.rejected)
       core_.refuse("a coalition message breaking the agreement's rules", why);
-    if (out.advert) core_.bus.publish(*out.advert);
-    if (out.proposal) core_.bus.publish(*out.proposal);
-    if (out.commit) core_.bus.publish(*out.commit);
+    if (out.advert) (void)core_.bus.publish(*out.advert);
+    if (out.proposal) (void)core_.bus.publish(*out.proposal);
+    if (out.commit) (void)core_.bus.publish(*out.commit);
     if (out.advert || out.proposal || out.commit) core_.last_peer_write = core_.last_write = now;
     if (out.decided) {
       const auto& d = *agreement_.decision();

@@ -10,7 +10,7 @@ StateSender::StateSender(dds::Bus& bus, std::chrono::milliseconds intent_timeout
     : bus_(bus), intent_timeout_(intent_timeout), min_tick_(min_tick) {}
 
 void StateSender::publish(protocol::WorldStateMsg m, Clock::time_point now) {
-  bus_.publish(m);
+  (void)bus_.publish(m);
   deadline_ = now + intent_timeout_;
   last_publish_ = now;
   next_resend_ = now + intent_timeout_ / 4;
@@ -26,7 +26,7 @@ bool StateSender::hold(Clock::time_point now) {
 
 bool StateSender::resendIfDue(Clock::time_point now) {
   if (now < next_resend_ || now >= deadline_) return false;
-  bus_.publish(last_);  // the agents that answered ignore it; one that never read it answers now
+  (void)bus_.publish(last_);  // the agents that answered ignore it; one that never read it answers now
   next_resend_ = now + intent_timeout_ / 4;
   return true;
 }

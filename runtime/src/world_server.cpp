@@ -262,7 +262,7 @@ struct WorldServer::State {
   void waitForAgents(Clock::time_point now) {
     if (now >= startup_deadline) return refuse(now);
     if (now >= next_map && roster.presence().anyJoined()) {
-      bus.publish(map);
+      (void)bus.publish(map);
       next_map = now + kMapRepeat;
     }
   }
@@ -275,7 +275,7 @@ WorldServer::~WorldServer() = default;
 
 void WorldServer::start(Clock::time_point now) {
   s_->map = mapOf(s_->scenario, s_->options, s_->scenario_digest);
-  s_->bus.publish(s_->map);
+  (void)s_->bus.publish(s_->map);
   s_->next_map = now + kMapRepeat;
   s_->startup_deadline = now + s_->options.startup;
   if (!s_->options.use_leases) s_->beginEpisode(now);
@@ -285,9 +285,9 @@ void WorldServer::handle(const dds::Delivery& delivery, Clock::time_point now) {
   const protocol::Message& message = delivery.message;
   s_->from = delivery.sender;
   s_->now = now;
-  if (auto why = dds::refusalOf(message))
+  if (Status valid = dds::wellFormed(message); !valid)
     return s_->reject(
-        "a malformed " + std::string(protocol::topicName(protocol::topicOf(message))) + " sample", *why);
+        "a malformed " + std::string(protocol::topicName(protocol::topicOf(message))) + " sample", valid.error().message);
   if (auto* other = std::get_if<protocol::GridMapMsg>(&message)) return s_->onOtherWorld(*other);
   if (auto* in = std::get_if<protocol::MoveIntentMsg>(&message))
     s_->onIntent(*in, now);
