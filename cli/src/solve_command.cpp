@@ -49,6 +49,51 @@ const json& list(const json& object, const char* key) {
 
 }  // namespace
 
+namespace {
+
+coordinator::PursuerInput pursuerOf(const json& j, const std::string& at) {
+  coordinator::PursuerInput q;
+  q.id = static_cast<std::uint32_t>(integer(j, "id", at, 0, 0xFFFFFFFFLL));
+  q.pos = {static_cast<int>(integer(j, "x", at, INT32_MIN, INT32_MAX)),
+           static_cast<int>(integer(j, "y", at, INT32_MIN, INT32_MAX))};
+  q.tasks_achieved = static_cast<std::uint32_t>(integer(j, "tasks_achieved", at, 0, 0xFFFFFFFFLL));
+  q.tasks_affected = static_cast<std::uint32_t>(integer(j, "tasks_affected", at, 0, 0xFFFFFFFFLL));
+  return q;
+}
+
+coordinator::EvaderInput evaderOf(const json& j, const std::string& at) {
+  coordinator::EvaderInput e;
+  e.id = static_cast<std::uint32_t>(integer(j, "id", at, 0, 0xFFFFFFFFLL));
+  e.pos = {static_cast<int>(integer(j, "x", at, INT32_MIN, INT32_MAX)),
+           static_cast<int>(integer(j, "y", at, INT32_MIN, INT32_MAX))};
+  e.required = static_cast<std::uint32_t>(integer(j, "required", at, 1, 0xFFFFFFFFLL));
+  return e;
+}
+
+coordinator::TyingEntry tyingOf(const json& j, const std::string& at) {
+  coordinator::TyingEntry t;
+  t.evader = static_cast<std::uint32_t>(integer(j, "evader", at, 0, 0xFFFFFFFFLL));
+  const json& members = field(j, "pursuers", at);
+  if (!members.is_array()) throw Bad{at + ".pursuers: expected a list of pursuer ids"};
+  for (const json& m : members) {
+    if (!m.is_number_unsigned()) throw Bad{at + ".pursuers: " + m.dump() + " is not a pursuer id"};
+    t.pursuers.push_back(m.get<std::uint32_t>());
+  }
+  t.value = number(j, "value", at);
+  return t;
+}
+
+// Every element of the list `key` of `doc`, read by `read` with its place ("pursuers[3]") for the errors.
+template <typename T, typename Read>
+std::vector<T> listOf(const json& doc, const char* key, Read read) {
+  const json& items = list(doc, key);
+  std::vector<T> out;
+  for (std::size_t i = 0; i < items.size(); ++i) out.push_back(read(items[i], std::string(key) + "[" + std::to_string(i) + "]"));
+  return out;
+}
+
+}  // namespace
+
 Result<coordinator::CoalitionProblem> parseCoalitionProblem(const std::string& text) {
   json doc;
   try {
@@ -56,7 +101,7 @@ Result<coordinator::CoalitionProblem> parseCoalitionProblem(const std::string& t
   } catch (const json::exception& e) {  // parse_error, and out_of_range for a number too large for a double
     return Error{std::string("input is not JSON: ") + e.what()};
   }
-  try {
+  try {  // the readers throw Bad, which names the key and the value, and stops the parse here
     if (!doc.is_object()) throw Bad{"input: expected a JSON object"};
     coordinator::CoalitionProblem p;
     const json& grid = field(doc, "grid", "");
@@ -69,43 +114,9 @@ Result<coordinator::CoalitionProblem> parseCoalitionProblem(const std::string& t
       if (w.contains("dist")) p.weights.dist = number(w, "dist", "weights");
       if (w.contains("tying")) p.weights.tying = number(w, "tying", "weights");
     }
-    const json& pursuers = list(doc, "pursuers");
-    for (std::size_t i = 0; i < pursuers.size(); ++i) {
-      const std::string at = "pursuers[" + std::to_string(i) + "]";
-      coordinator::PursuerInput q;
-      q.id = static_cast<std::uint32_t>(integer(pursuers[i], "id", at, 0, 0xFFFFFFFFLL));
-      q.pos = {static_cast<int>(integer(pursuers[i], "x", at, INT32_MIN, INT32_MAX)),
-               static_cast<int>(integer(pursuers[i], "y", at, INT32_MIN, INT32_MAX))};
-      q.tasks_achieved = static_cast<std::uint32_t>(integer(pursuers[i], "tasks_achieved", at, 0, 0xFFFFFFFFLL));
-      q.tasks_affected = static_cast<std::uint32_t>(integer(pursuers[i], "tasks_affected", at, 0, 0xFFFFFFFFLL));
-      p.pursuers.push_back(q);
-    }
-    const json& evaders = list(doc, "evaders");
-    for (std::size_t j = 0; j < evaders.size(); ++j) {
-      const std::string at = "evaders[" + std::to_string(j) + "]";
-      coordinator::EvaderInput e;
-      e.id = static_cast<std::uint32_t>(integer(evaders[j], "id", at, 0, 0xFFFFFFFFLL));
-      e.pos = {static_cast<int>(integer(evaders[j], "x", at, INT32_MIN, INT32_MAX)),
-               static_cast<int>(integer(evaders[j], "y", at, INT32_MIN, INT32_MAX))};
-      e.required = static_cast<std::uint32_t>(integer(evaders[j], "required", at, 1, 0xFFFFFFFFLL));
-      p.evaders.push_back(e);
-    }
-    if (doc.contains("tying")) {
-      const json& tying = list(doc, "tying");
-      for (std::size_t k = 0; k < tying.size(); ++k) {
-        const std::string at = "tying[" + std::to_string(k) + "]";
-        coordinator::TyingEntry t;
-        t.evader = static_cast<std::uint32_t>(integer(tying[k], "evader", at, 0, 0xFFFFFFFFLL));
-        const json& members = field(tying[k], "pursuers", at);
-        if (!members.is_array()) throw Bad{at + ".pursuers: expected a list of pursuer ids"};
-        for (const json& m : members) {
-          if (!m.is_number_unsigned()) throw Bad{at + ".pursuers: " + m.dump() + " is not a pursuer id"};
-          t.pursuers.push_back(m.get<std::uint32_t>());
-        }
-        t.value = number(tying[k], "value", at);
-        p.tying.push_back(std::move(t));
-      }
-    }
+    p.pursuers = listOf<coordinator::PursuerInput>(doc, "pursuers", pursuerOf);
+    p.evaders = listOf<coordinator::EvaderInput>(doc, "evaders", evaderOf);
+    if (doc.contains("tying")) p.tying = listOf<coordinator::TyingEntry>(doc, "tying", tyingOf);
     if (const Status valid = coordinator::validateProblem(p); !valid) throw Bad{valid.error().message};
     return p;
   } catch (const Bad& bad) {

@@ -104,12 +104,10 @@ std::string vendorFamily(const std::string& text) {
   return "";
 }
 
-Result<SecurityFiles> resolveSecurity(const std::string& dir, const std::string& name) {
-  const std::string where = "--secure " + dir + ": ";
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec))
-    return Error{where + "no such folder (make one with scripts/make-certs.sh --out " + dir + ")"};
-  const fs::path root = fs::absolute(dir, ec).lexically_normal();
+namespace {
+
+// The six files of identity `name` under `root` (the layout scripts/make-certs.sh writes).
+SecurityFiles filesOf(const fs::path& root, const std::string& name) {
   SecurityFiles files;
   files.identity_ca = (root / "identity_ca.pem").string();
   files.certificate = (root / name / "cert.pem").string();
@@ -117,59 +115,87 @@ Result<SecurityFiles> resolveSecurity(const std::string& dir, const std::string&
   files.permissions_ca = (root / "permissions_ca.pem").string();
   files.governance = (root / "governance.p7s").string();
   files.permissions = (root / name / "permissions.p7s").string();
+  return files;
+}
+
+Status everyFileReadable(const SecurityFiles& files, const std::string& name) {
+  std::error_code ec;
   for (const std::string* f : {&files.identity_ca, &files.permissions_ca, &files.governance, &files.certificate,
                                &files.private_key, &files.permissions}) {
     if (!fs::is_regular_file(*f, ec))
-      return Error{where + "missing " + *f +
+      return Error{"missing " + *f +
                    (f == &files.certificate || f == &files.private_key || f == &files.permissions
                         ? " (no identity '" + name + "' there: make-certs.sh --agents lists the agents it certifies)"
                         : std::string(" (make the folder with scripts/make-certs.sh)"))};
-    if (!std::ifstream(*f)) return Error{where + *f + " cannot be read"};
+    if (!std::ifstream(*f)) return Error{*f + " cannot be read"};
   }
+  return {};
+}
 
-  Owned<X509> ca(readCertificate(files.identity_ca));
-  if (!ca) return Error{where + files.identity_ca + ": not a PEM certificate (" + sslError() + ")"};
-  Owned<X509> cert(readCertificate(files.certificate));
-  if (!cert) return Error{where + files.certificate + ": not a PEM certificate (" + sslError() + ")"};
-  {
-    Owned<BIO> in(BIO_new_file(files.private_key.c_str(), "r"));
-    Owned<EVP_PKEY> key(in ? PEM_read_bio_PrivateKey(in.get(), nullptr, nullptr, nullptr) : nullptr);
-    if (!key) return Error{where + files.private_key + ": not a PEM private key (" + sslError() + ")"};
-    if (X509_check_private_key(cert.get(), key.get()) != 1)
-      return Error{where + files.private_key + " is not the key of " + files.certificate};
-  }
-  // The certificate against the identity CA, at the current time: what every peer's handshake checks.
+// The certificate against the identity CA, at the current time: what every peer's handshake checks.
+Status certificateVerifies(const SecurityFiles& files, X509* ca, X509* cert) {
   Owned<X509_STORE> store(X509_STORE_new());
-  X509_STORE_add_cert(store.get(), ca.get());
+  X509_STORE_add_cert(store.get(), ca);
   Owned<X509_STORE_CTX> ctx(X509_STORE_CTX_new());
-  X509_STORE_CTX_init(ctx.get(), store.get(), cert.get(), nullptr);
-  if (X509_verify_cert(ctx.get()) != 1) {
-    const int err = X509_STORE_CTX_get_error(ctx.get());
-    const std::string reason = X509_verify_cert_error_string(err);
-    ERR_clear_error();
-    if (err == X509_V_ERR_CERT_HAS_EXPIRED)
-      return Error{where + files.certificate + " expired on " + timeText(X509_get0_notAfter(cert.get())) +
-                   ": make a new one (scripts/make-certs.sh)"};
-    if (err == X509_V_ERR_CERT_NOT_YET_VALID)
-      return Error{where + files.certificate + " is not valid before " + timeText(X509_get0_notBefore(cert.get()))};
-    if (err == X509_V_ERR_UNABLE_TO_GET_ISSUER_CERT_LOCALLY || err == X509_V_ERR_UNABLE_TO_GET_ISSUER_CERT ||
-        err == X509_V_ERR_CERT_SIGNATURE_FAILURE || err == X509_V_ERR_DEPTH_ZERO_SELF_SIGNED_CERT)
-      return Error{where + files.certificate + " is not signed by the identity CA " + files.identity_ca + " (" +
-                   reason + "): a certificate of another CA, which every peer would refuse"};
-    return Error{where + files.certificate + " does not verify against " + files.identity_ca + ": " + reason};
-  }
+  X509_STORE_CTX_init(ctx.get(), store.get(), cert, nullptr);
+  if (X509_verify_cert(ctx.get()) == 1) return {};
+  const int err = X509_STORE_CTX_get_error(ctx.get());
+  const std::string reason = X509_verify_cert_error_string(err);
+  ERR_clear_error();
+  if (err == X509_V_ERR_CERT_HAS_EXPIRED)
+    return Error{files.certificate + " expired on " + timeText(X509_get0_notAfter(cert)) +
+                 ": make a new one (scripts/make-certs.sh)"};
+  if (err == X509_V_ERR_CERT_NOT_YET_VALID)
+    return Error{files.certificate + " is not valid before " + timeText(X509_get0_notBefore(cert))};
+  if (err == X509_V_ERR_UNABLE_TO_GET_ISSUER_CERT_LOCALLY || err == X509_V_ERR_UNABLE_TO_GET_ISSUER_CERT ||
+      err == X509_V_ERR_CERT_SIGNATURE_FAILURE || err == X509_V_ERR_DEPTH_ZERO_SELF_SIGNED_CERT)
+    return Error{files.certificate + " is not signed by the identity CA " + files.identity_ca + " (" + reason +
+                 "): a certificate of another CA, which every peer would refuse"};
+  return Error{files.certificate + " does not verify against " + files.identity_ca + ": " + reason};
+}
 
+// The identity: both certificates read, the key that of the certificate, the certificate signed by the CA.
+Status identityHolds(const SecurityFiles& files, Owned<X509>& cert) {
+  Owned<X509> ca(readCertificate(files.identity_ca));
+  if (!ca) return Error{files.identity_ca + ": not a PEM certificate (" + sslError() + ")"};
+  cert = readCertificate(files.certificate);
+  if (!cert) return Error{files.certificate + ": not a PEM certificate (" + sslError() + ")"};
+  Owned<BIO> in(BIO_new_file(files.private_key.c_str(), "r"));
+  Owned<EVP_PKEY> key(in ? PEM_read_bio_PrivateKey(in.get(), nullptr, nullptr, nullptr) : nullptr);
+  if (!key) return Error{files.private_key + ": not a PEM private key (" + sslError() + ")"};
+  if (X509_check_private_key(cert.get(), key.get()) != 1)
+    return Error{files.private_key + " is not the key of " + files.certificate};
+  return certificateVerifies(files, ca.get(), cert.get());
+}
+
+// The signed documents: governance and permissions signed by the permissions CA, a grant for the subject.
+Status permissionsHold(const SecurityFiles& files, X509* cert) {
   Owned<X509> permissions_ca(readCertificate(files.permissions_ca));
-  if (!permissions_ca) return Error{where + files.permissions_ca + ": not a PEM certificate (" + sslError() + ")"};
+  if (!permissions_ca) return Error{files.permissions_ca + ": not a PEM certificate (" + sslError() + ")"};
   if (X509_cmp_current_time(X509_get0_notAfter(permissions_ca.get())) < 0)
-    return Error{where + files.permissions_ca + " expired on " + timeText(X509_get0_notAfter(permissions_ca.get()))};
+    return Error{files.permissions_ca + " expired on " + timeText(X509_get0_notAfter(permissions_ca.get()))};
   auto governance = verifiedDocument(files.governance, files.permissions_ca, permissions_ca.get());
-  if (!governance) return Error{where + governance.error().message};
+  if (!governance) return governance.error();
   auto permissions = verifiedDocument(files.permissions, files.permissions_ca, permissions_ca.get());
-  if (!permissions) return Error{where + permissions.error().message};
-  const std::string cn = commonName(cert.get());
+  if (!permissions) return permissions.error();
+  const std::string cn = commonName(cert);
   if (!hasGrantFor(permissions.value(), cn))
-    return Error{where + files.permissions + " has no grant for CN=" + cn + ", the subject of " + files.certificate};
+    return Error{files.permissions + " has no grant for CN=" + cn + ", the subject of " + files.certificate};
+  return {};
+}
+
+}  // namespace
+
+Result<SecurityFiles> resolveSecurity(const std::string& dir, const std::string& name) {
+  const std::string where = "--secure " + dir + ": ";
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    return Error{where + "no such folder (make one with scripts/make-certs.sh --out " + dir + ")"};
+  const SecurityFiles files = filesOf(fs::absolute(dir, ec).lexically_normal(), name);
+  Owned<X509> cert;
+  if (Status readable = everyFileReadable(files, name); !readable) return Error{where + readable.error().message};
+  if (Status identity = identityHolds(files, cert); !identity) return Error{where + identity.error().message};
+  if (Status granted = permissionsHold(files, cert.get()); !granted) return Error{where + granted.error().message};
   return files;
 }
 
