@@ -36,6 +36,8 @@ void BM_Simulation(benchmark::State& state, const char* planner, const char* met
 
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_Simulation, qlearning_yamam_fixed, "qlearning", "yamam", false)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Simulation, shortest_yamam_random, "shortest", "yamam", true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Simulation, qlearning_yamam_fixed, "qlearning", "yamam", false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Simulation, shortest_yamam_random, "shortest", "yamam", true)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Simulation, shortest_agr_random, "shortest", "agr", true)->Unit(benchmark::kMillisecond);

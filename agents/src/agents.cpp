@@ -3,8 +3,8 @@
 #include <algorithm>
 
 #include "pursuit/agents/capture_slots.hpp"
-#include "pursuit/core/ids.hpp"
 #include "pursuit/coordinator/skills.hpp"
+#include "pursuit/core/ids.hpp"
 
 namespace pursuit::agents {
 
@@ -63,7 +63,8 @@ world::Action PursuerAgent::decide(const world::Game& game, world::GeodesicDista
   target_.reset();
   peers_.clear();
   if (evader_ == kNoGroup) return world::Action::kStay;
-  const auto input = situationOf(game, id_, coordinator::Group{static_cast<std::uint32_t>(evader_), members_}, distances);
+  const auto input =
+      situationOf(game, id_, coordinator::Group{static_cast<std::uint32_t>(evader_), members_}, distances);
   if (!input) return world::Action::kStay;
   target_ = input->target;
   before_ = input->self;
@@ -72,7 +73,8 @@ world::Action PursuerAgent::decide(const world::Game& game, world::GeodesicDista
     for (std::size_t g = 0; g < coalition_.size(); ++g)
       for (std::uint32_t p : coalition_[g].pursuers)
         if (p != id_)
-          if (auto seen = situationOf(game, p, coalition_[g], distances); seen && game.agents()[game.indexOf(p)].active)
+          if (auto seen = situationOf(game, p, coalition_[g], distances);
+              seen && game.agents()[game.indexOf(p)].active)
             peers_.push_back(PeerSituation{p, g, *seen});
   return planner_->decide(*input, rng_);
 }
@@ -81,7 +83,8 @@ double PursuerAgent::rewardOf(world::Cell from, world::Cell to, world::Cell slot
                               world::GeodesicDistances& distances) const {
   // The static geodesic distance: the local one (around agents) changes when another agent steps into or
   // out of the way, which would pay a pursuer for standing still.
-  double r = static_cast<double>(distances.distance(from, slot) - distances.distance(to, slot)) + settings_.reward_tick;
+  double r = static_cast<double>(distances.distance(from, slot) - distances.distance(to, slot)) +
+             settings_.reward_tick;
   if (refused) r += settings_.reward_refused;
   if (captured) r += settings_.reward_capture;
   return r;
@@ -112,7 +115,8 @@ void PursuerAgent::learnFromPeers(const world::Game& after, const world::TickRep
     if (!move) continue;
     const coordinator::Group& group = coalition_[peer.group];
     const bool captured = listedIn(report.captured, group.evader);
-    ObservedMove seen{peer.input, *move, rewardOf(peer.input.self, now, peer.input.target, false, captured, distances),
+    ObservedMove seen{peer.input, *move,
+                      rewardOf(peer.input.self, now, peer.input.target, false, captured, distances),
                       captured ? std::nullopt : situationOf(after, peer.id, group, distances)};
     planner_->learnFrom(seen);
   }

@@ -46,7 +46,11 @@ std::vector<Cell> captureSlots(const world::Grid& grid, Cell evader) {
 
 std::vector<int> assignCaptureSlots(std::span<const Cell> members, std::span<const Cell> slots,
                                     world::GeodesicDistances& distances) {
-  Search search{members, slots, {}, std::vector<int>(members.size(), -1), std::vector<int>(members.size(), -1),
+  Search search{members,
+                slots,
+                {},
+                std::vector<int>(members.size(), -1),
+                std::vector<int>(members.size(), -1),
                 std::vector<char>(slots.size(), 0)};
   search.cost.assign(members.size(), std::vector<int>(slots.size()));
   for (std::size_t s = 0; s < slots.size(); ++s) {

@@ -10,8 +10,9 @@ double qLearningUpdate(double q, double reward, double best_next, double alpha, 
 }
 
 QLearningPlanner::QLearningPlanner(const world::PlannerSettings& settings)
-    : settings_(settings), q_(settings.start == "shortest" && settings.gamma < 1.0 ? shortestPathStart(settings)
-                                                                                  : Table::Constant(settings.initial_q)),
+    : settings_(settings),
+      q_(settings.start == "shortest" && settings.gamma < 1.0 ? shortestPathStart(settings)
+                                                              : Table::Constant(settings.initial_q)),
       epsilon_(settings.epsilon_start) {}
 
 namespace {
@@ -28,21 +29,25 @@ QLearningPlanner::Table QLearningPlanner::shortestPathStart(const world::Planner
   // the slot a pursuer gains nothing: V(0) = r / (1 − γ); d steps away, following the path gains 1 a tick
   // for d ticks: V(d) = (1 + r)(1 − γ^d) / (1 − γ) + γ^d · V(0). A band is valued at its least distance.
   const double g = s.gamma, r = s.reward_tick;
-  const auto value = [&](int d) { return (1.0 + r) * (1.0 - std::pow(g, d)) / (1.0 - g) + std::pow(g, d) * r / (1.0 - g); };
+  const auto value = [&](int d) {
+    return (1.0 + r) * (1.0 - std::pow(g, d)) / (1.0 - g) + std::pow(g, d) * r / (1.0 - g);
+  };
   Table q;
   for (int state = 0; state < kStates; ++state) {
     const int d = state < kSpare ? kBandFloor[state / 16] : state < kOnSlot ? kBandFloor[kBands - 1] : 0;
     const double v = value(d), behind = value(d + 1);
-    q(state, 0) = state < kOnSlot ? r + g * v : v;                        // stay
+    q(state, 0) = state < kOnSlot ? r + g * v : v;                           // stay
     for (int a = 1; a < kActions; ++a) q(state, a) = -1.0 + r + g * behind;  // a step away
-    if (state < kOnSlot)  // forward: the path's step, refused when its cell is blocked (bit 0 of the rotated mask)
+    if (state <
+        kOnSlot)  // forward: the path's step, refused when its cell is blocked (bit 0 of the rotated mask)
       q(state, 1) = (state & 1) ? s.reward_refused + r + g * v : v;
   }
   return q;
 }
 
 void QLearningPlanner::startEpisode(std::uint32_t episode) {
-  const double decayed = settings_.epsilon_start * std::pow(settings_.epsilon_decay, episode > 0 ? episode - 1 : 0);
+  const double decayed =
+      settings_.epsilon_start * std::pow(settings_.epsilon_decay, episode > 0 ? episode - 1 : 0);
   epsilon_ = std::max(settings_.epsilon_end, decayed);
 }
 
@@ -111,7 +116,8 @@ void QLearningPlanner::finish() {
 
 void QLearningPlanner::learnFrom(const ObservedMove& m) {
   const double best_next = m.after ? q_.row(stateOf(m.after->guidance, m.after->spare)).maxCoeff() : 0.0;
-  update(stateOf(m.before.guidance, m.before.spare), actionOf(m.before.guidance, m.move), m.reward, best_next);
+  update(stateOf(m.before.guidance, m.before.spare), actionOf(m.before.guidance, m.move), m.reward,
+         best_next);
 }
 
 void QLearningPlanner::update(int state, int action, double r, double best_next) {

@@ -175,9 +175,11 @@ class AgentProcess {
       bus_.receiveAll(dds::Clock::now() + kPoll, batch);
       const auto now = dds::Clock::now();
       for (dds::Delivery& d : batch) {
-        if (auto* st = std::get_if<protocol::AgentStatusMsg>(&d.message); st && dds::wellFormed(d.message).ok())
+        if (auto* st = std::get_if<protocol::AgentStatusMsg>(&d.message);
+            st && dds::wellFormed(d.message).ok())
           claim.handle(*st, now);
-        if (auto* ws = std::get_if<protocol::WorldStateMsg>(&d.message); ws && dds::wellFormed(d.message).ok())
+        if (auto* ws = std::get_if<protocol::WorldStateMsg>(&d.message);
+            ws && dds::wellFormed(d.message).ok())
           claim.handle(*ws);
         keep(std::move(d));
       }

@@ -21,8 +21,13 @@ bool stderrIsTerminal() { return isatty(STDERR_FILENO) == 1; }
 
 Progress::Progress(std::string label, std::uint32_t episodes, std::ostream& out, Options options,
                    Clock::time_point now)
-    : label_(std::move(label)), episodes_(episodes), out_(out), options_(options), began_(now),
-      last_print_(now), rate_since_(now) {}
+    : label_(std::move(label)),
+      episodes_(episodes),
+      out_(out),
+      options_(options),
+      began_(now),
+      last_print_(now),
+      rate_since_(now) {}
 
 std::string Progress::line(const std::string& label, std::uint32_t episode, std::uint32_t episodes,
                            std::uint32_t done, std::uint32_t tick, std::optional<double> ticks_per_second,
@@ -32,9 +37,10 @@ std::string Progress::line(const std::string& label, std::uint32_t episode, std:
     text += "waiting for the agents, 0/" + std::to_string(episodes) + " episodes";
     return text;
   }
-  text += "episode " + std::to_string(episode) + "/" + std::to_string(episodes) + ", tick " + std::to_string(tick) +
-          ", " + std::to_string(done) + " done";
-  if (ticks_per_second) text += ", " + std::to_string(static_cast<long long>(std::llround(*ticks_per_second))) + " ticks/s";
+  text += "episode " + std::to_string(episode) + "/" + std::to_string(episodes) + ", tick " +
+          std::to_string(tick) + ", " + std::to_string(done) + " done";
+  if (ticks_per_second)
+    text += ", " + std::to_string(static_cast<long long>(std::llround(*ticks_per_second))) + " ticks/s";
   if (seconds_left) {
     const long long s = std::llround(*seconds_left);
     char left[32];
@@ -47,8 +53,9 @@ std::string Progress::line(const std::string& label, std::uint32_t episode, std:
 void Progress::update(std::uint32_t episode, std::uint32_t done, std::uint32_t tick, std::uint64_t ticks,
                       Clock::time_point now) {
   if (options_.quiet) return;
-  const auto period = options_.terminal ? std::chrono::duration_cast<std::chrono::milliseconds>(kTerminalPeriod)
-                                        : options_.interval;
+  const auto period = options_.terminal
+                          ? std::chrono::duration_cast<std::chrono::milliseconds>(kTerminalPeriod)
+                          : options_.interval;
   if (now - last_print_ < period) return;
   last_print_ = now;
   // The rate over the ticks since the window began (at least 0.2 s of them); a new window each second.
@@ -69,8 +76,8 @@ void Progress::finish(std::uint32_t done, std::uint64_t ticks, Clock::time_point
   if (options_.quiet) return;
   const double seconds = secondsBetween(began_, now);
   char text[160];
-  std::snprintf(text, sizeof text, "%s: %u/%u episodes, %llu ticks in %.1f s", label_.c_str(), done, episodes_,
-                static_cast<unsigned long long>(ticks), seconds);
+  std::snprintf(text, sizeof text, "%s: %u/%u episodes, %llu ticks in %.1f s", label_.c_str(), done,
+                episodes_, static_cast<unsigned long long>(ticks), seconds);
   print(text, true);
 }
 

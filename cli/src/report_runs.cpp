@@ -4,7 +4,6 @@
 #include <array>
 #include <cmath>
 #include <fstream>
-
 #include <nlohmann/json.hpp>
 
 #include "pursuit/runtime/trace.hpp"
@@ -35,7 +34,8 @@ Status readRun(const fs::path& dir, std::uint32_t drawn_episode, LoadedRun& out)
     ++number;
     auto tick = runtime::parseTraceLine(line, drawn_episode);  // only the drawn episode's agents
     if (!tick)
-      return Error{(dir / "trace.jsonl").string() + " line " + std::to_string(number) + ": " + tick.error().message};
+      return Error{(dir / "trace.jsonl").string() + " line " + std::to_string(number) + ": " +
+                   tick.error().message};
     const runtime::TraceTick& t = tick.value();
     out.ticks.push_back({t.episode, t.tick, t.omega, t.reward, t.evader_utility});
     if (t.episode != drawn_episode) continue;

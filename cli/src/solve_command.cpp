@@ -88,7 +88,8 @@ template <typename T, typename Read>
 std::vector<T> listOf(const json& doc, const char* key, Read read) {
   const json& items = list(doc, key);
   std::vector<T> out;
-  for (std::size_t i = 0; i < items.size(); ++i) out.push_back(read(items[i], std::string(key) + "[" + std::to_string(i) + "]"));
+  for (std::size_t i = 0; i < items.size(); ++i)
+    out.push_back(read(items[i], std::string(key) + "[" + std::to_string(i) + "]"));
   return out;
 }
 
@@ -150,9 +151,11 @@ int runSolveCommand(const SolveOptions& options) {
   std::vector<std::uint32_t> required;
   for (const auto& e : selected) required.push_back(e.required);
   const auto count = coordinator::coalitionCount(problem.value().pursuers.size(), required);
-  if (options.solver == "enumerate" && count.log10 > std::log10(std::max(1.0, options.max_coalitions)) + 1e-12) {
-    std::cerr << "pursuit solve: enumerate would visit " << count.value << " coalitions, more than --max-coalitions "
-              << options.max_coalitions << "; use --solver exact\n";
+  if (options.solver == "enumerate" &&
+      count.log10 > std::log10(std::max(1.0, options.max_coalitions)) + 1e-12) {
+    std::cerr << "pursuit solve: enumerate would visit " << count.value
+              << " coalitions, more than --max-coalitions " << options.max_coalitions
+              << "; use --solver exact\n";
     return 2;
   }
   coordinator::Solution solution;
@@ -161,13 +164,17 @@ int runSolveCommand(const SolveOptions& options) {
   const double elapsed_us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   json groups = json::array();
-  for (const auto& g : solution.coalition.groups) groups.push_back({{"evader", g.evader}, {"pursuers", g.pursuers}});
-  json out = {{"solver", options.solver}, {"tsd", solution.coalition.tsd}, {"groups", groups},
-              {"coalitions", solution.coalitions.fits_uint64 ? json(solution.coalitions.exact)
-                                 : std::isfinite(solution.coalitions.value) ? json(solution.coalitions.value)
-                                                                            : json(nullptr)},
+  for (const auto& g : solution.coalition.groups)
+    groups.push_back({{"evader", g.evader}, {"pursuers", g.pursuers}});
+  json out = {{"solver", options.solver},
+              {"tsd", solution.coalition.tsd},
+              {"groups", groups},
+              {"coalitions", solution.coalitions.fits_uint64            ? json(solution.coalitions.exact)
+                             : std::isfinite(solution.coalitions.value) ? json(solution.coalitions.value)
+                                                                        : json(nullptr)},
               {"coalitions_log10", solution.coalitions.log10},
-              {"visited", solution.visited}, {"mean_solve_us", elapsed_us / options.repeat}};
+              {"visited", solution.visited},
+              {"mean_solve_us", elapsed_us / options.repeat}};
   std::cout << out.dump() << "\n";
   return 0;
 }

@@ -65,7 +65,8 @@ constexpr auto kAfterWorld = std::chrono::seconds(10);  // agents still running 
 constexpr auto kQuickDeath = std::chrono::seconds(10);  // a restarted agent dead sooner doubles the delay
 constexpr auto kMaxRestartDelay = std::chrono::seconds(30);  // the doubling's cap
 constexpr auto kPoll = std::chrono::milliseconds(20);
-constexpr auto kVerdictSlack = std::chrono::milliseconds(250);  // after a lease: the world has missed a dead agent
+constexpr auto kVerdictSlack =
+    std::chrono::milliseconds(250);  // after a lease: the world has missed a dead agent
 
 // One process of the run, started again with the same argv when the restart policy says so.
 struct Child {
@@ -241,8 +242,9 @@ class Supervisor {
       if (!c.pending_report) continue;
       const auto& [head, due] = *c.pending_report;
       const auto& limit = args_.restart.max_restarts;  // set whenever an on-failure agent gets here
-      const std::string used_up =
-          args_.restart.on_failure && limit ? "--restart on-failure:" + std::to_string(*limit) + " used up" : "";
+      const std::string used_up = args_.restart.on_failure && limit
+                                      ? "--restart on-failure:" + std::to_string(*limit) + " used up"
+                                      : "";
       if (begun())
         std::cerr << head << "; the run goes on without it (the world declares it lost after --lease-ms"
                   << (used_up.empty() ? "" : "; " + used_up) << ")\n";

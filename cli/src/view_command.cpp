@@ -22,11 +22,12 @@ void printMap(const protocol::GridMapMsg& map) {
             << map.scenario_digest << std::dec << std::endl;
 }
 std::optional<int> printState(const protocol::WorldStateMsg& st, bool once) {
-  std::cout << "episode " << st.episode << " tick " << st.tick << " task_epoch " << st.task_epoch << " agents "
-            << st.agents.size() << " phase " << static_cast<int>(st.phase) << std::endl;
+  std::cout << "episode " << st.episode << " tick " << st.tick << " task_epoch " << st.task_epoch
+            << " agents " << st.agents.size() << " phase " << static_cast<int>(st.phase) << std::endl;
   if (st.phase == protocol::Phase::kRunOver && !once) return 0;
   if (st.phase == protocol::Phase::kRefused) {
-    std::cerr << "pursuit view: the world refused to start the run (its log says which agents cannot reach which)\n";
+    std::cerr << "pursuit view: the world refused to start the run (its log says which agents cannot reach "
+                 "which)\n";
     return 1;
   }
   return std::nullopt;
@@ -43,7 +44,8 @@ class ViewFollower {
   std::optional<int> take(const dds::Delivery& d) {
     const protocol::Message& m = d.message;
     if (Status valid = dds::wellFormed(m); !valid) {
-      refusals_.refuse(d.sender, "a malformed " + std::string(protocol::topicName(protocol::topicOf(m))) + " sample",
+      refusals_.refuse(d.sender,
+                       "a malformed " + std::string(protocol::topicName(protocol::topicOf(m))) + " sample",
                        valid.error().message, dds::Clock::now());
       return std::nullopt;
     }
@@ -71,7 +73,8 @@ class ViewFollower {
     have_map_ = true;
     if (args_.once) return 0;
     std::optional<int> code;
-    if (auto early = before_map_.find(*world_); early != before_map_.end()) code = printState(early->second, args_.once);
+    if (auto early = before_map_.find(*world_); early != before_map_.end())
+      code = printState(early->second, args_.once);
     before_map_.clear();
     return code;
   }
@@ -85,11 +88,13 @@ class ViewFollower {
 
 // Why the view ends with nothing more to show, on stderr.
 void sayNothingCame(const ViewArgs& args, bool have_map) {
-  std::cerr << "pursuit view: " << (have_map ? "timeout" : "no map received on domain " + std::to_string(args.domain))
+  std::cerr << "pursuit view: "
+            << (have_map ? "timeout" : "no map received on domain " + std::to_string(args.domain))
             << " after " << args.timeout_s << " s"
-            << (have_map ? "" : args.secure.empty() ? " (a secure run shows nothing to a viewer without --secure)"
-                                                    : " (with --secure: or the run's participants refused this viewer's "
-                                                      "certificate; docs/security.md)")
+            << (have_map              ? ""
+                : args.secure.empty() ? " (a secure run shows nothing to a viewer without --secure)"
+                                      : " (with --secure: or the run's participants refused this viewer's "
+                                        "certificate; docs/security.md)")
             << "\n";
 }
 
@@ -108,7 +113,8 @@ int runView(const ViewArgs& args) {
     std::cerr << "pursuit view: " << bus.error().message << "\n";
     return 1;
   }
-  const auto deadline = dds::Clock::now() + std::chrono::seconds(args.timeout_s == 0 ? 1u << 30 : args.timeout_s);
+  const auto deadline =
+      dds::Clock::now() + std::chrono::seconds(args.timeout_s == 0 ? 1u << 30 : args.timeout_s);
   ViewFollower view(args);
   while (!stopRequested() && dds::Clock::now() < deadline) {
     auto d = bus.value()->receive(std::min(deadline, dds::Clock::now() + std::chrono::milliseconds(100)));

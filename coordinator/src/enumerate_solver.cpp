@@ -1,5 +1,6 @@
 // `enumerate`: Algorithm 1 of the paper — every coalition of eq. (4) is visited and scored; the first
-// maximum met wins, and since coalitions are visited in lexicographic order that is the tie rule of DESIGN §4.
+// maximum met wins, and since coalitions are visited in lexicographic order that is the tie rule of DESIGN
+// §4.
 #include "scoring.hpp"
 #include "solvers.hpp"
 
@@ -8,7 +9,8 @@ namespace {
 
 class Enumeration {
  public:
-  explicit Enumeration(const ScoredProblem& s) : s_(s), used_(s.pursuers.size(), 0), groups_(s.evaders.size()) {}
+  explicit Enumeration(const ScoredProblem& s)
+      : s_(s), used_(s.pursuers.size(), 0), groups_(s.evaders.size()) {}
 
   void run() { visitEvader(0, 0); }
   std::uint64_t visited = 0;

@@ -20,8 +20,8 @@ double memberShare(const PursuerInput& q, const EvaderInput& e, double dmax, con
   const double omega = pursuerProcessingDegree(q.tasks_achieved, q.tasks_affected);
   const Cell cells[] = {q.pos};
   const double degrees[] = {omega};
-  return taskSkillDegree(taskProcessingDegree(degrees), goalDistanceScore(averageGoalDistance(cells, e.pos), dmax),
-                         0.0, w) /
+  return taskSkillDegree(taskProcessingDegree(degrees),
+                         goalDistanceScore(averageGoalDistance(cells, e.pos), dmax), 0.0, w) /
          static_cast<double>(e.required);
 }
 
@@ -135,10 +135,13 @@ ScoredProblem prepare(const CoalitionProblem& problem) {
     if (g.members.size() != t.pursuers.size() || g.bonus <= 0 ||
         std::adjacent_find(g.members.begin(), g.members.end()) != g.members.end())
       continue;
-    auto same = std::find_if(s.tied.begin(), s.tied.end(),
-                             [&](const TiedGroup& o) { return o.evader == g.evader && o.members == g.members; });
-    if (same == s.tied.end()) s.tied.push_back(std::move(g));
-    else same->bonus = std::max(same->bonus, g.bonus);
+    auto same = std::find_if(s.tied.begin(), s.tied.end(), [&](const TiedGroup& o) {
+      return o.evader == g.evader && o.members == g.members;
+    });
+    if (same == s.tied.end())
+      s.tied.push_back(std::move(g));
+    else
+      same->bonus = std::max(same->bonus, g.bonus);
   }
   return s;
 }
@@ -185,8 +188,9 @@ double coalitionTaskSkillDegree(const CoalitionProblem& problem, const std::vect
       std::sort(members.begin(), members.end());
       if (t.evader == g.evader && members == g.pursuers) tying = std::max(tying, t.value);
     }
-    sum += taskSkillDegree(taskProcessingDegree(degrees),
-                           goalDistanceScore(averageGoalDistance(cells, target), dmax), tying, problem.weights);
+    sum +=
+        taskSkillDegree(taskProcessingDegree(degrees),
+                        goalDistanceScore(averageGoalDistance(cells, target), dmax), tying, problem.weights);
   }
   return sum / static_cast<double>(groups.size());
 }

@@ -10,9 +10,9 @@
 namespace pursuit::coordinator::detail {
 
 struct TiedGroup {
-  int evader = 0;             // index into ScoredProblem::evaders
-  std::vector<int> members;   // indices into ScoredProblem::pursuers, ascending
-  std::int64_t bonus = 0;     // round(1e9 · TSD(0, 0, Tying)) = round(1e9 · η3 · Tying / Σ η)
+  int evader = 0;            // index into ScoredProblem::evaders
+  std::vector<int> members;  // indices into ScoredProblem::pursuers, ascending
+  std::int64_t bonus = 0;    // round(1e9 · TSD(0, 0, Tying)) = round(1e9 · η3 · Tying / Σ η)
 };
 
 struct ScoredProblem {

@@ -49,8 +49,10 @@ CoalitionCount coalitionCount(std::uint64_t pursuers, std::span<const std::uint3
       const std::uint64_t factor = left - psi + k;
       if (count.fits_uint64) {
         std::uint64_t product = 0;
-        if (__builtin_mul_overflow(count.exact, factor, &product)) count.fits_uint64 = false;
-        else count.exact = product / k;
+        if (__builtin_mul_overflow(count.exact, factor, &product))
+          count.fits_uint64 = false;
+        else
+          count.exact = product / k;
       }
       log10_sum += std::log10(static_cast<double>(factor)) - std::log10(static_cast<double>(k));
     }

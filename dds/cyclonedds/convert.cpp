@@ -106,7 +106,8 @@ void toWire(const MoveIntentMsg& m, MoveIntentWire& w) {
 }
 
 Message fromWire(const pursuit_MoveIntent& w) {
-  return MoveIntentMsg{w.agent_id, w.episode, w.tick, w.action, w.group, w.played, w.omega, w.reward, w.refused};
+  return MoveIntentMsg{w.agent_id, w.episode, w.tick,   w.action, w.group,
+                       w.played,   w.omega,   w.reward, w.refused};
 }
 
 void toWire(const SkillAdvertMsg& m, SkillAdvertWire& w) {
@@ -169,7 +170,8 @@ void toWire(const RoleProposalMsg& m, RoleProposalWire& w) {
 }
 
 Message fromWire(const pursuit_RoleProposal& w) {
-  return RoleProposalMsg{w.epoch, w.round, w.agent_id, w.view_digest, w.coalition_digest, w.evader, copyOf(w.members)};
+  return RoleProposalMsg{w.epoch,  w.round,          w.agent_id, w.view_digest, w.coalition_digest,
+                         w.evader, copyOf(w.members)};
 }
 
 void toWire(const RoleCommitMsg& m, RoleCommitWire& w) {
@@ -185,7 +187,8 @@ void toWire(const RoleCommitMsg& m, RoleCommitWire& w) {
 }
 
 Message fromWire(const pursuit_RoleCommit& w) {
-  return RoleCommitMsg{w.epoch, w.round, w.agent_id, w.view_digest, w.digest, copyOf(w.view), w.tsd, w.deliveries};
+  return RoleCommitMsg{w.epoch,  w.round,        w.agent_id, w.view_digest,
+                       w.digest, copyOf(w.view), w.tsd,      w.deliveries};
 }
 
 void toWire(const AgentStatusMsg& m, AgentStatusWire& w) {

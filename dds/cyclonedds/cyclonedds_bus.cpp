@@ -6,10 +6,10 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <mutex>
-#include <cstdlib>
 
 #include "../src/dds_backend.hpp"
 #include "convert.hpp"
@@ -22,13 +22,34 @@ namespace {
 
 template <typename C>
 struct Descriptor;
-template <> struct Descriptor<pursuit_GridMap> { static const dds_topic_descriptor_t* get() { return &pursuit_GridMap_desc; } };
-template <> struct Descriptor<pursuit_WorldState> { static const dds_topic_descriptor_t* get() { return &pursuit_WorldState_desc; } };
-template <> struct Descriptor<pursuit_MoveIntent> { static const dds_topic_descriptor_t* get() { return &pursuit_MoveIntent_desc; } };
-template <> struct Descriptor<pursuit_SkillAdvert> { static const dds_topic_descriptor_t* get() { return &pursuit_SkillAdvert_desc; } };
-template <> struct Descriptor<pursuit_RoleProposal> { static const dds_topic_descriptor_t* get() { return &pursuit_RoleProposal_desc; } };
-template <> struct Descriptor<pursuit_RoleCommit> { static const dds_topic_descriptor_t* get() { return &pursuit_RoleCommit_desc; } };
-template <> struct Descriptor<pursuit_AgentStatus> { static const dds_topic_descriptor_t* get() { return &pursuit_AgentStatus_desc; } };
+template <>
+struct Descriptor<pursuit_GridMap> {
+  static const dds_topic_descriptor_t* get() { return &pursuit_GridMap_desc; }
+};
+template <>
+struct Descriptor<pursuit_WorldState> {
+  static const dds_topic_descriptor_t* get() { return &pursuit_WorldState_desc; }
+};
+template <>
+struct Descriptor<pursuit_MoveIntent> {
+  static const dds_topic_descriptor_t* get() { return &pursuit_MoveIntent_desc; }
+};
+template <>
+struct Descriptor<pursuit_SkillAdvert> {
+  static const dds_topic_descriptor_t* get() { return &pursuit_SkillAdvert_desc; }
+};
+template <>
+struct Descriptor<pursuit_RoleProposal> {
+  static const dds_topic_descriptor_t* get() { return &pursuit_RoleProposal_desc; }
+};
+template <>
+struct Descriptor<pursuit_RoleCommit> {
+  static const dds_topic_descriptor_t* get() { return &pursuit_RoleCommit_desc; }
+};
+template <>
+struct Descriptor<pursuit_AgentStatus> {
+  static const dds_topic_descriptor_t* get() { return &pursuit_AgentStatus_desc; }
+};
 
 using cyclonedds::Entity;
 using cyclonedds::QosPtr;
@@ -58,18 +79,23 @@ QosPtr qosFor(Topic t, bool reader) {
 std::string configFor(const NetworkConfig& net) {
   std::string xml;
   if (!net.interface_name.empty())
-    xml += "<General><Interfaces><NetworkInterface name=\"" + net.interface_name + "\"/></Interfaces></General>";
+    xml +=
+        "<General><Interfaces><NetworkInterface name=\"" + net.interface_name + "\"/></Interfaces></General>";
   if (!net.peer_addresses.empty()) {
-    xml += "<General><AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
-           "<MaxAutoParticipantIndex>" + std::to_string(kParticipantsPerAddress - 1) + "</MaxAutoParticipantIndex><Peers>";
+    xml +=
+        "<General><AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</"
+        "ParticipantIndex>"
+        "<MaxAutoParticipantIndex>" +
+        std::to_string(kParticipantsPerAddress - 1) + "</MaxAutoParticipantIndex><Peers>";
     for (const std::string& peer : net.peer_addresses) xml += "<Peer address=\"" + peer + "\"/>";
     xml += "</Peers></Discovery>";
   }
-  auto domain = [](const std::string& body) { return "<CycloneDDS><Domain id=\"any\">" + body + "</Domain></CycloneDDS>"; };
-  std::string sources = domain(
-      "<Internal><HeartbeatInterval>" + std::to_string(kHeartbeatPeriod.count()) +
-      "ms</HeartbeatInterval><NackDelay>10ms</NackDelay>"
-      "<AutoReschedNackDelay>200ms</AutoReschedNackDelay></Internal>");
+  auto domain = [](const std::string& body) {
+    return "<CycloneDDS><Domain id=\"any\">" + body + "</Domain></CycloneDDS>";
+  };
+  std::string sources = domain("<Internal><HeartbeatInterval>" + std::to_string(kHeartbeatPeriod.count()) +
+                               "ms</HeartbeatInterval><NackDelay>10ms</NackDelay>"
+                               "<AutoReschedNackDelay>200ms</AutoReschedNackDelay></Internal>");
   if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri && *uri) sources += std::string(",") + uri;
   if (!net.profile.empty()) sources += ",file://" + net.profile;
   if (!xml.empty()) {
@@ -117,10 +143,10 @@ class CycloneDdsBus final : public detail::DdsBackend {
     check_writes_ = options.check_writes;
     const std::string config = configFor(options.network);
     const std::string domain = std::to_string(options.domain);
-    auto created = cyclonedds::own(dds_create_domain(static_cast<dds_domainid_t>(options.domain),
-                                                     config.c_str()),
-                                   "Cyclone DDS refused the configuration of domain " + domain + " (",
-                                   "; its errors are printed above): " + config);
+    auto created =
+        cyclonedds::own(dds_create_domain(static_cast<dds_domainid_t>(options.domain), config.c_str()),
+                        "Cyclone DDS refused the configuration of domain " + domain + " (",
+                        "; its errors are printed above): " + config);
     if (!created) return created.error();
     domain_ = std::move(created).value();
     QosPtr pq(dds_create_qos());
@@ -156,13 +182,20 @@ class CycloneDdsBus final : public detail::DdsBackend {
     std::visit(
         [&](const auto& m) {
           using M = std::decay_t<decltype(m)>;
-          if constexpr (std::is_same_v<M, GridMapMsg>) rc = write<cyclonedds::GridMapWire>(t, m);
-          else if constexpr (std::is_same_v<M, WorldStateMsg>) rc = write<cyclonedds::WorldStateWire>(t, m);
-          else if constexpr (std::is_same_v<M, MoveIntentMsg>) rc = write<cyclonedds::MoveIntentWire>(t, m);
-          else if constexpr (std::is_same_v<M, SkillAdvertMsg>) rc = write<cyclonedds::SkillAdvertWire>(t, m);
-          else if constexpr (std::is_same_v<M, RoleProposalMsg>) rc = write<cyclonedds::RoleProposalWire>(t, m);
-          else if constexpr (std::is_same_v<M, RoleCommitMsg>) rc = write<cyclonedds::RoleCommitWire>(t, m);
-          else rc = write<cyclonedds::AgentStatusWire>(t, m);
+          if constexpr (std::is_same_v<M, GridMapMsg>)
+            rc = write<cyclonedds::GridMapWire>(t, m);
+          else if constexpr (std::is_same_v<M, WorldStateMsg>)
+            rc = write<cyclonedds::WorldStateWire>(t, m);
+          else if constexpr (std::is_same_v<M, MoveIntentMsg>)
+            rc = write<cyclonedds::MoveIntentWire>(t, m);
+          else if constexpr (std::is_same_v<M, SkillAdvertMsg>)
+            rc = write<cyclonedds::SkillAdvertWire>(t, m);
+          else if constexpr (std::is_same_v<M, RoleProposalMsg>)
+            rc = write<cyclonedds::RoleProposalWire>(t, m);
+          else if constexpr (std::is_same_v<M, RoleCommitMsg>)
+            rc = write<cyclonedds::RoleCommitWire>(t, m);
+          else
+            rc = write<cyclonedds::AgentStatusWire>(t, m);
         },
         message);
     const std::string topic(topicName(topicOf(message)));

@@ -88,7 +88,8 @@ WorldStateMsg fromWire(const ::pursuit::WorldState& w) {
 }
 
 MoveIntentMsg fromWire(const ::pursuit::MoveIntent& w) {
-  return {w.agent_id(), w.episode(), w.tick(), w.action(), w.group(), w.played(), w.omega(), w.reward(), w.refused()};
+  return {w.agent_id(), w.episode(), w.tick(),   w.action(), w.group(),
+          w.played(),   w.omega(),   w.reward(), w.refused()};
 }
 
 ::pursuit::SkillAdvert toWire(const SkillAdvertMsg& m) {

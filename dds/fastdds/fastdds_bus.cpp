@@ -1,8 +1,5 @@
 // The Fast DDS 2.9 backend of the bus: one DomainParticipant, a writer and (when subscribed) a reader per
 // topic of DESIGN §7. Listener callbacks run on Fast DDS threads and only convert and enqueue.
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
@@ -12,6 +9,9 @@
 
 #include <algorithm>
 #include <array>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "../src/dds_backend.hpp"
 #include "checked_type.hpp"
@@ -89,14 +89,17 @@ Status applyNetwork(const NetworkConfig& net, f::DomainParticipantQos& qos) {
   auto& transport = qos.transport();
   if (transport.use_builtin_transports) {
     transport.use_builtin_transports = false;
-    transport.user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
-    transport.user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+    transport.user_transports.push_back(
+        std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+    transport.user_transports.push_back(
+        std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
   }
   bool udp = false;
   for (auto& t : transport.user_transports)
     if (auto* u = dynamic_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(t.get())) {
       udp = true;
-      if (!net.peer_addresses.empty()) u->maxInitialPeersRange = std::max<std::uint32_t>(u->maxInitialPeersRange, kParticipantsPerAddress);
+      if (!net.peer_addresses.empty())
+        u->maxInitialPeersRange = std::max<std::uint32_t>(u->maxInitialPeersRange, kParticipantsPerAddress);
       if (!net.interface_address.empty()) u->interfaceWhiteList = {net.interface_address};
     }
   if (!udp) return Error{"the Fast DDS profile has no UDPv4 transport, which --peers and --interface need"};
@@ -124,13 +127,14 @@ void applySecurity(const SecurityFiles& files, f::DomainParticipantQos& qos) {
   auto& transport = qos.transport();
   if (transport.use_builtin_transports) {
     transport.use_builtin_transports = false;
-    transport.user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+    transport.user_transports.push_back(
+        std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
   }
   auto& user = transport.user_transports;
   user.erase(std::remove_if(user.begin(), user.end(),
                             [](const auto& t) {
-                              return dynamic_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor*>(t.get()) !=
-                                     nullptr;
+                              return dynamic_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor*>(
+                                         t.get()) != nullptr;
                             }),
              user.end());
 }
@@ -138,7 +142,8 @@ void applySecurity(const SecurityFiles& files, f::DomainParticipantQos& qos) {
 template <typename Wire>
 class Listener final : public f::DataReaderListener {
  public:
-  Listener(detail::Inbox& inbox, const eprosima::fastrtps::rtps::GuidPrefix_t& self) : inbox_(inbox), self_(self) {}
+  Listener(detail::Inbox& inbox, const eprosima::fastrtps::rtps::GuidPrefix_t& self)
+      : inbox_(inbox), self_(self) {}
   void on_data_available(f::DataReader* reader) override {  // a Fast DDS thread: convert and enqueue only
     Wire sample;
     f::SampleInfo info;
@@ -181,9 +186,9 @@ class FastDdsBus final : public detail::DdsBackend {
     // unlike load_profiles(), load_XML_profiles_file() fails on a malformed file.
     const NetworkConfig& net = options.network;
     if (!net.profile.empty()) {
-      if (Status loaded = fastdds::check(factory->load_XML_profiles_file(net.profile),
-                                         "Fast DDS could not load --dds-profile " + net.profile +
-                                             " (its XML errors are printed above)");
+      if (Status loaded = fastdds::check(
+              factory->load_XML_profiles_file(net.profile),
+              "Fast DDS could not load --dds-profile " + net.profile + " (its XML errors are printed above)");
           !loaded)
         return loaded;
       factory->set_default_participant_qos(f::PARTICIPANT_QOS_DEFAULT);  // the file's default profile
@@ -192,12 +197,10 @@ class FastDdsBus final : public detail::DdsBackend {
     qos.name(options.name.empty() ? "pursuit" : options.name);
     if (Status applied = applyNetwork(net, qos); !applied) return applied;
     applySecurity(options.security, qos);
-    auto participant = fastdds::own(factory->create_participant(options.domain, qos),
-                                    "Fast DDS refused to create a participant on domain " +
-                                        std::to_string(options.domain) +
-                                        (options.security.enabled()
-                                             ? " (with --secure: its security errors are printed above)"
-                                             : ""));
+    auto participant = fastdds::own(
+        factory->create_participant(options.domain, qos),
+        "Fast DDS refused to create a participant on domain " + std::to_string(options.domain) +
+            (options.security.enabled() ? " (with --secure: its security errors are printed above)" : ""));
     if (!participant) return participant.error();
     participant_ = std::move(participant).value();
     const std::string refused = "Fast DDS refused to create a publisher or subscriber";
@@ -225,8 +228,8 @@ class FastDdsBus final : public detail::DdsBackend {
     const auto ms = timeout.count();
     for (const auto& w : writers_)
       if (w && w->get_qos().reliability().kind == f::RELIABLE_RELIABILITY_QOS)
-        w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<int32_t>(ms / 1000),
-                                                                   static_cast<uint32_t>((ms % 1000) * 1000000)));
+        w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+            static_cast<int32_t>(ms / 1000), static_cast<uint32_t>((ms % 1000) * 1000000)));
   }
 
  private:

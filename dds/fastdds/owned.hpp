@@ -4,6 +4,8 @@
 // thread only.
 #pragma once
 
+#include <spdlog/spdlog.h>
+
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -11,8 +13,6 @@
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
-#include <spdlog/spdlog.h>
-
 #include <memory>
 #include <string>
 

@@ -31,7 +31,7 @@ class DdsBackend : public Bus {
   std::string vendor() const final { return ddsVendor(); }
 
  protected:
-  virtual bool writes(protocol::Topic t) const = 0;              // a writer on `t` was created
+  virtual bool writes(protocol::Topic t) const = 0;            // a writer on `t` was created
   virtual Status write(const protocol::Message& message) = 0;  // well formed, on a topic it writes
 
   Inbox inbox_;  // filled by the backend's listeners; outlives them (the derived class's members)

@@ -62,7 +62,9 @@ class MemoryBus final : public Bus {
     return {};
   }
 
-  std::optional<Delivery> receive(Clock::time_point deadline) override { return endpoint_.inbox.pop(deadline); }
+  std::optional<Delivery> receive(Clock::time_point deadline) override {
+    return endpoint_.inbox.pop(deadline);
+  }
   std::size_t receiveAll(Clock::time_point deadline, std::vector<Delivery>& out) override {
     return endpoint_.inbox.popAll(deadline, out);
   }
@@ -79,7 +81,9 @@ class MemoryBus final : public Bus {
 MemoryBusHub::MemoryBusHub() : shared_(std::make_shared<Shared>()) {}
 MemoryBusHub::~MemoryBusHub() = default;
 
-std::unique_ptr<Bus> MemoryBusHub::connect(TopicSet topics) { return std::make_unique<MemoryBus>(shared_, topics, true); }
+std::unique_ptr<Bus> MemoryBusHub::connect(TopicSet topics) {
+  return std::make_unique<MemoryBus>(shared_, topics, true);
+}
 std::unique_ptr<Bus> MemoryBusHub::connectUnchecked(TopicSet topics) {
   return std::make_unique<MemoryBus>(shared_, topics, false);
 }

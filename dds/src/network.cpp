@@ -50,7 +50,9 @@ std::string rootElement(const std::string& xml) {
       continue;
     }
     std::size_t end = i + 1;
-    while (end < xml.size() && (std::isalnum(static_cast<unsigned char>(xml[end])) || xml[end] == '_' || xml[end] == ':')) ++end;
+    while (end < xml.size() &&
+           (std::isalnum(static_cast<unsigned char>(xml[end])) || xml[end] == '_' || xml[end] == ':'))
+      ++end;
     return xml.substr(i + 1, end - i - 1);
   }
   return "";
@@ -58,8 +60,7 @@ std::string rootElement(const std::string& xml) {
 
 Result<std::string> checkProfile(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    return Error{"--dds-profile " + path + ": no such file"};
+  if (!std::filesystem::is_regular_file(path, ec)) return Error{"--dds-profile " + path + ": no such file"};
   std::ifstream in(path);
   if (!in) return Error{"--dds-profile " + path + ": cannot be read"};
   std::stringstream text;
@@ -70,18 +71,19 @@ Result<std::string> checkProfile(const std::string& path) {
   if (!cyclone_file && !fastdds_file)
     return Error{"--dds-profile " + path + ": not a DDS XML profile (root element <" + root + ">)"};
   if (builtOnCyclone() && !cyclone_file)
-    return Error{"--dds-profile " + path + ": a Fast DDS profile (<" + root + ">), but this pursuit is built on " +
-                 ddsVendor() + ": use a file of config/cyclonedds/"};
+    return Error{"--dds-profile " + path + ": a Fast DDS profile (<" + root +
+                 ">), but this pursuit is built on " + ddsVendor() + ": use a file of config/cyclonedds/"};
   if (!builtOnCyclone() && !fastdds_file)
-    return Error{"--dds-profile " + path + ": a Cyclone DDS configuration (<" + root + ">), but this pursuit is built on " +
-                 ddsVendor() + ": use a file of config/fastdds/"};
+    return Error{"--dds-profile " + path + ": a Cyclone DDS configuration (<" + root +
+                 ">), but this pursuit is built on " + ddsVendor() + ": use a file of config/fastdds/"};
   return std::filesystem::absolute(path, ec).lexically_normal().string();
 }
 
 // The interface named `wanted`, or the one holding the IPv4 address `wanted`: its name and address.
 Result<std::pair<std::string, std::string>> findInterface(const std::string& wanted) {
   ifaddrs* list = nullptr;
-  if (getifaddrs(&list) != 0) return Error{"--interface " + wanted + ": cannot list this machine's interfaces"};
+  if (getifaddrs(&list) != 0)
+    return Error{"--interface " + wanted + ": cannot list this machine's interfaces"};
   std::optional<std::pair<std::string, std::string>> match;
   bool down = false;
   std::string have;
@@ -100,7 +102,8 @@ Result<std::pair<std::string, std::string>> findInterface(const std::string& wan
   freeifaddrs(list);
   if (match) return *match;
   if (down) return Error{"--interface " + wanted + ": the interface is down"};
-  return Error{"--interface " + wanted + ": no interface of that name or IPv4 address on this machine (it has: " +
+  return Error{"--interface " + wanted +
+               ": no interface of that name or IPv4 address on this machine (it has: " +
                (have.empty() ? std::string("none") : have) + ")"};
 }
 
@@ -140,17 +143,20 @@ Result<NetworkConfig> resolveNetwork(const NetworkOptions& options) {
   if (!options.discovery_server.empty()) {
     const std::string& spec = options.discovery_server;
     if (builtOnCyclone())
-      return Error{"--discovery-server " + spec + ": Cyclone DDS has no discovery server (a Fast DDS feature); this "
-                   "pursuit is built on " + ddsVendor() + ": use --peers HOST,HOST for unicast discovery"};
+      return Error{"--discovery-server " + spec +
+                   ": Cyclone DDS has no discovery server (a Fast DDS feature); this "
+                   "pursuit is built on " +
+                   ddsVendor() + ": use --peers HOST,HOST for unicast discovery"};
     if (!options.peers.empty())
-      return Error{"--discovery-server and --peers exclude each other: a discovery-server client finds its peers "
-                   "through the server"};
+      return Error{
+          "--discovery-server and --peers exclude each other: a discovery-server client finds its peers "
+          "through the server"};
     const auto colon = spec.rfind(':');
     if (colon == std::string::npos || colon == 0 || colon + 1 == spec.size())
       return Error{"--discovery-server " + spec + ": expected HOST:PORT (e.g. 10.0.0.1:11811)"};
     const std::string port = spec.substr(colon + 1);
-    if (port.find_first_not_of("0123456789") != std::string::npos || port.size() > 5 || std::stoul(port) == 0 ||
-        std::stoul(port) > 65535)
+    if (port.find_first_not_of("0123456789") != std::string::npos || port.size() > 5 ||
+        std::stoul(port) == 0 || std::stoul(port) > 65535)
       return Error{"--discovery-server " + spec + ": port '" + port + "' is not in 1..65535"};
     auto address = resolveHost(spec.substr(0, colon), "--discovery-server");
     if (!address) return address.error();

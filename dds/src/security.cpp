@@ -120,13 +120,14 @@ SecurityFiles filesOf(const fs::path& root, const std::string& name) {
 
 Status everyFileReadable(const SecurityFiles& files, const std::string& name) {
   std::error_code ec;
-  for (const std::string* f : {&files.identity_ca, &files.permissions_ca, &files.governance, &files.certificate,
-                               &files.private_key, &files.permissions}) {
+  for (const std::string* f : {&files.identity_ca, &files.permissions_ca, &files.governance,
+                               &files.certificate, &files.private_key, &files.permissions}) {
     if (!fs::is_regular_file(*f, ec))
-      return Error{"missing " + *f +
-                   (f == &files.certificate || f == &files.private_key || f == &files.permissions
-                        ? " (no identity '" + name + "' there: make-certs.sh --agents lists the agents it certifies)"
-                        : std::string(" (make the folder with scripts/make-certs.sh)"))};
+      return Error{
+          "missing " + *f +
+          (f == &files.certificate || f == &files.private_key || f == &files.permissions
+               ? " (no identity '" + name + "' there: make-certs.sh --agents lists the agents it certifies)"
+               : std::string(" (make the folder with scripts/make-certs.sh)"))};
     if (!std::ifstream(*f)) return Error{*f + " cannot be read"};
   }
   return {};
@@ -149,8 +150,8 @@ Status certificateVerifies(const SecurityFiles& files, X509* ca, X509* cert) {
     return Error{files.certificate + " is not valid before " + timeText(X509_get0_notBefore(cert))};
   if (err == X509_V_ERR_UNABLE_TO_GET_ISSUER_CERT_LOCALLY || err == X509_V_ERR_UNABLE_TO_GET_ISSUER_CERT ||
       err == X509_V_ERR_CERT_SIGNATURE_FAILURE || err == X509_V_ERR_DEPTH_ZERO_SELF_SIGNED_CERT)
-    return Error{files.certificate + " is not signed by the identity CA " + files.identity_ca + " (" + reason +
-                 "): a certificate of another CA, which every peer would refuse"};
+    return Error{files.certificate + " is not signed by the identity CA " + files.identity_ca + " (" +
+                 reason + "): a certificate of another CA, which every peer would refuse"};
   return Error{files.certificate + " does not verify against " + files.identity_ca + ": " + reason};
 }
 
@@ -193,9 +194,11 @@ Result<SecurityFiles> resolveSecurity(const std::string& dir, const std::string&
     return Error{where + "no such folder (make one with scripts/make-certs.sh --out " + dir + ")"};
   const SecurityFiles files = filesOf(fs::absolute(dir, ec).lexically_normal(), name);
   Owned<X509> cert;
-  if (Status readable = everyFileReadable(files, name); !readable) return Error{where + readable.error().message};
+  if (Status readable = everyFileReadable(files, name); !readable)
+    return Error{where + readable.error().message};
   if (Status identity = identityHolds(files, cert); !identity) return Error{where + identity.error().message};
-  if (Status granted = permissionsHold(files, cert.get()); !granted) return Error{where + granted.error().message};
+  if (Status granted = permissionsHold(files, cert.get()); !granted)
+    return Error{where + granted.error().message};
   return files;
 }
 

@@ -64,7 +64,8 @@ Why check(const GridMapMsg& m) {
                      overBound("GridMap.scenario", m.scenario.size(), bounds::kScenarioName),
                      overBound("GridMap.coalition", m.coalition.size(), bounds::kConfigName),
                      overBound("GridMap.planner", m.planner.size(), bounds::kConfigName),
-                     overBound("GridMap.scenario_text", m.scenario_text.size(), bounds::kScenarioText)); !w)
+                     overBound("GridMap.scenario_text", m.scenario_text.size(), bounds::kScenarioText));
+      !w)
     return w;
   if (m.width == 0 || m.height == 0)
     return Error{std::string("GridMap is ") + std::to_string(m.width) + "x" + std::to_string(m.height)};
@@ -83,7 +84,8 @@ Why check(const GridMapMsg& m) {
 Why check(const WorldStateMsg& m) {
   if (auto w = first(overBound("WorldState.agents", m.agents.size(), bounds::kAgentIds),
                      overBound("WorldState.captured", m.captured.size(), bounds::kAgentIds),
-                     overBound("WorldState.refused", m.refused.size(), bounds::kAgentIds)); !w)
+                     overBound("WorldState.refused", m.refused.size(), bounds::kAgentIds));
+      !w)
     return w;
   if (!knownPhase(m.phase))
     return Error{"WorldState.phase " + std::to_string(static_cast<int>(m.phase)) + " is not a phase"};
@@ -105,13 +107,15 @@ Why check(const SkillAdvertMsg& m) {
   if (auto w = first(overBound("SkillAdvert.distances", m.distances.size(), bounds::kDistances),
                      overBound("SkillAdvert.tying", m.tying.size(), bounds::kTyingEntries),
                      overBound("SkillAdvert.vote_view", m.vote_view.size(), bounds::kAgentIds),
-                     outside("SkillAdvert.omega", m.omega, 0.0, 1.0)); !w)
+                     outside("SkillAdvert.omega", m.omega, 0.0, 1.0));
+      !w)
     return w;
   for (const auto& d : m.distances)
     if (auto w = outside("SkillAdvert.distances.distance", d.distance, 0.0, 1e9); !w) return w;
   for (const auto& t : m.tying)
     if (auto w = first(overBound("SkillAdvert.tying.pursuers", t.pursuers.size(), bounds::kMembers),
-                       notFinite("SkillAdvert.tying.value", t.value)); !w)
+                       notFinite("SkillAdvert.tying.value", t.value));
+        !w)
       return w;
   if (m.vote_round < -1)
     return Error{"SkillAdvert.vote_round " + std::to_string(m.vote_round) + " is below -1"};
@@ -132,7 +136,8 @@ Why check(const RoleCommitMsg& m) {
 Why check(const AgentStatusMsg& m) {
   if (auto w = first(overBound("AgentStatus.vendor", m.vendor.size(), bounds::kVendorName),
                      overBound("AgentStatus.heard", m.heard.size(), bounds::kAgentIds),
-                     role("AgentStatus.role", m.role), flag("AgentStatus.committed", m.committed)); !w)
+                     role("AgentStatus.role", m.role), flag("AgentStatus.committed", m.committed));
+      !w)
     return w;
   if (!knownStage(static_cast<std::uint8_t>(m.stage)))
     return Error{"AgentStatus.stage " + std::to_string(static_cast<int>(m.stage)) + " is not a stage"};

@@ -25,7 +25,7 @@ namespace {
 c::CoalitionProblem workedExample() {
   c::CoalitionProblem p;
   p.width = p.height = 80;
-  p.pursuers = {{0, {2, 3}, 3, 4},   {1, {10, 70}, 0, 0}, {2, {40, 40}, 1, 5}, {3, {79, 0}, 2, 2},
+  p.pursuers = {{0, {2, 3}, 3, 4},    {1, {10, 70}, 0, 0}, {2, {40, 40}, 1, 5}, {3, {79, 0}, 2, 2},
                 {4, {20, 20}, 5, 10}, {5, {60, 15}, 0, 3}, {6, {33, 61}, 4, 6}, {7, {70, 70}, 1, 1},
                 {8, {5, 45}, 0, 0},   {9, {50, 50}, 2, 7}};
   p.evaders = {{0, {15, 15}, 4}, {1, {65, 60}, 4}};
@@ -113,7 +113,8 @@ int main() {
   for (const c::Agreement& a : agents)
     if (a.decision() && a.decision()->coalition.groups == plain.coalition.groups) ++agreeing;
   if (agreeing != agents.size()) {
-    std::fprintf(stderr, "solve_coalition: %zu of %zu pursuers decided the optimum\n", agreeing, agents.size());
+    std::fprintf(stderr, "solve_coalition: %zu of %zu pursuers decided the optimum\n", agreeing,
+                 agents.size());
     return 1;
   }
   std::printf("agreement: %zu pursuers decided in round %u: %s\n", agents.size(), agents[0].decision()->round,

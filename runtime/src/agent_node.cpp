@@ -195,7 +195,8 @@ void AgentNode::handle(const dds::Delivery& delivery, Clock::time_point now) {
   s.core.now = now;
   if (Status valid = dds::wellFormed(message); !valid)
     return s.core.refuse(
-        "a malformed " + std::string(protocol::topicName(protocol::topicOf(message))) + " sample", valid.error().message);
+        "a malformed " + std::string(protocol::topicName(protocol::topicOf(message))) + " sample",
+        valid.error().message);
   const protocol::Topic topic = protocol::topicOf(message);
   if (topic == protocol::Topic::kMap || topic == protocol::Topic::kState) {
     if (!s.world) s.world = delivery.sender;

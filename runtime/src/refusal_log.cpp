@@ -10,7 +10,8 @@ namespace {
 constexpr std::size_t kMaxEntries = 4096;
 }  // namespace
 
-RefusalLog::RefusalLog(std::string who, std::chrono::milliseconds period) : who_(std::move(who)), period_(period) {}
+RefusalLog::RefusalLog(std::string who, std::chrono::milliseconds period)
+    : who_(std::move(who)), period_(period) {}
 
 void RefusalLog::refuse(const dds::Sender& from, std::string_view reason, std::string_view detail,
                         dds::Clock::time_point now) {
@@ -33,11 +34,13 @@ void RefusalLog::flush() {
 }
 
 void RefusalLog::line(const dds::Sender& from, const std::string& reason, Entry& e, std::uint64_t count) {
-  const std::string sender = from.known() ? "participant " + from.text() : std::string("an unknown participant");
+  const std::string sender =
+      from.known() ? "participant " + from.text() : std::string("an unknown participant");
   if (count == 1)
     spdlog::warn("{}: refused {} from {}: {}", who_, reason, sender, e.detail);
   else
-    spdlog::warn("{}: refused {} from {}: {} ({} such samples since the last line)", who_, reason, sender, e.detail, count);
+    spdlog::warn("{}: refused {} from {}: {} ({} such samples since the last line)", who_, reason, sender,
+                 e.detail, count);
   e.since_line = 0;
   ++lines_;
 }

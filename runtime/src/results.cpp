@@ -27,8 +27,10 @@ std::vector<double> captureTimes(const RunResult& run) {
 
 std::string_view nameOf(LossReason reason) {
   switch (reason) {
-    case LossReason::kLease: return "lease";
-    case LossReason::kReplaced: return "replaced";
+    case LossReason::kLease:
+      return "lease";
+    case LossReason::kReplaced:
+      return "replaced";
   }
   assert(false && "a LossReason without a name");
   return "unknown";
@@ -63,10 +65,17 @@ nlohmann::json toJson(const RunResult& run) {
   for (const auto& e : run.episodes) {
     json times = json::object();
     for (const auto& [id, t] : e.capture_times) times[std::to_string(id)] = t ? json(*t) : json(nullptr);
-    episodes.push_back({{"episode", e.episode}, {"ticks", e.ticks}, {"capture_times", times},
-                        {"captured", e.captured}, {"mean_omega", e.mean_omega}, {"mean_reward", e.mean_reward},
-                        {"mean_evader_utility", e.mean_evader_utility}, {"refused_moves", e.refused_moves},
-                        {"digest", hex16(e.digest)}, {"wall_us", e.wall_us}, {"absent", e.absent}});
+    episodes.push_back({{"episode", e.episode},
+                        {"ticks", e.ticks},
+                        {"capture_times", times},
+                        {"captured", e.captured},
+                        {"mean_omega", e.mean_omega},
+                        {"mean_reward", e.mean_reward},
+                        {"mean_evader_utility", e.mean_evader_utility},
+                        {"refused_moves", e.refused_moves},
+                        {"digest", hex16(e.digest)},
+                        {"wall_us", e.wall_us},
+                        {"absent", e.absent}});
   }
   auto groupsJson = [](const std::vector<coordinator::Group>& groups) {
     json out = json::array();
@@ -75,14 +84,24 @@ nlohmann::json toJson(const RunResult& run) {
   };
   json epochs = json::array();
   for (const auto& ep : run.epochs)
-    epochs.push_back({{"episode", ep.episode}, {"task_epoch", ep.task_epoch}, {"start_tick", ep.start_tick},
-                      {"rounds", ep.rounds}, {"agreement_us", ep.agreement_us}, {"deliveries", ep.deliveries},
-                      {"tsd", ep.tsd}, {"view", ep.view}, {"groups", groupsJson(ep.groups)},
+    epochs.push_back({{"episode", ep.episode},
+                      {"task_epoch", ep.task_epoch},
+                      {"start_tick", ep.start_tick},
+                      {"rounds", ep.rounds},
+                      {"agreement_us", ep.agreement_us},
+                      {"deliveries", ep.deliveries},
+                      {"tsd", ep.tsd},
+                      {"view", ep.view},
+                      {"groups", groupsJson(ep.groups)},
                       {"initial_groups", groupsJson(ep.initial_groups)}});
   json lost = json::array();
   for (const auto& l : run.lost)
-    lost.push_back({{"agent", l.agent}, {"role", l.role}, {"episode", l.episode}, {"tick", l.tick},
-                    {"silent_ms", l.silent_ms}, {"reason", std::string(nameOf(l.reason))}});
+    lost.push_back({{"agent", l.agent},
+                    {"role", l.role},
+                    {"episode", l.episode},
+                    {"tick", l.tick},
+                    {"silent_ms", l.silent_ms},
+                    {"reason", std::string(nameOf(l.reason))}});
   json refused_agents = json::object();
   std::uint64_t refused_total = 0;
   for (const auto& [reason, n] : run.refused.world) refused_total += n;
@@ -95,13 +114,25 @@ nlohmann::json toJson(const RunResult& run) {
     other_worlds.push_back({{"participant", o.participant}, {"scenario", o.scenario}, {"run_id", o.run_id}});
   const json refused = {{"total", refused_total}, {"world", run.refused.world}, {"agents", refused_agents}};
   const Summary s = summarize(run);
-  return {{"scenario", run.scenario}, {"seed", run.seed}, {"coalition", run.coalition}, {"planner", run.planner},
-          {"spawn", run.spawn}, {"max_ticks", run.max_ticks}, {"episodes", episodes}, {"epochs", epochs}, {"lost", lost},
-          {"refused", refused}, {"other_worlds", other_worlds},
+  return {{"scenario", run.scenario},
+          {"seed", run.seed},
+          {"coalition", run.coalition},
+          {"planner", run.planner},
+          {"spawn", run.spawn},
+          {"max_ticks", run.max_ticks},
+          {"episodes", episodes},
+          {"epochs", epochs},
+          {"lost", lost},
+          {"refused", refused},
+          {"other_worlds", other_worlds},
           {"summary",
-           {{"episodes", s.episodes}, {"mean_capture_time", s.mean_capture_time},
-            {"median_capture_time", s.median_capture_time}, {"stddev_capture_time", s.stddev_capture_time},
-            {"capture_rate", s.capture_rate}, {"mean_omega", s.mean_omega}, {"mean_reward", s.mean_reward},
+           {{"episodes", s.episodes},
+            {"mean_capture_time", s.mean_capture_time},
+            {"median_capture_time", s.median_capture_time},
+            {"stddev_capture_time", s.stddev_capture_time},
+            {"capture_rate", s.capture_rate},
+            {"mean_omega", s.mean_omega},
+            {"mean_reward", s.mean_reward},
             {"mean_evader_utility", s.mean_evader_utility}}}};
 }
 
@@ -116,13 +147,14 @@ std::string formatTable1(const std::vector<RunResult>& runs) {
     char cell[64];
     std::snprintf(cell, sizeof cell, "%.1f ± %.1f", s.mean_capture_time, s.stddev_capture_time);
     const std::string method = r.coalition + " + " + r.planner;
-    std::snprintf(line, sizeof line, "%-26s %8u %22s %8.1f %8.1f%% %9.3f %13.2f%%\n", method.c_str(), s.episodes,
-                  cell, s.median_capture_time, 100.0 * s.capture_rate, s.mean_omega, 100.0 * s.mean_evader_utility);
+    std::snprintf(line, sizeof line, "%-26s %8u %22s %8.1f %8.1f%% %9.3f %13.2f%%\n", method.c_str(),
+                  s.episodes, cell, s.median_capture_time, 100.0 * s.capture_rate, s.mean_omega,
+                  100.0 * s.mean_evader_utility);
     out << line;
   }
   for (const PaperRow& p : paperTable1()) {
-    std::snprintf(line, sizeof line, "%-26s %8s %22.3f %8s %9s %10.2f %13.2f%%\n", p.label, "", p.capture_time, "",
-                  "", p.omega, p.evader_utility_percent);
+    std::snprintf(line, sizeof line, "%-26s %8s %22.3f %8s %9s %10.2f %13.2f%%\n", p.label, "",
+                  p.capture_time, "", "", p.omega, p.evader_utility_percent);
     out << line;
   }
   const auto mean_of = [&](const char* method) -> std::optional<double> {
@@ -132,8 +164,8 @@ std::string formatTable1(const std::vector<RunResult>& runs) {
   };
   const auto yamam = mean_of("yamam"), agr = mean_of("agr");
   if (yamam && agr && *agr > 0) {
-    std::snprintf(line, sizeof line, "capture-time ratio yamam/agr: %.3f (the paper's: %.3f)\n", *yamam / *agr,
-                  paperTable1()[1].capture_time / paperTable1()[0].capture_time);
+    std::snprintf(line, sizeof line, "capture-time ratio yamam/agr: %.3f (the paper's: %.3f)\n",
+                  *yamam / *agr, paperTable1()[1].capture_time / paperTable1()[0].capture_time);
     out << line;
   }
   return out.str();
@@ -170,8 +202,8 @@ Result<RunResult> runFromJson(const nlohmann::json& j) {
 }
 
 const std::array<PaperRow, 2>& paperTable1() {
-  static const std::array<PaperRow, 2> rows{{{"paper: AGR (MDP)", 111.925, 0.44, 67.09},
-                                             {"paper: YAMAM (Q-learning)", 74.0, 0.52, 65.81}}};
+  static const std::array<PaperRow, 2> rows{
+      {{"paper: AGR (MDP)", 111.925, 0.44, 67.09}, {"paper: YAMAM (Q-learning)", 74.0, 0.52, 65.81}}};
   return rows;
 }
 

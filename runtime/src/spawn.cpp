@@ -9,11 +9,13 @@ namespace {
 constexpr std::uint64_t kSpawnStream = 0x5350415700000000ULL;  // seeds of the random-spawn draws
 }  // namespace
 
-std::vector<world::Agent> spawnAgents(const world::Scenario& s, bool random, std::uint64_t seed, std::uint32_t episode) {
+std::vector<world::Agent> spawnAgents(const world::Scenario& s, bool random, std::uint64_t seed,
+                                      std::uint32_t episode) {
   std::vector<world::Agent> agents;
   for (const auto& p : s.pursuers) agents.push_back(world::Agent{p.id, world::Role::kPursuer, p.start, true});
   for (const auto& e : s.evaders) agents.push_back(world::Agent{e.id, world::Role::kEvader, e.start, true});
-  std::sort(agents.begin(), agents.end(), [](const world::Agent& a, const world::Agent& b) { return a.id < b.id; });
+  std::sort(agents.begin(), agents.end(),
+            [](const world::Agent& a, const world::Agent& b) { return a.id < b.id; });
   if (!random) return agents;
   world::Rng rng(world::deriveSeed(seed, kSpawnStream + episode));
   std::vector<int> free_cells;
@@ -28,8 +30,8 @@ std::vector<world::Agent> spawnAgents(const world::Scenario& s, bool random, std
   return agents;
 }
 
-std::vector<world::Agent> spawnAgents(const world::Scenario& s, bool random, std::uint64_t seed, std::uint32_t episode,
-                                      const std::set<std::uint32_t>& absent) {
+std::vector<world::Agent> spawnAgents(const world::Scenario& s, bool random, std::uint64_t seed,
+                                      std::uint32_t episode, const std::set<std::uint32_t>& absent) {
   std::vector<world::Agent> agents = spawnAgents(s, random, seed, episode);
   for (world::Agent& a : agents)
     if (absent.count(a.id)) a.active = false;

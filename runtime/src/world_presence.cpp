@@ -15,7 +15,8 @@ milliseconds since(Clock::time_point then, Clock::time_point now) {
 }
 }  // namespace
 
-WorldPresence::WorldPresence(std::map<std::uint32_t, world::Role> roles, std::uint64_t scenario_digest, milliseconds lease)
+WorldPresence::WorldPresence(std::map<std::uint32_t, world::Role> roles, std::uint64_t scenario_digest,
+                             milliseconds lease)
     : scenario_digest_(scenario_digest), lease_(lease) {
   for (const auto& [id, role] : roles) agents_[id].role = role;
 }
@@ -28,11 +29,13 @@ WorldPresence::News WorldPresence::onHeartbeat(const protocol::AgentStatusMsg& m
     // Two live processes alternate; a restarted one follows its predecessor, which is heard no more.
     if (auto previous = a.processes.find(m.nonce); previous != a.processes.end())
       for (const auto& [nonce, p] : a.processes)
-        if (nonce != m.nonce && p.order > previous->second.order && now - p.heard < lease_) news.duplicate = true;
+        if (nonce != m.nonce && p.order > previous->second.order && now - p.heard < lease_)
+          news.duplicate = true;
     a.processes[m.nonce] = {order, now};
     if (a.processes.size() > kProcessesKept)
-      a.processes.erase(std::min_element(a.processes.begin(), a.processes.end(),
-                                         [](const auto& x, const auto& y) { return x.second.order < y.second.order; }));
+      a.processes.erase(
+          std::min_element(a.processes.begin(), a.processes.end(),
+                           [](const auto& x, const auto& y) { return x.second.order < y.second.order; }));
   }
   if (news.duplicate) a.duplicate_until = now + lease_;
   a.nonce = m.nonce;
@@ -40,7 +43,8 @@ WorldPresence::News WorldPresence::onHeartbeat(const protocol::AgentStatusMsg& m
   a.scenario_digest = m.scenario_digest;
   a.heard = m.heard;
   a.seen = now;
-  const bool announces = m.stage == protocol::AgentStage::kJoined || m.stage == protocol::AgentStage::kWaitingForWorld;
+  const bool announces =
+      m.stage == protocol::AgentStage::kJoined || m.stage == protocol::AgentStage::kWaitingForWorld;
   if (announces && a.playing != 0 && m.nonce != a.playing && !a.lost) news.replaced = true;
   if (m.stage == protocol::AgentStage::kJoined && m.scenario_digest == scenario_digest_) {
     a.joined = true;
@@ -130,12 +134,14 @@ std::vector<std::string> WorldPresence::startProblems(Clock::time_point now) con
         lines.push_back(who + ": its heartbeat says it is still claiming an id");
         continue;
       case protocol::AgentStage::kWaitingForWorld:
-        lines.push_back(who + ": it does not receive the world's map (the world hears it, it does not hear the world)");
+        lines.push_back(
+            who + ": it does not receive the world's map (the world hears it, it does not hear the world)");
         continue;
       case protocol::AgentStage::kRefused:
         lines.push_back(who + ": it refused to join (its scenario or flags differ from the world's)");
         continue;
-      case protocol::AgentStage::kJoined: break;
+      case protocol::AgentStage::kJoined:
+        break;
     }
     if (a.scenario_digest != scenario_digest_) {
       lines.push_back(who + ": it plays a different scenario");

@@ -20,14 +20,16 @@ namespace pursuit::runtime {
 
 class WorldPresence {
  public:
-  WorldPresence(std::map<std::uint32_t, world::Role> roles, std::uint64_t scenario_digest, std::chrono::milliseconds lease);
+  WorldPresence(std::map<std::uint32_t, world::Role> roles, std::uint64_t scenario_digest,
+                std::chrono::milliseconds lease);
 
   // What a heartbeat means for the run. The caller has checked its id, stage and nonce.
   struct News {
-    bool duplicate = false;  // two processes alternate under its id: each was heard since the other last spoke
-    bool joined = false;     // joined the run with the world's scenario: a sign of life
-    bool replaced = false;   // another process than the one playing this episode announces itself under the id
-    bool back = false;       // a lost agent is heard again (once per loss)
+    bool duplicate =
+        false;              // two processes alternate under its id: each was heard since the other last spoke
+    bool joined = false;    // joined the run with the world's scenario: a sign of life
+    bool replaced = false;  // another process than the one playing this episode announces itself under the id
+    bool back = false;      // a lost agent is heard again (once per loss)
   };
   News onHeartbeat(const protocol::AgentStatusMsg& m, dds::Clock::time_point now);
   // Any other message of agent `id` (intent, advert, proposal, commit): a sign of life once it joined.
@@ -64,12 +66,12 @@ class WorldPresence {
     std::uint64_t nonce = 0;
     protocol::AgentStage stage = protocol::AgentStage::kWaitingForWorld;
     std::uint64_t scenario_digest = 0;
-    std::vector<std::uint32_t> heard;  // pursuers it hears
+    std::vector<std::uint32_t> heard;            // pursuers it hears
     std::optional<dds::Clock::time_point> seen;  // its last message of any kind
     std::optional<dds::Clock::time_point> life;  // once joined: its last joined heartbeat or other message
     std::map<std::uint64_t, Process> processes;  // by nonce, the most recent few
     dds::Clock::time_point duplicate_until{};
-    bool joined = false;       // a joined heartbeat with the world's scenario came: its messages are signs of life
+    bool joined = false;  // a joined heartbeat with the world's scenario came: its messages are signs of life
     std::uint64_t playing = 0;  // nonce of the process that plays the current episode (0: none yet)
     bool lost = false;
     bool back = false;  // heard again since it was lost

@@ -287,7 +287,8 @@ void WorldServer::handle(const dds::Delivery& delivery, Clock::time_point now) {
   s_->now = now;
   if (Status valid = dds::wellFormed(message); !valid)
     return s_->reject(
-        "a malformed " + std::string(protocol::topicName(protocol::topicOf(message))) + " sample", valid.error().message);
+        "a malformed " + std::string(protocol::topicName(protocol::topicOf(message))) + " sample",
+        valid.error().message);
   if (auto* other = std::get_if<protocol::GridMapMsg>(&message)) return s_->onOtherWorld(*other);
   if (auto* in = std::get_if<protocol::MoveIntentMsg>(&message))
     s_->onIntent(*in, now);

@@ -1,11 +1,11 @@
 // Capture slots (DESIGN §6): the evader's free neighbours and their assignment within a group.
+#include "pursuit/agents/capture_slots.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <ostream>
 #include <vector>
-
-#include "pursuit/agents/capture_slots.hpp"
 
 #include "../world/print.hpp"
 

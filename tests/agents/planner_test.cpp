@@ -1,4 +1,6 @@
 // Planners, path guidance and the pursuer agent (DESIGN §4, §6).
+#include "pursuit/agents/planner.hpp"
+
 #include <gtest/gtest.h>
 
 #include <optional>
@@ -6,11 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "../world/print.hpp"
 #include "pursuit/agents/agents.hpp"
 #include "pursuit/agents/path_guide.hpp"
-#include "pursuit/agents/planner.hpp"
-
-#include "../world/print.hpp"
 
 namespace {
 namespace w = pursuit::world;
@@ -43,7 +43,7 @@ int entriesDifferentFrom(const QL::Table& t, double v) { return static_cast<int>
 TEST(QLearningUpdate, HandComputedValues) {
   EXPECT_DOUBLE_EQ(ag::qLearningUpdate(1.0, 2.0, 3.0, 0.1, 0.9), 1.37);  // 0.9*1 + 0.1*(2 + 2.7)
   EXPECT_DOUBLE_EQ(ag::qLearningUpdate(0.0, 5.0, 0.0, 0.5, 0.9), 2.5);
-  EXPECT_DOUBLE_EQ(ag::qLearningUpdate(4.0, 1.0, 2.0, 1.0, 0.5), 2.0);   // alpha 1: r + gamma*best
+  EXPECT_DOUBLE_EQ(ag::qLearningUpdate(4.0, 1.0, 2.0, 1.0, 0.5), 2.0);    // alpha 1: r + gamma*best
   EXPECT_DOUBLE_EQ(ag::qLearningUpdate(4.0, 1.0, 9.0, 0.25, 0.0), 3.25);  // gamma 0: 0.75*4 + 0.25*1
 }
 
@@ -51,7 +51,8 @@ TEST(QLearningPlanner, StateIsRotationConsistent) {
   for (unsigned m = 0; m < 16; ++m) {
     EXPECT_EQ(QL::stateOf(guidance(Action::kNorth, m)), static_cast<int>(m));
     for (int h = 1; h < 4; ++h)  // the same situation with the heading turned h quarter turns clockwise
-      EXPECT_EQ(QL::stateOf(guidance(w::kMoves[h], rotl4(m, h))), static_cast<int>(m)) << "mask " << m << " h " << h;
+      EXPECT_EQ(QL::stateOf(guidance(w::kMoves[h], rotl4(m, h))), static_cast<int>(m))
+          << "mask " << m << " h " << h;
   }
   // Heading east with south blocked is "right blocked", like heading north with east blocked.
   EXPECT_EQ(QL::stateOf(guidance(Action::kEast, 0b0100)), 0b0010);
@@ -136,8 +137,8 @@ TEST(QLearningPlanner, ShortestStartActsAsTheShortestPathPlanner) {
 TEST(QLearningPlanner, RewardIsAppliedAtTheNextDecision) {
   QL planner(greedySettings());
   w::Rng rng(1);
-  const ag::Guidance g1 = guidance(Action::kEast, 0);              // state 0
-  const ag::Guidance g2 = guidance(Action::kNorth, 0b0010);        // state 2
+  const ag::Guidance g1 = guidance(Action::kEast, 0);        // state 0
+  const ag::Guidance g2 = guidance(Action::kNorth, 0b0010);  // state 2
   const int a1 = relative(g1, planner.decide(input(g1), rng));
   ASSERT_GE(a1, 0);
   planner.reward(1.5);
@@ -166,7 +167,7 @@ TEST(QLearningPlanner, FinishIsATerminalUpdate) {
   planner.finish();
   EXPECT_DOUBLE_EQ(planner.table()(s, a), 9.5);  // 0.9*10 + 0.1*(5 + 0.9*0)
   EXPECT_EQ(entriesDifferentFrom(planner.table(), 10.0), 1);
-  planner.finish();      // nothing pending
+  planner.finish();       // nothing pending
   planner.reward(100.0);  // no decision awaits it
   (void)planner.decide(input(g), rng);
   planner.finish();
@@ -178,8 +179,8 @@ TEST(QLearningPlanner, FinishIsATerminalUpdate) {
 // situation gives max Q(s', ·), and a move that ended its role is terminal.
 TEST(QLearningPlanner, LearnFromIsEquationEightOnThePeersMove) {
   QL planner(greedySettings());
-  const ag::Guidance east = guidance(Action::kEast, 0);           // state 0
-  const ag::Guidance right = guidance(Action::kNorth, 0b0010);    // state 2
+  const ag::Guidance east = guidance(Action::kEast, 0);                  // state 0
+  const ag::Guidance right = guidance(Action::kNorth, 0b0010);           // state 2
   planner.learnFrom({input(east), Action::kSouth, 0.99, input(right)});  // south is "right" heading east
   EXPECT_DOUBLE_EQ(planner.table()(0, 2), ag::qLearningUpdate(10.0, 0.99, 10.0, 0.1, 0.9));
   EXPECT_EQ(entriesDifferentFrom(planner.table(), 10.0), 1);
@@ -189,7 +190,8 @@ TEST(QLearningPlanner, LearnFromIsEquationEightOnThePeersMove) {
   ag::PlannerInput spare = input(east);
   spare.spare = true;
   planner.learnFrom({spare, Action::kStay, -0.01, input(east)});
-  EXPECT_DOUBLE_EQ(planner.table()(QL::kSpare, 0), ag::qLearningUpdate(10.0, -0.01, planner.table().row(0).maxCoeff(), 0.1, 0.9));
+  EXPECT_DOUBLE_EQ(planner.table()(QL::kSpare, 0),
+                   ag::qLearningUpdate(10.0, -0.01, planner.table().row(0).maxCoeff(), 0.1, 0.9));
 }
 
 TEST(QLearningPlanner, EpsilonDecaysPerEpisode) {
@@ -325,7 +327,8 @@ TEST(PursuerAgent, RefusedMoveCountsAsAffectedOnly) {
   agent.setRole(10, {2});
   ASSERT_EQ(agent.decide(game, d), Action::kEast);
   // Pursuer 1 (lower id) steps into (1,3) first: 2's move is refused, and the way round is 5 long.
-  const w::TickReport report = game.applyTick(std::vector<Action>{Action::kSouth, Action::kEast, Action::kStay});
+  const w::TickReport report =
+      game.applyTick(std::vector<Action>{Action::kSouth, Action::kEast, Action::kStay});
   ASSERT_EQ(report.refused, (std::vector<std::uint32_t>{2}));
   // The reward counts the static geodesic distance (3, unchanged), not the way round agents.
   EXPECT_DOUBLE_EQ(agent.observe(game, report, d), 0.0 - 0.01 - 0.5);
@@ -361,7 +364,8 @@ TEST(PursuerAgent, WithoutARoleStaysAndCountsNothing) {
   EXPECT_TRUE(agent.group().empty());
   for (int t = 0; t < 3; ++t) {
     EXPECT_EQ(agent.decide(game, d), Action::kStay);
-    EXPECT_DOUBLE_EQ(agent.observe(game, game.applyTick(std::vector<Action>{Action::kStay, Action::kWest}), d), 0.0);
+    EXPECT_DOUBLE_EQ(
+        agent.observe(game, game.applyTick(std::vector<Action>{Action::kStay, Action::kWest}), d), 0.0);
   }
   EXPECT_EQ(agent.skills().tasks_affected, 0u);
   EXPECT_EQ(agent.skills().tasks_achieved, 0u);
@@ -405,7 +409,8 @@ TEST(PursuerAgent, LearnsFromAPeersMoveWithPeerExperience) {
 std::pair<std::vector<Action>, std::uint64_t> chase(std::uint64_t seed) {
   w::Grid grid(8, 8);
   grid.setObstacle({4, 4}, true);
-  w::Game game(grid, {pursuer(0, 0, 0), pursuer(1, 7, 0), pursuer(2, 0, 7), pursuer(3, 7, 7), evader(10, 3, 3)});
+  w::Game game(grid,
+               {pursuer(0, 0, 0), pursuer(1, 7, 0), pursuer(2, 0, 7), pursuer(3, 7, 7), evader(10, 3, 3)});
   w::GeodesicDistances d(grid);
   std::vector<ag::PursuerAgent> agents;
   for (std::uint32_t id = 0; id < 4; ++id) {

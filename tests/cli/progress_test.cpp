@@ -1,11 +1,11 @@
 // The progress of a run (cli::Progress): redrawn in place on a terminal, a plain line per interval
 // elsewhere, nothing when quiet; the rate and the time left.
+#include "pursuit/cli/progress.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <sstream>
-
-#include "pursuit/cli/progress.hpp"
 
 namespace cli = pursuit::cli;
 using namespace std::chrono_literals;
@@ -34,13 +34,14 @@ std::string play(cli::Progress::Options options, std::uint32_t episodes = 30) {
 TEST(Progress, LineSaysEpisodeRateAndTimeLeft) {
   EXPECT_EQ(cli::Progress::line("world", 12, 40, 11, 310, 2400.4, 65.0),
             "world: episode 12/40, tick 310, 11 done, 2400 ticks/s, 1:05 left");
-  EXPECT_EQ(cli::Progress::line("world", 1, 40, 0, 3, std::nullopt, std::nullopt), "world: episode 1/40, tick 3, 0 done");
+  EXPECT_EQ(cli::Progress::line("world", 1, 40, 0, 3, std::nullopt, std::nullopt),
+            "world: episode 1/40, tick 3, 0 done");
   EXPECT_EQ(cli::Progress::line("world", 0, 40, 0, 0, std::nullopt, std::nullopt),
             "world: waiting for the agents, 0/40 episodes");
 }
 
 TEST(Progress, OnATerminalOneLineIsRedrawnInPlace) {
-  const std::string out = play({false, true, 10000ms});  // 3 s of play
+  const std::string out = play({false, true, 10000ms});     // 3 s of play
   EXPECT_GE(std::count(out.begin(), out.end(), '\r'), 10);  // every 200 ms
   EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1);   // the final line ends it
   EXPECT_NE(out.find("ticks/s"), std::string::npos);
@@ -53,7 +54,8 @@ TEST(Progress, OffATerminalPlainLinesPerInterval) {
   const std::string out = play({false, false, 1000ms});  // a line a second over 3 s, and the last
   EXPECT_EQ(std::count(out.begin(), out.end(), '\r'), 0);
   EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 3 + 1) << out;
-  EXPECT_NE(out.find("sim yamam: episode 10/30, tick 100, 10 done, 1000 ticks/s, 0:02 left\n"), std::string::npos)
+  EXPECT_NE(out.find("sim yamam: episode 10/30, tick 100, 10 done, 1000 ticks/s, 0:02 left\n"),
+            std::string::npos)
       << out;
 }
 

@@ -1,11 +1,11 @@
 // The in-process runtime: determinism, the results.json contract and the metrics' invariants.
-#include <gtest/gtest.h>
+#include "pursuit/cli/simulation.hpp"
 
-#include "../fixtures/paper_scenario.hpp"
+#include <gtest/gtest.h>
 
 #include <sstream>
 
-#include "pursuit/cli/simulation.hpp"
+#include "../fixtures/paper_scenario.hpp"
 
 namespace cli = pursuit::cli;
 namespace w = pursuit::world;
@@ -131,10 +131,11 @@ TEST(Simulation, CaptureRecordsTyingAndReformsTheCoalition) {
 TEST(Simulation, StalledRunFailsNamingTheScenario) {
   std::string yaml = "name: stall\nseed: 1\ngrid: {width: 20, height: 20, obstacles: []}\npursuers:\n";
   for (int k = 0; k < 70; ++k)
-    yaml += "  - {id: " + std::to_string(k) + ", x: " + std::to_string(k % 7 * 3) + ", y: " +
-            std::to_string(k / 7 * 2) + "}\n";
-  yaml += "evaders:\n  - {id: 100, x: 19, y: 19, required: 66}\nplanner: {kind: shortest}\n"
-          "episodes: {max_ticks: 20}\n";
+    yaml += "  - {id: " + std::to_string(k) + ", x: " + std::to_string(k % 7 * 3) +
+            ", y: " + std::to_string(k / 7 * 2) + "}\n";
+  yaml +=
+      "evaders:\n  - {id: 100, x: 19, y: 19, required: 66}\nplanner: {kind: shortest}\n"
+      "episodes: {max_ticks: 20}\n";
   auto s = w::parseScenario(yaml, "stall.yaml");
   ASSERT_TRUE(s.ok()) << s.error().message;
   const auto run = cli::runSimulation(s.value(), {"yamam", 1, 1, false}, nullptr);

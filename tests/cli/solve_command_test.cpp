@@ -1,10 +1,10 @@
 // `pursuit solve` input: every kind of bad instance is refused with a message naming the field.
+#include "pursuit/cli/solve_command.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <sstream>
-
-#include "pursuit/cli/solve_command.hpp"
 
 namespace cli = pursuit::cli;
 

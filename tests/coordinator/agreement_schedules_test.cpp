@@ -34,7 +34,7 @@ struct Event {
 };
 
 struct Faults {
-  int crashes = 0;             // agents that crash
+  int crashes = 0;  // agents that crash
   bool false_suspicion = false;
   double duplicate = 0, drop = 0;
   std::uint64_t max_delay = 20;
@@ -64,8 +64,7 @@ class Schedule {
     const auto& e = inputs_.evaders[0];
     if (e.required <= ids_.size() && rng_.below(2)) {
       std::vector<std::uint32_t> members(ids_.begin(), ids_.begin() + e.required);
-      for (std::uint32_t m : members)
-        skills_[index(m)].tying.push_back({e.id, members, 0.3});
+      for (std::uint32_t m : members) skills_[index(m)].tying.push_back({e.id, members, 0.3});
     }
     for (std::uint32_t id : ids_) agents_.emplace_back(id, c::AgreementOptions{100, "exact"});
     crashed_at_.assign(ids_.size(), UINT64_MAX);
@@ -76,7 +75,8 @@ class Schedule {
     const std::set<std::uint32_t> all(ids_.begin(), ids_.end());
     std::vector<int> order(ids_.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-    for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng_.below(static_cast<std::uint32_t>(i))]);
+    for (std::size_t i = order.size(); i > 1; --i)
+      std::swap(order[i - 1], order[rng_.below(static_cast<std::uint32_t>(i))]);
     for (int a : order) {  // agents start the epoch at slightly different times
       now_ = rng_.below(10);
       handle(a, agents_[a].start(inputs_, skills_[a], all, now_));
@@ -86,8 +86,10 @@ class Schedule {
       const int victim = static_cast<int>(rng_.below(static_cast<std::uint32_t>(ids_.size())));
       if (crashed_at_[victim] != UINT64_MAX) continue;
       crashed_at_[victim] = rng_.below(300);
-      for (std::size_t a = 0; a < ids_.size(); ++a)  // each peer's lease of the victim runs out (1 s ± jitter)
-        if (static_cast<int>(a) != victim) push(crashed_at_[victim] + 250 + rng_.below(100), Event::kLost, a, victim);
+      for (std::size_t a = 0; a < ids_.size();
+           ++a)  // each peer's lease of the victim runs out (1 s ± jitter)
+        if (static_cast<int>(a) != victim)
+          push(crashed_at_[victim] + 250 + rng_.below(100), Event::kLost, a, victim);
     }
     if (faults_.false_suspicion) {
       const int a = static_cast<int>(rng_.below(static_cast<std::uint32_t>(ids_.size())));
@@ -117,33 +119,49 @@ class Schedule {
       c::Agreement& agent = agents_[e.agent];
       if (std::getenv("PURSUIT_AGREEMENT_TRACE")) {  // a readable event log when debugging one seed
         fprintf(stderr, "t=%lu to=%u kind=%d", (unsigned long)now_, ids_[e.agent], (int)e.kind);
-        if (auto* m = std::get_if<proto::SkillAdvertMsg>(&e.message)) fprintf(stderr, " advert from %u e%u r%u", m->agent_id, m->epoch, m->round);
-        if (auto* m = std::get_if<proto::RoleProposalMsg>(&e.message)) fprintf(stderr, " proposal from %u r%u vd%lx cd%lx", m->agent_id, m->round, (unsigned long)m->view_digest, (unsigned long)m->coalition_digest);
-        if (auto* m = std::get_if<proto::RoleCommitMsg>(&e.message)) fprintf(stderr, " commit from %u r%u view%zu cd%lx", m->agent_id, m->round, m->view.size(), (unsigned long)m->coalition_digest);
+        if (auto* m = std::get_if<proto::SkillAdvertMsg>(&e.message))
+          fprintf(stderr, " advert from %u e%u r%u", m->agent_id, m->epoch, m->round);
+        if (auto* m = std::get_if<proto::RoleProposalMsg>(&e.message))
+          fprintf(stderr, " proposal from %u r%u vd%lx cd%lx", m->agent_id, m->round,
+                  (unsigned long)m->view_digest, (unsigned long)m->coalition_digest);
+        if (auto* m = std::get_if<proto::RoleCommitMsg>(&e.message))
+          fprintf(stderr, " commit from %u r%u view%zu cd%lx", m->agent_id, m->round, m->view.size(),
+                  (unsigned long)m->coalition_digest);
         if (e.kind >= 2) fprintf(stderr, " peer %u", ids_[e.peer]);
         fprintf(stderr, " | agent round %u decided %d\n", agent.round(), (int)agent.decision().has_value());
       }
       switch (e.kind) {
         case Event::kDeliver:
-          if (auto* m = std::get_if<proto::SkillAdvertMsg>(&e.message)) handle(e.agent, agent.onAdvert(*m, now_));
-          else if (auto* p = std::get_if<proto::RoleProposalMsg>(&e.message)) handle(e.agent, agent.onProposal(*p, now_));
-          else handle(e.agent, agent.onCommit(std::get<proto::RoleCommitMsg>(e.message), now_));
+          if (auto* m = std::get_if<proto::SkillAdvertMsg>(&e.message))
+            handle(e.agent, agent.onAdvert(*m, now_));
+          else if (auto* p = std::get_if<proto::RoleProposalMsg>(&e.message))
+            handle(e.agent, agent.onProposal(*p, now_));
+          else
+            handle(e.agent, agent.onCommit(std::get<proto::RoleCommitMsg>(e.message), now_));
           break;
-        case Event::kTimer: handle(e.agent, agent.onTimer(now_)); break;
-        case Event::kLost: handle(e.agent, agent.onPeerLost(ids_[e.peer], now_)); break;
-        case Event::kAlive: handle(e.agent, agent.onPeerAlive(ids_[e.peer], now_)); break;
+        case Event::kTimer:
+          handle(e.agent, agent.onTimer(now_));
+          break;
+        case Event::kLost:
+          handle(e.agent, agent.onPeerLost(ids_[e.peer], now_));
+          break;
+        case Event::kAlive:
+          handle(e.agent, agent.onPeerAlive(ids_[e.peer], now_));
+          break;
       }
     }
     if (!stable_seen) last_failure_round_ = maxRound();  // the schedule ran out before the network was stable
   }
 
   int crashed() const {
-    return static_cast<int>(std::count_if(crashed_at_.begin(), crashed_at_.end(), [](auto t) { return t != UINT64_MAX; }));
+    return static_cast<int>(
+        std::count_if(crashed_at_.begin(), crashed_at_.end(), [](auto t) { return t != UINT64_MAX; }));
   }
   std::uint32_t decidedRound() const {
     std::uint32_t r = 0;
     for (std::size_t a = 0; a < agents_.size(); ++a)
-      if (crashed_at_[a] == UINT64_MAX && agents_[a].decision()) r = std::max(r, agents_[a].decision()->round);
+      if (crashed_at_[a] == UINT64_MAX && agents_[a].decision())
+        r = std::max(r, agents_[a].decision()->round);
     return r;
   }
 
@@ -154,7 +172,8 @@ class Schedule {
       const auto& d = agents_[a].decision();
       ASSERT_TRUE(d.has_value()) << "seed " << seed << ": live agent " << ids_[a] << " never committed";
       if (!agreed) agreed = d->coalition_digest;
-      ASSERT_EQ(*agreed, d->coalition_digest) << "seed " << seed << ": live agents committed different coalitions";
+      ASSERT_EQ(*agreed, d->coalition_digest)
+          << "seed " << seed << ": live agents committed different coalitions";
       // Validity: the `exact` optimum of the committed view, from the agents' true skills.
       c::CoalitionProblem p;
       p.width = inputs_.width;
@@ -167,15 +186,18 @@ class Schedule {
           const bool inside = std::all_of(t.pursuers.begin(), t.pursuers.end(), [&](std::uint32_t m) {
             return std::find(d->view.begin(), d->view.end(), m) != d->view.end();
           });
-          const bool listed = std::any_of(p.tying.begin(), p.tying.end(), [&](auto& x) { return x.pursuers == t.pursuers; });
+          const bool listed =
+              std::any_of(p.tying.begin(), p.tying.end(), [&](auto& x) { return x.pursuers == t.pursuers; });
           if (inside && !listed) p.tying.push_back(t);
         }
       }
       const auto expected = c::makeCoalitionSolver("exact")->solve(p).coalition;
       ASSERT_EQ(d->coalition.groups, expected.groups) << "seed " << seed;
       // Termination within two rounds of the round reached when failures stopped; round 0 without failures.
-      if (failure_free) ASSERT_EQ(d->round, 0u) << "seed " << seed;
-      else ASSERT_LE(d->round, last_failure_round_ + 2) << "seed " << seed;
+      if (failure_free)
+        ASSERT_EQ(d->round, 0u) << "seed " << seed;
+      else
+        ASSERT_LE(d->round, last_failure_round_ + 2) << "seed " << seed;
     }
   }
 
@@ -203,7 +225,8 @@ class Schedule {
     }
   }
   void handle(int agent, const c::AgreementOutput& out) {
-    for (const auto& why : out.rejected) ADD_FAILURE() << "agent " << ids_[agent] << ": " << why;  // honest agents never reject each other
+    for (const auto& why : out.rejected)
+      ADD_FAILURE() << "agent " << ids_[agent] << ": " << why;  // honest agents never reject each other
     if (out.advert) broadcast(agent, *out.advert);
     if (out.proposal) broadcast(agent, *out.proposal);
     if (out.commit) broadcast(agent, *out.commit);

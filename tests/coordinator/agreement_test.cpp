@@ -1,4 +1,6 @@
 // The agreement protocol (DESIGN §5), rule by rule.
+#include "pursuit/coordinator/agreement.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -6,7 +8,6 @@
 #include <variant>
 
 #include "print.hpp"
-#include "pursuit/coordinator/agreement.hpp"
 
 namespace proto = pursuit::protocol;
 namespace c = pursuit::coordinator;
@@ -45,9 +46,12 @@ struct Net {
   }
   void deliver(int to, const Message& m, std::uint64_t now = 0) {
     auto& a = agents[to];
-    if (auto* x = std::get_if<proto::SkillAdvertMsg>(&m)) take(to, a.onAdvert(*x, now));
-    else if (auto* y = std::get_if<proto::RoleProposalMsg>(&m)) take(to, a.onProposal(*y, now));
-    else take(to, a.onCommit(std::get<proto::RoleCommitMsg>(m), now));
+    if (auto* x = std::get_if<proto::SkillAdvertMsg>(&m))
+      take(to, a.onAdvert(*x, now));
+    else if (auto* y = std::get_if<proto::RoleProposalMsg>(&m))
+      take(to, a.onProposal(*y, now));
+    else
+      take(to, a.onCommit(std::get<proto::RoleCommitMsg>(m), now));
   }
   void pump(std::uint64_t now = 0) {
     while (!queue.empty()) {
@@ -63,7 +67,8 @@ struct Net {
   }
 };
 
-proto::SkillAdvertMsg honestAdvert(std::uint32_t id, std::uint32_t ts, std::uint32_t ta, std::uint32_t epoch = 1) {
+proto::SkillAdvertMsg honestAdvert(std::uint32_t id, std::uint32_t ts, std::uint32_t ta,
+                                   std::uint32_t epoch = 1) {
   c::Agreement probe(id, {});
   auto out = probe.start(inputs(epoch), skills(ts, ta), {id}, 0);
   return *out.advert;
@@ -82,9 +87,10 @@ TEST(Agreement, FailureFreeCommitsInRoundZeroAfterTwoExchanges) {
     EXPECT_EQ(a.decision()->view, (std::vector<std::uint32_t>{1, 2, 3}));
   }
   // The committed coalition is the exact optimum of the inputs.
-  c::CoalitionProblem p = c::Agreement::problemOf(inputs(), {honestAdvert(1, 3, 4), honestAdvert(2, 0, 0),
-                                                             honestAdvert(3, 2, 2)});
-  EXPECT_EQ(net.agents[0].decision()->coalition.groups, c::makeCoalitionSolver("exact")->solve(p).coalition.groups);
+  c::CoalitionProblem p = c::Agreement::problemOf(
+      inputs(), {honestAdvert(1, 3, 4), honestAdvert(2, 0, 0), honestAdvert(3, 2, 2)});
+  EXPECT_EQ(net.agents[0].decision()->coalition.groups,
+            c::makeCoalitionSolver("exact")->solve(p).coalition.groups);
   EXPECT_TRUE(net.rejected.empty());
   // Roles: ω 0.75 and 1.0 outweigh distance here, so 1 and 3 pursue, 2 (ω 0.1) idles.
   EXPECT_EQ(net.agents[0].decision()->members, (std::vector<std::uint32_t>{1, 3}));
@@ -142,7 +148,8 @@ TEST(Agreement, RefusesBadAdvertsAndNamesTheSender) {
   auto refused = [&](proto::SkillAdvertMsg m, const std::string& rule) {
     const auto out = a.onAdvert(m, 0);
     ASSERT_EQ(out.rejected.size(), 1u) << rule;
-    EXPECT_NE(out.rejected[0].find("agent " + std::to_string(m.agent_id)), std::string::npos) << out.rejected[0];
+    EXPECT_NE(out.rejected[0].find("agent " + std::to_string(m.agent_id)), std::string::npos)
+        << out.rejected[0];
     EXPECT_NE(out.rejected[0].find(rule), std::string::npos) << out.rejected[0];
     EXPECT_FALSE(out.proposal.has_value());
   };
@@ -307,10 +314,11 @@ TEST(Agreement, HealedPartitionTakesTheLargerView) {
   full.pump();
   const auto& d = full.agents[2].decision();
   ASSERT_TRUE(d.has_value());
-  std::vector<proto::SkillAdvertMsg> adverts{honestAdvert(1, 3, 4), honestAdvert(2, 0, 0), honestAdvert(3, 2, 2)};
+  std::vector<proto::SkillAdvertMsg> adverts{honestAdvert(1, 3, 4), honestAdvert(2, 0, 0),
+                                             honestAdvert(3, 2, 2)};
   proto::RoleCommitMsg commit{1, 0, 3, c::Agreement::viewDigest(1, adverts), d->coalition_digest, {1, 2, 3}};
   (void)net.agents[0].onAdvert(honestAdvert(3, 2, 2), 20);  // the partition heals: 3's advert arrives
-  (void)net.agents[0].onPeerAlive(3, 20);                    // ... and renews its lease
+  (void)net.agents[0].onPeerAlive(3, 20);                   // ... and renews its lease
   const auto out = net.agents[0].onCommit(commit, 20);
   EXPECT_TRUE(out.decided);
   EXPECT_EQ(net.agents[0].decision()->view.size(), 3u);

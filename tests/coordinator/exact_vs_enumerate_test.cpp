@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <numeric>
 
-#include "pursuit/coordinator/coalition.hpp"
 #include "print.hpp"
+#include "pursuit/coordinator/coalition.hpp"
 #include "pursuit/world/rng.hpp"
 
 namespace proto = pursuit::protocol;
@@ -30,7 +30,9 @@ c::CoalitionProblem randomInstance(std::uint64_t seed) {
     const std::uint32_t ts = ta ? rng.below(ta + 1) : 0;
     // Ids are not in position order, nor dense.
     p.pursuers.push_back({3 * i + rng.below(3),
-                          {static_cast<int>(rng.below(p.width)), static_cast<int>(rng.below(p.height))}, ts, ta});
+                          {static_cast<int>(rng.below(p.width)), static_cast<int>(rng.below(p.height))},
+                          ts,
+                          ta});
   }
   std::sort(p.pursuers.begin(), p.pursuers.end(), [](auto& a, auto& b) { return a.id < b.id; });
   for (std::size_t i = 1; i < p.pursuers.size(); ++i)  // keep ids unique
@@ -39,7 +41,8 @@ c::CoalitionProblem randomInstance(std::uint64_t seed) {
     std::swap(p.pursuers[i - 1], p.pursuers[rng.below(static_cast<std::uint32_t>(i))]);
   const std::uint32_t evaders = 1 + rng.below(4);
   for (std::uint32_t j = 0; j < evaders; ++j)
-    p.evaders.push_back({100 + 7 * j, {static_cast<int>(rng.below(p.width)), static_cast<int>(rng.below(p.height))},
+    p.evaders.push_back({100 + 7 * j,
+                         {static_cast<int>(rng.below(p.width)), static_cast<int>(rng.below(p.height))},
                          1 + rng.below(4)});
   const auto selected = c::selectEvaders(p);
   const std::uint32_t tied = selected.empty() ? 0 : rng.below(5);
@@ -51,8 +54,9 @@ c::CoalitionProblem randomInstance(std::uint64_t seed) {
       std::swap(ids[i], ids[i + rng.below(static_cast<std::uint32_t>(ids.size() - i))]);
     std::vector<std::uint32_t> members(ids.begin(), ids.begin() + e.required);
     std::sort(members.begin(), members.end());
-    const bool duplicate = std::any_of(p.tying.begin(), p.tying.end(),
-                                       [&](const proto::TyingEntry& t) { return t.evader == e.id && t.pursuers == members; });
+    const bool duplicate = std::any_of(p.tying.begin(), p.tying.end(), [&](const proto::TyingEntry& t) {
+      return t.evader == e.id && t.pursuers == members;
+    });
     if (!duplicate) p.tying.push_back({e.id, members, ties ? 0.3 : rng.uniform()});
   }
   return p;

@@ -1,16 +1,17 @@
 // The equations of DESIGN §4 against hand-computed values.
+#include "pursuit/coordinator/skills.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
-#include "pursuit/coordinator/skills.hpp"
 #include "pursuit/coordinator/tying_table.hpp"
 
 namespace c = pursuit::coordinator;
 
 TEST(ProcessingDegree, IsRatioWithFloorAndDefault) {
-  EXPECT_DOUBLE_EQ(c::pursuerProcessingDegree(0, 0), 0.1);   // ta = 0
+  EXPECT_DOUBLE_EQ(c::pursuerProcessingDegree(0, 0), 0.1);  // ta = 0
   EXPECT_DOUBLE_EQ(c::pursuerProcessingDegree(3, 4), 0.75);
   EXPECT_DOUBLE_EQ(c::pursuerProcessingDegree(0, 3), 0.1);   // floor
   EXPECT_DOUBLE_EQ(c::pursuerProcessingDegree(1, 20), 0.1);  // 0.05 → floor

@@ -1,12 +1,12 @@
 // The solvers on the worked example of DESIGN §4, the AGR baseline, evader selection and validation.
 #include <gtest/gtest.h>
 
-#include "pursuit/coordinator/coalition.hpp"
-#include "print.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <random>
+
+#include "print.hpp"
+#include "pursuit/coordinator/coalition.hpp"
 
 namespace c = pursuit::coordinator;
 
@@ -14,14 +14,15 @@ namespace {
 
 c::CoalitionProblem workedExample() {
   c::CoalitionProblem p;
-  p.pursuers = {{0, {2, 3}, 3, 4},   {1, {10, 70}, 0, 0}, {2, {40, 40}, 1, 5}, {3, {79, 0}, 2, 2},
+  p.pursuers = {{0, {2, 3}, 3, 4},    {1, {10, 70}, 0, 0}, {2, {40, 40}, 1, 5}, {3, {79, 0}, 2, 2},
                 {4, {20, 20}, 5, 10}, {5, {60, 15}, 0, 3}, {6, {33, 61}, 4, 6}, {7, {70, 70}, 1, 1},
-                {8, {5, 45}, 0, 0},  {9, {50, 50}, 2, 7}};
+                {8, {5, 45}, 0, 0},   {9, {50, 50}, 2, 7}};
   p.evaders = {{0, {15, 15}, 4}, {1, {65, 60}, 4}};
   return p;
 }
 
-std::vector<c::Group> groups(std::initializer_list<std::pair<std::uint32_t, std::vector<std::uint32_t>>> list) {
+std::vector<c::Group> groups(
+    std::initializer_list<std::pair<std::uint32_t, std::vector<std::uint32_t>>> list) {
   std::vector<c::Group> out;
   for (const auto& [e, m] : list) out.push_back({e, m});
   return out;
@@ -55,7 +56,8 @@ TEST(WorkedExample, WithTying) {
 TEST(Agr, NearestEvaderWithFreeSlotInIdOrder) {
   const auto s = c::makeCoalitionSolver("agr")->solve(workedExample());
   // Distances to (e0, e1): 0: 17.7/85.0 → e0; 1: 55.2/55.9 → e0; 2: 35.4/32.0 → e1; 3: 65.7/61.6 → e1;
-  // 4: 7.1/60.2 → e0; 5: 45.0/45.3 → e0 (now full); 6: 49.4/32.0 → e1; 7: 77.8/11.2 → e1 (now full); 8, 9 out.
+  // 4: 7.1/60.2 → e0; 5: 45.0/45.3 → e0 (now full); 6: 49.4/32.0 → e1; 7: 77.8/11.2 → e1 (now full); 8, 9
+  // out.
   EXPECT_EQ(s.coalition.groups, groups({{0, {0, 1, 4, 5}}, {1, {2, 3, 6, 7}}}));
 }
 
@@ -71,7 +73,8 @@ TEST(Agr, TieGoesToLowerEvaderIdAndSurplusStaysOut) {
 
 TEST(Selection, SkipsEvaderThatDoesNotFitAndTriesTheNext) {
   c::CoalitionProblem p;
-  p.pursuers = {{0, {0, 0}, 0, 0}, {1, {1, 0}, 0, 0}, {2, {2, 0}, 0, 0}, {3, {3, 0}, 0, 0}, {4, {4, 0}, 0, 0}};
+  p.pursuers = {
+      {0, {0, 0}, 0, 0}, {1, {1, 0}, 0, 0}, {2, {2, 0}, 0, 0}, {3, {3, 0}, 0, 0}, {4, {4, 0}, 0, 0}};
   p.evaders = {{10, {5, 5}, 3}, {11, {6, 6}, 3}, {12, {7, 7}, 2}};
   const auto selected = c::selectEvaders(p);
   ASSERT_EQ(selected.size(), 2u);
@@ -159,7 +162,8 @@ TEST(Score, IsTheSumOfTheGroupsTaskSkillDegree) {
       const auto affected = static_cast<std::uint32_t>(uniform(0, 6));
       p.pursuers.push_back({static_cast<std::uint32_t>(i * 3),
                             {uniform(0, p.width - 1), uniform(0, p.height - 1)},
-                            static_cast<std::uint32_t>(uniform(0, static_cast<int>(affected))), affected});
+                            static_cast<std::uint32_t>(uniform(0, static_cast<int>(affected))),
+                            affected});
     }
     const auto psi = static_cast<std::uint32_t>(uniform(1, pursuers / 2));
     p.evaders = {{5, {uniform(0, p.width - 1), uniform(0, p.height - 1)}, psi},
@@ -168,7 +172,8 @@ TEST(Score, IsTheSumOfTheGroupsTaskSkillDegree) {
     std::vector<std::uint32_t> ids;
     for (const auto& q : p.pursuers) ids.push_back(q.id);
     std::shuffle(ids.begin(), ids.end(), rng);
-    std::vector<c::Group> g = {{5, {ids.begin(), ids.begin() + psi}}, {9, {ids.begin() + psi, ids.begin() + 2 * psi}}};
+    std::vector<c::Group> g = {{5, {ids.begin(), ids.begin() + psi}},
+                               {9, {ids.begin() + psi, ids.begin() + 2 * psi}}};
     for (auto& group : g) std::sort(group.pursuers.begin(), group.pursuers.end());
     if (instance % 2 == 0) p.tying.push_back({9, g[1].pursuers, uniform(0, 10) / 10.0});
     ASSERT_TRUE(c::validateProblem(p).ok()) << c::validateProblem(p).error().message;

@@ -1,5 +1,7 @@
 // What a sample must be to be read at all (dds::wellFormed): the IDL's bounds, known enum values, finite
 // numbers in range. Each rule is broken once, and well-formed samples of every type pass.
+#include "pursuit/dds/validate.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,7 +9,6 @@
 
 #include "pursuit/dds/bus.hpp"
 #include "pursuit/dds/memory_bus.hpp"
-#include "pursuit/dds/validate.hpp"
 
 namespace proto = pursuit::protocol;
 namespace d = pursuit::dds;
@@ -51,7 +52,8 @@ TEST(WellFormed, WellFormedSamplesOfEveryTypePass) {
   status.committed = 1;
   for (const proto::Message& m : std::vector<proto::Message>{
            goodMap(), goodState(), proto::MoveIntentMsg{3, 1, 2, 4, 100, 1, 0.9, -0.01, 5}, advert,
-           proto::RoleProposalMsg{1, 0, 3, 1, 2, 100, {0, 3}}, proto::RoleCommitMsg{1, 0, 3, 1, 2, {0, 3}, 0.4, 9}, status})
+           proto::RoleProposalMsg{1, 0, 3, 1, 2, 100, {0, 3}},
+           proto::RoleCommitMsg{1, 0, 3, 1, 2, {0, 3}, 0.4, 9}, status})
     if (const pursuit::Status valid = d::wellFormed(m); !valid) ADD_FAILURE() << valid.error().message;
 }
 
@@ -87,9 +89,11 @@ TEST(WellFormed, SequencesOverTheirBoundAreRefusedNotCut) {
   advert.tying.clear();
   advert.distances.assign(proto::bounds::kDistances + 1, {100, 1.0});
   expectRefused(advert, "SkillAdvert.distances");
-  expectRefused(proto::RoleProposalMsg{1, 0, 3, 1, 2, 100, std::vector<std::uint32_t>(proto::bounds::kMembers + 1, 1)},
-                "RoleProposal.members");
-  expectRefused(proto::RoleCommitMsg{1, 0, 3, 1, 2, std::vector<std::uint32_t>(proto::bounds::kAgentIds + 1, 1), 0.4, 9},
+  expectRefused(
+      proto::RoleProposalMsg{1, 0, 3, 1, 2, 100, std::vector<std::uint32_t>(proto::bounds::kMembers + 1, 1)},
+      "RoleProposal.members");
+  expectRefused(proto::RoleCommitMsg{1, 0, 3, 1, 2,
+                                     std::vector<std::uint32_t>(proto::bounds::kAgentIds + 1, 1), 0.4, 9},
                 "RoleCommit.view");
   proto::GridMapMsg map = goodMap();
   map.scenario.assign(proto::bounds::kScenarioName + 1, 'x');
@@ -143,8 +147,10 @@ TEST(WellFormed, APublishThatBreaksTheContractFails) {
   bad.captured.assign(proto::bounds::kAgentIds + 1, 100);
   const pursuit::Status refused = writer->publish(bad);
   ASSERT_FALSE(refused.ok());
-  EXPECT_NE(refused.error().message.find("WorldState.captured"), std::string::npos) << refused.error().message;
-  EXPECT_NE(refused.error().message.find("pursuit/world/state"), std::string::npos) << refused.error().message;
+  EXPECT_NE(refused.error().message.find("WorldState.captured"), std::string::npos)
+      << refused.error().message;
+  EXPECT_NE(refused.error().message.find("pursuit/world/state"), std::string::npos)
+      << refused.error().message;
   EXPECT_TRUE(writer->publish(goodState()).ok());
   auto got = reader->receive({});
   ASSERT_TRUE(got.has_value());

@@ -1,5 +1,5 @@
-// libFuzzer target: the `pursuit solve` instance parser (cli::parseCoalitionProblem) on arbitrary bytes. A bad
-// instance must come back as an Error; a good one must pass validateProblem and, when small, be solved by
+// libFuzzer target: the `pursuit solve` instance parser (cli::parseCoalitionProblem) on arbitrary bytes. A
+// bad instance must come back as an Error; a good one must pass validateProblem and, when small, be solved by
 // the exact solver and Algorithm 1 to the same score (the contract of coordinator/coalition.hpp).
 #include <cassert>
 #include <cstddef>
@@ -16,7 +16,8 @@ constexpr std::size_t kMaxPursuersToSolve = 6;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace c = pursuit::coordinator;
-  const auto problem = pursuit::cli::parseCoalitionProblem(std::string(reinterpret_cast<const char*>(data), size));
+  const auto problem =
+      pursuit::cli::parseCoalitionProblem(std::string(reinterpret_cast<const char*>(data), size));
   if (!problem) {
     assert(!problem.error().message.empty());
     return 0;

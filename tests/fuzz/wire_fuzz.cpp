@@ -33,8 +33,10 @@ std::optional<std::string> refusal(const proto::Message& m) {
   const pursuit::Status valid = d::wellFormed(m);
   return valid ? std::nullopt : std::optional<std::string>(valid.error().message);
 #else
-  if (const auto* s = std::get_if<proto::WorldStateMsg>(&m); s && !proto::knownPhase(s->phase)) return "unknown phase";
-  if (const auto* s = std::get_if<proto::AgentStatusMsg>(&m); s && !proto::knownStage(static_cast<std::uint8_t>(s->stage)))
+  if (const auto* s = std::get_if<proto::WorldStateMsg>(&m); s && !proto::knownPhase(s->phase))
+    return "unknown phase";
+  if (const auto* s = std::get_if<proto::AgentStatusMsg>(&m);
+      s && !proto::knownStage(static_cast<std::uint8_t>(s->stage)))
     return "unknown stage";
   return std::nullopt;
 #endif
@@ -84,13 +86,27 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   ++data;
   --size;
   switch (topic) {
-    case proto::Topic::kMap: decode<pursuit::GridMapPubSubType, pursuit::GridMap>(data, size); break;
-    case proto::Topic::kState: decode<pursuit::WorldStatePubSubType, pursuit::WorldState>(data, size); break;
-    case proto::Topic::kIntent: decode<pursuit::MoveIntentPubSubType, pursuit::MoveIntent>(data, size); break;
-    case proto::Topic::kAdvert: decode<pursuit::SkillAdvertPubSubType, pursuit::SkillAdvert>(data, size); break;
-    case proto::Topic::kProposal: decode<pursuit::RoleProposalPubSubType, pursuit::RoleProposal>(data, size); break;
-    case proto::Topic::kCommit: decode<pursuit::RoleCommitPubSubType, pursuit::RoleCommit>(data, size); break;
-    case proto::Topic::kStatus: decode<pursuit::AgentStatusPubSubType, pursuit::AgentStatus>(data, size); break;
+    case proto::Topic::kMap:
+      decode<pursuit::GridMapPubSubType, pursuit::GridMap>(data, size);
+      break;
+    case proto::Topic::kState:
+      decode<pursuit::WorldStatePubSubType, pursuit::WorldState>(data, size);
+      break;
+    case proto::Topic::kIntent:
+      decode<pursuit::MoveIntentPubSubType, pursuit::MoveIntent>(data, size);
+      break;
+    case proto::Topic::kAdvert:
+      decode<pursuit::SkillAdvertPubSubType, pursuit::SkillAdvert>(data, size);
+      break;
+    case proto::Topic::kProposal:
+      decode<pursuit::RoleProposalPubSubType, pursuit::RoleProposal>(data, size);
+      break;
+    case proto::Topic::kCommit:
+      decode<pursuit::RoleCommitPubSubType, pursuit::RoleCommit>(data, size);
+      break;
+    case proto::Topic::kStatus:
+      decode<pursuit::AgentStatusPubSubType, pursuit::AgentStatus>(data, size);
+      break;
   }
   return 0;
 }

@@ -26,15 +26,18 @@ struct Counts {
 };
 
 void send(d::Bus& bus, const proto::Message& m, std::uint64_t& counter, Counts& c) {
-  if (bus.publish(m)) ++counter;
-  else ++c.failed;  // the vendor's own serializer refused it (Cyclone checks bounds when it writes)
+  if (bus.publish(m))
+    ++counter;
+  else
+    ++c.failed;  // the vendor's own serializer refused it (Cyclone checks bounds when it writes)
 }
 
 // Messages that break the agreement's and the world's rules but are well formed.
 void breakRules(d::Bus& b, const proto::WorldStateMsg& st, Counts& c) {
-  send(b, proto::MoveIntentMsg{4242, st.episode, st.tick, 1, -1, 0, 0, 0}, c.rules, c);                   // unknown agent
-  send(b, proto::MoveIntentMsg{3, st.episode, st.tick > 3 ? st.tick - 3 : 0, 2, -1, 0, 0, 0}, c.rules, c);  // past tick
-  send(b, proto::MoveIntentMsg{3, st.episode, st.tick + 7, 2, -1, 0, 0, 0}, c.rules, c);                  // future tick
+  send(b, proto::MoveIntentMsg{4242, st.episode, st.tick, 1, -1, 0, 0, 0}, c.rules, c);  // unknown agent
+  send(b, proto::MoveIntentMsg{3, st.episode, st.tick > 3 ? st.tick - 3 : 0, 2, -1, 0, 0, 0}, c.rules,
+       c);                                                                                // past tick
+  send(b, proto::MoveIntentMsg{3, st.episode, st.tick + 7, 2, -1, 0, 0, 0}, c.rules, c);  // future tick
   proto::SkillAdvertMsg advert;
   advert.epoch = st.task_epoch;
   advert.agent_id = 9;
@@ -49,11 +52,13 @@ void breakRules(d::Bus& b, const proto::WorldStateMsg& st, Counts& c) {
   advert.tasks_achieved = advert.tasks_affected = 2;
   advert.tying = {{100, {8}, 2.0}};  // Tying outside [0, 1] (and Dist missing)
   send(b, advert, c.rules, c);
-  send(b, proto::RoleCommitMsg{st.task_epoch, 0, 7, 1, 2, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9}, 1.0, 0}, c.rules, c);  // no view's optimum
+  send(b, proto::RoleCommitMsg{st.task_epoch, 0, 7, 1, 2, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9}, 1.0, 0}, c.rules,
+       c);  // no view's optimum
 }
 
 // World samples from a participant that is not the run's world: well formed, and followed by nobody.
-void forgeWorld(d::Bus& b, const proto::WorldStateMsg& st, const std::optional<proto::GridMapMsg>& map, Counts& c) {
+void forgeWorld(d::Bus& b, const proto::WorldStateMsg& st, const std::optional<proto::GridMapMsg>& map,
+                Counts& c) {
   proto::WorldStateMsg forged = st;
   forged.tick = st.tick + 1;
   for (auto& a : forged.agents)
@@ -81,7 +86,8 @@ void malformed(d::Bus& b, const proto::WorldStateMsg& st, Counts& c) {
   bad.captured.assign(proto::bounds::kAgentIds + 1, 100);  // over the sequence's bound
   send(b, bad, c.malformed, c);
   send(b, proto::MoveIntentMsg{100, st.episode, st.tick, 9, -1, 0, 0, 0}, c.malformed, c);  // not a move
-  send(b, proto::MoveIntentMsg{3, st.episode, st.tick, 1, -1, 7, 0.5, 0}, c.malformed, c);  // played is 0 or 1
+  send(b, proto::MoveIntentMsg{3, st.episode, st.tick, 1, -1, 7, 0.5, 0}, c.malformed,
+       c);  // played is 0 or 1
   proto::SkillAdvertMsg advert;
   advert.agent_id = 2;
   advert.epoch = st.task_epoch;
@@ -97,9 +103,12 @@ int main(int argc, char** argv) {
   int seconds = 60;
   std::uint64_t flood = 0;
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--domain")) domain = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--seconds")) seconds = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--flood")) flood = std::strtoull(argv[i + 1], nullptr, 10);
+    if (!std::strcmp(argv[i], "--domain"))
+      domain = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--seconds"))
+      seconds = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--flood"))
+      flood = std::strtoull(argv[i + 1], nullptr, 10);
     else {
       std::cerr << "pursuit_inject: unknown option " << argv[i] << "\n";
       return 2;
@@ -147,8 +156,9 @@ int main(int argc, char** argv) {
       flooded = true;
     }
   }
-  std::cout << "pursuit_inject: " << c.rules << " rule-breaking, " << c.world << " forged world, " << c.malformed
-            << " malformed, " << c.flood << " flood samples over " << states << " states (" << c.failed
+  std::cout << "pursuit_inject: " << c.rules << " rule-breaking, " << c.world << " forged world, "
+            << c.malformed << " malformed, " << c.flood << " flood samples over " << states << " states ("
+            << c.failed
             << " refused by the vendor's serializer): " << (c.rules + c.world + c.malformed + c.flood)
             << " hostile messages\n";
   return c.rules > 0 && c.world > 0 && (flood == 0 || flooded) ? 0 : 1;

@@ -27,10 +27,14 @@ int main(int argc, char** argv) {
   int domain = 0, seconds = 60;
   std::string secure, identity;
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--domain")) domain = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--seconds")) seconds = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--secure")) secure = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--identity")) identity = argv[i + 1];
+    if (!std::strcmp(argv[i], "--domain"))
+      domain = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--seconds"))
+      seconds = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--secure"))
+      secure = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--identity"))
+      identity = argv[i + 1];
   }
   std::signal(SIGTERM, onSignal);
   std::signal(SIGINT, onSignal);
@@ -41,7 +45,8 @@ int main(int argc, char** argv) {
   // reads the world's topics and forges states and intents.
   const bool world = identity == "world";
   if (world)
-    for (proto::Topic t : {proto::Topic::kIntent, proto::Topic::kStatus, proto::Topic::kAdvert, proto::Topic::kProposal, proto::Topic::kCommit})
+    for (proto::Topic t : {proto::Topic::kIntent, proto::Topic::kStatus, proto::Topic::kAdvert,
+                           proto::Topic::kProposal, proto::Topic::kCommit})
       options.topics.add(t);
   else
     options.topics.add(proto::Topic::kMap).add(proto::Topic::kState);
@@ -69,11 +74,13 @@ int main(int argc, char** argv) {
     proto::WorldStateMsg forged;
     forged.episode = 1 + round % 2;
     forged.tick = round % 64;
-    for (std::uint32_t id : ids) forged.agents.push_back({id, static_cast<std::uint8_t>(id >= 100), 0, 0, -1});
+    for (std::uint32_t id : ids)
+      forged.agents.push_back({id, static_cast<std::uint8_t>(id >= 100), 0, 0, -1});
     sent += bus.value()->publish(forged) ? 1 : 0;
     for (std::uint32_t id : ids)
       for (std::uint32_t episode = 1; episode <= 2 && !world; ++episode)
-        sent += bus.value()->publish(proto::MoveIntentMsg{id, episode, round % 64, 1, -1, false, 0, 0}) ? 1 : 0;
+        sent +=
+            bus.value()->publish(proto::MoveIntentMsg{id, episode, round % 64, 1, -1, false, 0, 0}) ? 1 : 0;
   }
   std::cout << "pursuit_intruder: received " << received << " samples, sent " << sent << std::endl;
   return 0;

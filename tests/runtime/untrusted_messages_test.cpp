@@ -88,8 +88,8 @@ TEST(UntrustedMessages, BadIntentsAreRefusedAndChangeNothing) {
     // Each kind once per attacked tick: unknown agent, a past tick, a future tick, a move that is not one,
     // an evader claiming a role; they arrive before the honest intents.
     (void)attacker.publish(proto::MoveIntentMsg{999, state->episode, state->tick, 1, -1, false, 0, 0});
-    (void)attacker.publish(proto::MoveIntentMsg{3, state->episode, state->tick - 1 > 0 ? state->tick - 2 : 0, 1, -1,
-                                          false, 0, 0});
+    (void)attacker.publish(proto::MoveIntentMsg{3, state->episode, state->tick - 1 > 0 ? state->tick - 2 : 0,
+                                                1, -1, false, 0, 0});
     (void)attacker.publish(proto::MoveIntentMsg{3, state->episode, state->tick + 5, 1, -1, false, 0, 0});
     (void)attacker.publish(proto::MoveIntentMsg{100, state->episode, state->tick, 9, -1, false, 0, 0});
     (void)attacker.publish(proto::MoveIntentMsg{101, state->episode, state->tick, 0, 7, true, 0.5, 0});
@@ -123,7 +123,8 @@ TEST(UntrustedMessages, ForgedCoalitionMessagesAreRefusedAndChangeNothing) {
     proto::SkillAdvertMsg unknown = *advert;
     unknown.agent_id = 4242;
     (void)attacker.publish(unknown);
-    (void)attacker.publish(proto::RoleCommitMsg{advert->epoch, 0, 5, 1, 2, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9}, 0.9});
+    (void)attacker.publish(
+        proto::RoleCommitMsg{advert->epoch, 0, 5, 1, 2, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9}, 0.9});
   });
   ASSERT_TRUE(attacked);
   ASSERT_TRUE(run.world->finished());

@@ -1,4 +1,6 @@
 // Evader policies (DESIGN §3): parsing, formatting, flee, random and their determinism.
+#include "pursuit/world/evader_policy.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -7,8 +9,6 @@
 #include <ostream>
 #include <string>
 #include <vector>
-
-#include "pursuit/world/evader_policy.hpp"
 
 #include "print.hpp"
 
@@ -48,7 +48,8 @@ TEST(EvaderPolicyParse, RejectsBadTextWithAMessage) {
     const auto parsed = w::parseEvaderPolicy(bad);
     ASSERT_FALSE(parsed.ok()) << "accepted '" << bad << "'";
     EXPECT_NE(parsed.error().message.find("'" + bad + "'"), std::string::npos) << parsed.error().message;
-    EXPECT_NE(parsed.error().message.find("random, flee, flee:p"), std::string::npos) << parsed.error().message;
+    EXPECT_NE(parsed.error().message.find("random, flee, flee:p"), std::string::npos)
+        << parsed.error().message;
   }
 }
 
@@ -59,7 +60,8 @@ TEST(EvaderPolicyFormat, RoundTrips) {
   EXPECT_EQ(w::formatEvaderPolicy(policy("flee:0.8")), "flee:0.8");
   EXPECT_EQ(w::formatEvaderPolicy(policy("flee:0")), "flee:0");
   EXPECT_EQ(w::formatEvaderPolicy(policy("flee:0.1234567")), "flee:0.1234567");  // no digit lost
-  for (const std::string text : {"random", "flee", "flee:0.8", "flee:0", "flee:0.25", "flee:0.05", "flee:0.1234567"}) {
+  for (const std::string text :
+       {"random", "flee", "flee:0.8", "flee:0", "flee:0.25", "flee:0.05", "flee:0.1234567"}) {
     const w::EvaderPolicy once = policy(text);
     const w::EvaderPolicy twice = policy(w::formatEvaderPolicy(once));
     EXPECT_EQ(twice.kind, once.kind) << text;

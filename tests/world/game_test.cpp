@@ -1,14 +1,14 @@
 // Game (DESIGN §3): the capture rule, the move order and its refusals, leaving the grid, the digest.
+#include "pursuit/world/game.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdint>
 #include <ostream>
 #include <vector>
 
-#include "pursuit/world/game.hpp"
-#include "pursuit/world/grid.hpp"
-
 #include "print.hpp"
+#include "pursuit/world/grid.hpp"
 
 namespace {
 namespace w = pursuit::world;
@@ -66,7 +66,8 @@ TEST(GameCapture, InTheOpenNeedsFourPursuers) {
   EXPECT_TRUE(three.applyTick(std::vector<Action>{S, S, S, S}).captured.empty());
   EXPECT_TRUE(activeOf(three, 9));
 
-  w::Game four(grid, {pursuer(1, 2, 1), pursuer(2, 3, 2), pursuer(3, 2, 3), pursuer(4, 1, 2), evader(9, 2, 2)});
+  w::Game four(grid,
+               {pursuer(1, 2, 1), pursuer(2, 3, 2), pursuer(3, 2, 3), pursuer(4, 1, 2), evader(9, 2, 2)});
   EXPECT_TRUE(four.surrounded({2, 2}));
   EXPECT_EQ(four.applyTick(std::vector<Action>{S, S, S, S, S}).captured, (Ids{9}));
 }
@@ -178,7 +179,8 @@ TEST(GameMoves, OccupancyFollowsTheAgents) {
 
 // ---- digest -------------------------------------------------------------------------------------------
 
-// FNV-1a as documented in game.hpp: tick, then id, x | y << 32, active of each agent, 8 bytes little end first.
+// FNV-1a as documented in game.hpp: tick, then id, x | y << 32, active of each agent, 8 bytes little end
+// first.
 std::uint64_t referenceDigest(std::uint64_t h, std::uint64_t tick, const std::vector<w::Agent>& agents) {
   auto mix = [&h](std::uint64_t v) {
     for (int b = 0; b < 8; ++b) {
@@ -189,7 +191,8 @@ std::uint64_t referenceDigest(std::uint64_t h, std::uint64_t tick, const std::ve
   mix(tick);
   for (const w::Agent& a : agents) {
     mix(a.id);
-    mix(static_cast<std::uint32_t>(a.pos.x) | (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a.pos.y)) << 32));
+    mix(static_cast<std::uint32_t>(a.pos.x) |
+        (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a.pos.y)) << 32));
     mix(a.active ? 1 : 0);
   }
   return h;

@@ -1,4 +1,6 @@
 // Grid, GeodesicDistances and Rng (DESIGN §3): geometry, BFS distances, deterministic random numbers.
+#include "pursuit/world/grid.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,11 +9,9 @@
 #include <set>
 #include <vector>
 
-#include "pursuit/world/geodesic.hpp"
-#include "pursuit/world/grid.hpp"
-#include "pursuit/world/rng.hpp"
-
 #include "print.hpp"
+#include "pursuit/world/geodesic.hpp"
+#include "pursuit/world/rng.hpp"
 
 namespace {
 namespace w = pursuit::world;
@@ -139,10 +139,10 @@ TEST(Geodesic, UnreachableAndObstacleCells) {
   w::GeodesicDistances d(grid);
   EXPECT_EQ(d.distance({0, 0}, {4, 0}), w::GeodesicDistances::kUnreachable);
   EXPECT_EQ(d.distance({4, 2}, {1, 1}), w::GeodesicDistances::kUnreachable);
-  EXPECT_EQ(d.distance({0, 0}, {2, 1}), w::GeodesicDistances::kUnreachable);  // target is an obstacle
-  EXPECT_EQ(d.distance({2, 1}, {0, 0}), w::GeodesicDistances::kUnreachable);  // source is an obstacle
+  EXPECT_EQ(d.distance({0, 0}, {2, 1}), w::GeodesicDistances::kUnreachable);   // target is an obstacle
+  EXPECT_EQ(d.distance({2, 1}, {0, 0}), w::GeodesicDistances::kUnreachable);   // source is an obstacle
   EXPECT_EQ(d.distance({0, 0}, {-1, 0}), w::GeodesicDistances::kUnreachable);  // outside
-  EXPECT_EQ(d.distance({0, 0}, {1, 2}), 3);  // same side still works
+  EXPECT_EQ(d.distance({0, 0}, {1, 2}), 3);                                    // same side still works
   EXPECT_EQ(d.distance({3, 1}, {3, 1}), 0);
   EXPECT_EQ(d.fieldTo({0, 0})[grid.index({4, 0})], 0xFFFF);
 }

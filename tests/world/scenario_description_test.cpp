@@ -1,13 +1,13 @@
 // The canonical scenario description (DESIGN §7, one run, one configuration): equal scenarios have equal
 // digests whatever their name, seed or method; any setting that changes the game changes the digest, and
 // the differences are named key by key.
-#include <gtest/gtest.h>
+#include "pursuit/world/scenario_description.hpp"
 
-#include "../fixtures/paper_scenario.hpp"
+#include <gtest/gtest.h>
 
 #include <functional>
 
-#include "pursuit/world/scenario_description.hpp"
+#include "../fixtures/paper_scenario.hpp"
 
 namespace w = pursuit::world;
 
@@ -47,7 +47,9 @@ TEST(ScenarioDescription, EveryGameSettingChangesTheDigest) {
       [](w::Scenario& s) { s.coalition.tying_first = 0.4; },
       [](w::Scenario& s) { s.episodes.max_ticks = 999; },
       [](w::Scenario& s) { s.episodes.life = 100; },
-      [](w::Scenario& s) { s.grid.setObstacle({0, 0}, true); },
+      [](w::Scenario& s) {
+        s.grid.setObstacle({0, 0}, true);
+      },
       [](w::Scenario& s) { s.pursuers.pop_back(); },
   };
   for (std::size_t k = 0; k < edits.size(); ++k) {

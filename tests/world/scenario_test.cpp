@@ -1,10 +1,11 @@
 // Scenario loading and validation (DESIGN §8): valid inputs, defaults, and one error per kind of mistake.
+#include "pursuit/world/scenario.hpp"
+
 #include <gtest/gtest.h>
 
 #include <string>
 
 #include "pursuit/world/geodesic.hpp"
-#include "pursuit/world/scenario.hpp"
 
 namespace {
 namespace w = pursuit::world;
@@ -72,13 +73,14 @@ TEST(ScenarioParse, MinimalScenarioWithDefaults) {
 }
 
 TEST(ScenarioParse, SettingsAreRead) {
-  const w::Scenario s = parseOk(
-      "name: small\nseed: 42\n" + kGrid +
-      "pursuers:\n  - {id: 3, x: 2, y: 2}\n  - {id: 1, x: 0, y: 0}\n"
-      "evaders:\n  - {id: 9, x: 4, y: 3, required: 2, policy: random}\n"
-      "coalition: {method: agr, solver: enumerate, weights: {omega: 2, dist: 0, tying: 1}, tying: {y1: 0.2}}\n"
-      "planner: {kind: greedy, alpha: 0.5, experience: own, epsilon: {start: 0.3, end: 0.1, decay: 0.5}, rewards: {capture: 7}}\n"
-      "episodes: {max_ticks: 50, life: 20}\n");
+  const w::Scenario s = parseOk("name: small\nseed: 42\n" + kGrid +
+                                "pursuers:\n  - {id: 3, x: 2, y: 2}\n  - {id: 1, x: 0, y: 0}\n"
+                                "evaders:\n  - {id: 9, x: 4, y: 3, required: 2, policy: random}\n"
+                                "coalition: {method: agr, solver: enumerate, weights: {omega: 2, dist: 0, "
+                                "tying: 1}, tying: {y1: 0.2}}\n"
+                                "planner: {kind: greedy, alpha: 0.5, experience: own, epsilon: {start: 0.3, "
+                                "end: 0.1, decay: 0.5}, rewards: {capture: 7}}\n"
+                                "episodes: {max_ticks: 50, life: 20}\n");
   EXPECT_EQ(s.name, "small");
   EXPECT_EQ(s.seed, 42u);
   ASSERT_EQ(s.pursuers.size(), 2u);
@@ -113,7 +115,8 @@ TEST(ScenarioParse, AsciiMap) {
 }
 
 TEST(ScenarioParse, ObstacleRectangles) {
-  const w::Scenario s = parseOk("grid: {width: 5, height: 4, obstacles: [{x: 2, y: 1, w: 3, h: 2}]}\n" + kAgents);
+  const w::Scenario s =
+      parseOk("grid: {width: 5, height: 4, obstacles: [{x: 2, y: 1, w: 3, h: 2}]}\n" + kAgents);
   EXPECT_EQ(s.grid.obstacleCount(), 6);  // x 2..4, y 1..2
   EXPECT_TRUE(s.grid.isObstacle({2, 1}));
   EXPECT_TRUE(s.grid.isObstacle({4, 2}));
@@ -140,35 +143,39 @@ TEST(ScenarioErrors, Grid) {
 
 TEST(ScenarioErrors, Map) {
   const std::string head = "grid:\n  width: 5\n  height: 4\n  map: |\n";
-  expectError(head + "    .....\n    ....\n    .....\n    .....\n" + kAgents, "grid.map row 1", "has 4 cells");
+  expectError(head + "    .....\n    ....\n    .....\n    .....\n" + kAgents, "grid.map row 1",
+              "has 4 cells");
   expectError(head + "    ..x..\n    .....\n    .....\n    .....\n" + kAgents, "grid.map row 0", "'x'");
-  expectError(head + "    .....\n    .....\n    .....\n    .....\n    .....\n" + kAgents, "grid.map", "more than 4");
+  expectError(head + "    .....\n    .....\n    .....\n    .....\n    .....\n" + kAgents, "grid.map",
+              "more than 4");
   expectError(head + "    .....\n    .....\n" + kAgents, "grid.map", "has 2 rows");
 }
 
 TEST(ScenarioErrors, RectangleOutsideTheGrid) {
   expectError("grid: {width: 5, height: 4, obstacles: [{x: 3, y: 0, w: 3, h: 1}]}\n" + kAgents,
               "grid.obstacles[0].w");
-  expectError("grid: {width: 5, height: 4, obstacles: [{x: 0, y: 0, w: 1, h: 1}, {x: 0, y: 4, w: 1, h: 1}]}\n" +
-                  kAgents,
-              "grid.obstacles[1].y");
-  expectError("grid: {width: 5, height: 4, obstacles: [{x: 0, y: 0, w: 1}]}\n" + kAgents, "grid.obstacles[0].h",
-              "missing");
+  expectError(
+      "grid: {width: 5, height: 4, obstacles: [{x: 0, y: 0, w: 1, h: 1}, {x: 0, y: 4, w: 1, h: 1}]}\n" +
+          kAgents,
+      "grid.obstacles[1].y");
+  expectError("grid: {width: 5, height: 4, obstacles: [{x: 0, y: 0, w: 1}]}\n" + kAgents,
+              "grid.obstacles[0].h", "missing");
 }
 
 TEST(ScenarioErrors, AgentIdsAndCells) {
-  expectError(kGrid + "pursuers:\n  - {id: 3, x: 0, y: 0}\nevaders:\n  - {id: 3, x: 4, y: 3}\n", "evaders[0].id",
-              "used by another agent");
-  expectError(kGrid + "pursuers:\n  - {id: 0, x: 0, y: 0}\n  - {x: 1, y: 0}\nevaders:\n  - {id: 7, x: 4, y: 3}\n",
-              "pursuers[1].id", "missing");
+  expectError(kGrid + "pursuers:\n  - {id: 3, x: 0, y: 0}\nevaders:\n  - {id: 3, x: 4, y: 3}\n",
+              "evaders[0].id", "used by another agent");
+  expectError(
+      kGrid + "pursuers:\n  - {id: 0, x: 0, y: 0}\n  - {x: 1, y: 0}\nevaders:\n  - {id: 7, x: 4, y: 3}\n",
+      "pursuers[1].id", "missing");
   expectError("grid: {width: 5, height: 4, obstacles: [{x: 0, y: 0, w: 1, h: 1}]}\n" + kAgents, "pursuers[0]",
               "obstacle");
   expectError(kGrid + "pursuers:\n  - {id: 0, x: 4, y: 3}\nevaders:\n  - {id: 7, x: 4, y: 3}\n", "evaders[0]",
               "taken by another agent");
-  expectError(kGrid + "pursuers:\n  - {id: 0, x: 5, y: 0}\nevaders:\n  - {id: 7, x: 4, y: 3}\n", "pursuers[0].x",
-              "out of range");
-  expectError(kGrid + "pursuers:\n  - {id: 0, x: 0, y: 4}\nevaders:\n  - {id: 7, x: 4, y: 3}\n", "pursuers[0].y",
-              "out of range");
+  expectError(kGrid + "pursuers:\n  - {id: 0, x: 5, y: 0}\nevaders:\n  - {id: 7, x: 4, y: 3}\n",
+              "pursuers[0].x", "out of range");
+  expectError(kGrid + "pursuers:\n  - {id: 0, x: 0, y: 4}\nevaders:\n  - {id: 7, x: 4, y: 3}\n",
+              "pursuers[0].y", "out of range");
   expectError(kGrid + "pursuers:\n  - {id: 0, x: -1, y: 0}\nevaders:\n  - {id: 7, x: 4, y: 3}\n",
               "pursuers[0].x", "out of range");
   expectError(kGrid + "pursuers:\n  - {id: 0, x: 0}\nevaders:\n  - {id: 7, x: 4, y: 3}\n", "pursuers[0].y",

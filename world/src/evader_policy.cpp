@@ -63,10 +63,11 @@ Result<EvaderPolicy> parseEvaderPolicy(std::string_view text) {
     const std::string_view number = text.substr(kPrefix.size());
     double p = -1;
     // Plain decimal only: no sign, no spaces, no hex, no locale.
-    const bool plain = !number.empty() && number.find_first_not_of("0123456789.eE-") == std::string_view::npos &&
+    const bool plain = !number.empty() &&
+                       number.find_first_not_of("0123456789.eE-") == std::string_view::npos &&
                        number.front() != '-';
-    const auto [end, ec] = std::from_chars(number.data(), number.data() + number.size(), p,
-                                           std::chars_format::general);
+    const auto [end, ec] =
+        std::from_chars(number.data(), number.data() + number.size(), p, std::chars_format::general);
     if (plain && ec == std::errc() && end == number.data() + number.size() && p >= 0.0 && p <= 1.0)
       return EvaderPolicy{EvaderPolicy::Kind::kFlee, p};
   }

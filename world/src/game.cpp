@@ -44,9 +44,8 @@ bool Game::surrounded(Cell c) const {
 }
 
 int Game::activeEvaders() const {
-  return static_cast<int>(std::count_if(agents_.begin(), agents_.end(), [](const Agent& a) {
-    return a.active && a.role == Role::kEvader;
-  }));
+  return static_cast<int>(std::count_if(agents_.begin(), agents_.end(),
+                                        [](const Agent& a) { return a.active && a.role == Role::kEvader; }));
 }
 
 TickReport Game::applyTick(std::span<const Action> actions) {

@@ -8,22 +8,32 @@ namespace pursuit::world {
 
 Cell step(Cell from, Action action) {
   switch (action) {
-    case Action::kNorth: return {from.x, from.y - 1};
-    case Action::kEast: return {from.x + 1, from.y};
-    case Action::kSouth: return {from.x, from.y + 1};
-    case Action::kWest: return {from.x - 1, from.y};
-    case Action::kStay: break;
+    case Action::kNorth:
+      return {from.x, from.y - 1};
+    case Action::kEast:
+      return {from.x + 1, from.y};
+    case Action::kSouth:
+      return {from.x, from.y + 1};
+    case Action::kWest:
+      return {from.x - 1, from.y};
+    case Action::kStay:
+      break;
   }
   return from;
 }
 
 std::string_view actionName(Action action) {
   switch (action) {
-    case Action::kNorth: return "north";
-    case Action::kEast: return "east";
-    case Action::kSouth: return "south";
-    case Action::kWest: return "west";
-    case Action::kStay: break;
+    case Action::kNorth:
+      return "north";
+    case Action::kEast:
+      return "east";
+    case Action::kSouth:
+      return "south";
+    case Action::kWest:
+      return "west";
+    case Action::kStay:
+      break;
   }
   return "stay";
 }

@@ -132,15 +132,16 @@ Grid readGrid(Reader& r, const YAML::Node& node) {
       if (static_cast<int>(row.size()) != width)
         r.fail(key, "has " + std::to_string(row.size()) + " cells, grid.width is " + std::to_string(width));
       for (int x = 0; x < width; ++x) {
-        if (row[x] == '#') grid.setObstacle({x, y}, true);
+        if (row[x] == '#')
+          grid.setObstacle({x, y}, true);
         else if (row[x] != '.')
           r.fail(key, std::string("character '") + row[x] + "' at column " + std::to_string(x) +
                           " is neither '.' (free) nor '#' (obstacle)");
       }
       ++y;
     }
-    if (y != height) r.fail("grid.map", "has " + std::to_string(y) + " rows, grid.height is " +
-                                            std::to_string(height));
+    if (y != height)
+      r.fail("grid.map", "has " + std::to_string(y) + " rows, grid.height is " + std::to_string(height));
   }
   if (const YAML::Node rects = node["obstacles"]) {
     if (!rects.IsSequence()) r.fail("grid.obstacles", "expected a list of {x, y, w, h}");
@@ -198,7 +199,8 @@ void readAgents(Reader& r, const YAML::Node& root, Scenario& s) {
         EvaderSpec e;
         common(list[i], key, e.id, e.start);
         if (list[i]["required"])
-          e.required = static_cast<std::uint32_t>(r.integer(list[i]["required"], key + ".required", 1, kMaxAgents));
+          e.required =
+              static_cast<std::uint32_t>(r.integer(list[i]["required"], key + ".required", 1, kMaxAgents));
         if (list[i]["policy"]) {
           auto policy = parseEvaderPolicy(r.text(list[i]["policy"], key + ".policy"));
           if (!policy) r.fail(key + ".policy", policy.error().message);
@@ -234,7 +236,8 @@ void readCoalition(Reader& r, const YAML::Node& node, CoalitionSettings& c) {
 }
 
 void readPlanner(Reader& r, const YAML::Node& node, PlannerSettings& p) {
-  r.onlyKeys(node, "planner", {"kind", "alpha", "gamma", "initial_q", "start", "experience", "epsilon", "rewards"});
+  r.onlyKeys(node, "planner",
+             {"kind", "alpha", "gamma", "initial_q", "start", "experience", "epsilon", "rewards"});
   if (node["kind"]) p.kind = r.choice(node["kind"], "planner.kind", {"qlearning", "shortest", "greedy"});
   if (node["start"]) p.start = r.choice(node["start"], "planner.start", {"shortest", "flat"});
   if (node["experience"]) p.experience = r.choice(node["experience"], "planner.experience", {"peers", "own"});
@@ -260,8 +263,10 @@ void readPlanner(Reader& r, const YAML::Node& node, PlannerSettings& p) {
 void readEpisodes(Reader& r, const YAML::Node& node, EpisodeSettings& e) {
   r.onlyKeys(node, "episodes", {"max_ticks", "life"});
   if (node["max_ticks"])
-    e.max_ticks = static_cast<std::uint32_t>(r.integer(node["max_ticks"], "episodes.max_ticks", 1, 100000000));
-  if (node["life"]) e.life = static_cast<std::uint32_t>(r.integer(node["life"], "episodes.life", 1, 100000000));
+    e.max_ticks =
+        static_cast<std::uint32_t>(r.integer(node["max_ticks"], "episodes.max_ticks", 1, 100000000));
+  if (node["life"])
+    e.life = static_cast<std::uint32_t>(r.integer(node["life"], "episodes.life", 1, 100000000));
 }
 
 }  // namespace

@@ -37,12 +37,14 @@ class PursuerAgent {
   void startEpisode(std::uint32_t episode);
   // The committed role: pursue `evader` with `members` (sorted, including this agent), or kNoGroup; and
   // the whole coalition, whose other members' moves the planner learns from (`planner.experience: peers`).
-  void setRole(std::int64_t evader, std::vector<std::uint32_t> members, std::vector<coordinator::Group> coalition = {});
+  void setRole(std::int64_t evader, std::vector<std::uint32_t> members,
+               std::vector<coordinator::Group> coalition = {});
   // The intent for the tick whose state is `game`. Without a role: stay.
   world::Action decide(const world::Game& game, world::GeodesicDistances& distances);
   // After the tick: ta, ts (DESIGN §4) and the planner's reward; then the peers' moves of that tick, in
   // ascending evader and pursuer id, for the planner to learn from. Returns the reward (0 without a role).
-  double observe(const world::Game& after, const world::TickReport& report, world::GeodesicDistances& distances);
+  double observe(const world::Game& after, const world::TickReport& report,
+                 world::GeodesicDistances& distances);
   // The role ended with no successor state (capture of its evader, end of the episode).
   void endRole();
 
@@ -50,10 +52,13 @@ class PursuerAgent {
   // What a pursuer of `group` sees in `game` (its slot, guidance, spare or not); nullopt when its evader
   // or itself is off the grid or the evader has no free neighbour. The same for this agent and its peers.
   static std::optional<PlannerInput> situationOf(const world::Game& game, std::uint32_t pursuer,
-                                                 const coordinator::Group& group, world::GeodesicDistances& distances);
+                                                 const coordinator::Group& group,
+                                                 world::GeodesicDistances& distances);
   // Eq. (8)'s reward for going from `from` to `to` with `slot` as target (the static geodesic distance).
-  double rewardOf(Cell from, Cell to, Cell slot, bool refused, bool captured, world::GeodesicDistances& distances) const;
-  void learnFromPeers(const world::Game& after, const world::TickReport& report, world::GeodesicDistances& distances);
+  double rewardOf(Cell from, Cell to, Cell slot, bool refused, bool captured,
+                  world::GeodesicDistances& distances) const;
+  void learnFromPeers(const world::Game& after, const world::TickReport& report,
+                      world::GeodesicDistances& distances);
 
   struct PeerSituation {
     std::uint32_t id;

@@ -21,7 +21,7 @@ struct Guidance {
   bool on_target = false;
   // Geodesic distance to the target along the path taken: around agents near the target, static beyond.
   int distance = 0;
-  unsigned blocked_mask = 0;          // bit k: neighbour k (north, east, south, west) is blocked now
+  unsigned blocked_mask = 0;  // bit k: neighbour k (north, east, south, west) is blocked now
 };
 
 Guidance guideTowards(const world::Game& game, Cell self, Cell target, world::GeodesicDistances& distances);

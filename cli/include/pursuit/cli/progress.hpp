@@ -17,12 +17,13 @@ class Progress {
   using Clock = std::chrono::steady_clock;
   struct Options {
     bool quiet = false;
-    bool terminal = false;                       // see stderrIsTerminal()
+    bool terminal = false;                      // see stderrIsTerminal()
     std::chrono::milliseconds interval{10000};  // between plain lines, off a terminal
   };
 
   // `label` opens every line ("world", "sim yamam"); `episodes` is the run's total.
-  Progress(std::string label, std::uint32_t episodes, std::ostream& out, Options options, Clock::time_point now);
+  Progress(std::string label, std::uint32_t episodes, std::ostream& out, Options options,
+           Clock::time_point now);
 
   // `episode` being played (1-based; 0 while the run has not begun), `done` episodes finished, `tick` of
   // the episode, `ticks` played in the whole run so far.

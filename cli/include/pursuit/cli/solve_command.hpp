@@ -1,9 +1,8 @@
 // `pursuit solve`: one coalition instance, JSON in, JSON out (the contract in the README).
 #pragma once
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "pursuit/coordinator/coalition.hpp"
 #include "pursuit/core/result.hpp"

@@ -56,8 +56,8 @@ struct AgreementOutput {
   std::optional<SkillAdvertMsg> advert;
   std::optional<RoleProposalMsg> proposal;
   std::optional<RoleCommitMsg> commit;
-  bool decided = false;                // decision() changed with this step
-  std::vector<std::string> rejected;   // messages refused, each naming the sender and the rule
+  bool decided = false;               // decision() changed with this step
+  std::vector<std::string> rejected;  // messages refused, each naming the sender and the rule
 };
 
 struct AgreementOptions {
@@ -72,7 +72,8 @@ struct AgreementOptions {
 //   kAdvertised its advert of round r is out; it waits   → view complete: propose, kProposed
 //               for an advert from every live pursuer
 //   kProposed   its proposal of round r is out; it waits → every view member proposed the same: kDecided
-//               for the proposals of its view            → a different proposal, a view member lost: round r+1
+//               for the proposals of its view            → a different proposal, a view member lost: round
+//               r+1
 //   kDecided    it plays the decided coalition           → a member of the decided view lost: round r+1
 // From kAdvertised and kProposed: the round deadline, or an advert/proposal of a later round → that round;
 // a verified commit whose view is live → kDecided (catching up on a round it missed).
@@ -117,7 +118,8 @@ class Agreement {
   std::uint64_t stateDigest(std::uint64_t forgotten_rounds = 0) const;
 
   // The coalition problem of a view: positions and evaders from the inputs, ts/ta and tying from adverts.
-  static CoalitionProblem problemOf(const EpochInputs& inputs, const std::vector<SkillAdvertMsg>& view_adverts);
+  static CoalitionProblem problemOf(const EpochInputs& inputs,
+                                    const std::vector<SkillAdvertMsg>& view_adverts);
   static std::uint64_t viewDigest(std::uint32_t epoch, const std::vector<SkillAdvertMsg>& view_adverts);
   static std::uint64_t coalitionDigest(const Coalition& coalition);
   // What an advert says of the sender's skills (not its round or vote): the same in every round of an epoch.
@@ -157,7 +159,8 @@ class Agreement {
 
   void countAwaitedAdverts();
   bool sameProposal(const RoleProposalMsg& m) const;
-  std::optional<Vote> chosenVote(const std::vector<SkillAdvertMsg>& adverts, const std::vector<std::uint32_t>& view) const;
+  std::optional<Vote> chosenVote(const std::vector<SkillAdvertMsg>& adverts,
+                                 const std::vector<std::uint32_t>& view) const;
   Verdict verify(const RoleCommitMsg& m, AgreementDecision& d);
   Status invalidAdvert(const SkillAdvertMsg& m) const;  // a failure names what is wrong in it
   bool knownPursuer(std::uint32_t id) const { return inputs_.pursuers.count(id) > 0; }
@@ -183,12 +186,13 @@ class Agreement {
   bool mismatch_ = false;              // kProposed: one of them proposed something else
   bool view_lost_ = false;             // kProposed/kDecided: a member of the round's (decided) view is lost
   bool commits_dirty_ = false;         // commits_ may hold one to adopt now
-  std::optional<Vote> vote_;  // the last proposal this agent made (or adopted) in this epoch
+  std::optional<Vote> vote_;           // the last proposal this agent made (or adopted) in this epoch
   std::optional<AgreementDecision> decision_;
   std::uint64_t decision_view_digest_ = 0;
-  using CommitKey = std::tuple<std::uint32_t, std::uint64_t, std::uint64_t>;  // round, view and coalition digests
-  std::map<CommitKey, RoleCommitMsg> commits_;      // the first commit of each decision heard
-  std::map<std::uint64_t, Coalition> optima_;       // the optimum of each view met, by view digest
+  using CommitKey =
+      std::tuple<std::uint32_t, std::uint64_t, std::uint64_t>;  // round, view and coalition digests
+  std::map<CommitKey, RoleCommitMsg> commits_;                  // the first commit of each decision heard
+  std::map<std::uint64_t, Coalition> optima_;  // the optimum of each view met, by view digest
   std::uint32_t delivered_ = 0, solves_ = 0;
   // Messages of a later epoch than ours, kept until start() reaches it (bounded).
   std::vector<SkillAdvertMsg> early_adverts_;

@@ -58,7 +58,8 @@ struct Solution {
 };
 
 // Refuses what DESIGN §4 and the `solve` contract call invalid: duplicate ids, ts > ta, positions off
-// the grid, tying groups of the wrong size, unknown ids, values outside [0, 1], ... The error names the field.
+// the grid, tying groups of the wrong size, unknown ids, values outside [0, 1], ... The error names the
+// field.
 Status validateProblem(const CoalitionProblem& problem);
 
 // Selected evaders, in ascending evader id: an evader whose Ψ no longer fits in the pursuers left is skipped.

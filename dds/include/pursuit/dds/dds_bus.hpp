@@ -5,18 +5,18 @@
 #include <memory>
 #include <string>
 
+#include "pursuit/core/result.hpp"
 #include "pursuit/dds/bus.hpp"
 #include "pursuit/dds/network.hpp"
 #include "pursuit/dds/security.hpp"
-#include "pursuit/core/result.hpp"
 
 namespace pursuit::dds {
 
 struct DdsOptions {
   int domain = 0;
-  std::string name;    // the participant's name, as external tools show it ("pursuit world", "pursuit agent 3")
-  TopicSet topics;     // what this endpoint reads
-  NetworkConfig network;  // resolveNetwork() of the command's options
+  std::string name;  // the participant's name, as external tools show it ("pursuit world", "pursuit agent 3")
+  TopicSet topics;   // what this endpoint reads
+  NetworkConfig network;   // resolveNetwork() of the command's options
   SecurityFiles security;  // resolveSecurity() of `--secure DIR`; empty: no DDS Security
   // What this endpoint writes: a writer per topic here and none elsewhere (under DDS Security a writer
   // the permissions do not grant is refused). Default: every topic.

@@ -14,12 +14,14 @@ namespace pursuit::dds {
 
 // As given on the command line.
 struct NetworkOptions {
-  std::string profile;               // an XML file of the built vendor (config/<vendor>/*.xml)
-  std::vector<std::string> peers;    // host names or IPv4 addresses: unicast discovery, no multicast
-  std::string interface_name;        // an interface name or one of its IPv4 addresses
-  std::string discovery_server;      // HOST:PORT of a Fast DDS discovery server (server id 0)
+  std::string profile;             // an XML file of the built vendor (config/<vendor>/*.xml)
+  std::vector<std::string> peers;  // host names or IPv4 addresses: unicast discovery, no multicast
+  std::string interface_name;      // an interface name or one of its IPv4 addresses
+  std::string discovery_server;    // HOST:PORT of a Fast DDS discovery server (server id 0)
 
-  bool empty() const { return profile.empty() && peers.empty() && interface_name.empty() && discovery_server.empty(); }
+  bool empty() const {
+    return profile.empty() && peers.empty() && interface_name.empty() && discovery_server.empty();
+  }
   // The same options as command-line arguments, for a child process (`launch`).
   std::vector<std::string> arguments() const;
 };

@@ -20,9 +20,9 @@ inline constexpr int kWorldReaderDepth = 256;
 inline constexpr std::chrono::milliseconds kHeartbeatPeriod{50};
 
 struct TopicQos {
-  bool reliable = true;          // else best effort
-  bool transient_local = false;  // the last sample per key, for readers that join later; else volatile
-  int writer_depth = 1;          // keep-last, per key
+  bool reliable = true;             // else best effort
+  bool transient_local = false;     // the last sample per key, for readers that join later; else volatile
+  int writer_depth = 1;             // keep-last, per key
   int reader_depth = kReaderDepth;  // keep-last, per key
 };
 

@@ -10,7 +10,6 @@
 #include <variant>
 #include <vector>
 
-
 namespace pursuit::protocol {
 
 // The bounds of idl/pursuit.idl's strings and sequences, for the converters of both backends.
@@ -20,10 +19,11 @@ inline constexpr std::size_t kScenarioName = 64;       // GridMap.scenario
 inline constexpr std::size_t kConfigName = 16;         // GridMap.coalition, GridMap.planner
 inline constexpr std::size_t kVendorName = 32;         // AgentStatus.vendor
 inline constexpr std::size_t kScenarioText = 1048576;  // GridMap.scenario_text
-inline constexpr std::size_t kAgentIds = 4096;         // WorldState.agents/captured/refused, RoleCommit.view, AgentStatus.heard
-inline constexpr std::size_t kDistances = 1024;        // SkillAdvert.distances
-inline constexpr std::size_t kTyingEntries = 256;      // SkillAdvert.tying
-inline constexpr std::size_t kMembers = 64;            // TyingEntry.pursuers, RoleProposal.members
+inline constexpr std::size_t kAgentIds =
+    4096;  // WorldState.agents/captured/refused, RoleCommit.view, AgentStatus.heard
+inline constexpr std::size_t kDistances = 1024;    // SkillAdvert.distances
+inline constexpr std::size_t kTyingEntries = 256;  // SkillAdvert.tying
+inline constexpr std::size_t kMembers = 64;        // TyingEntry.pursuers, RoleProposal.members
 }  // namespace bounds
 
 // Tying(G, j): the experience of exactly the member set `pursuers` on the pursuit of `evader`.
@@ -62,8 +62,8 @@ struct RoleProposalMsg {
   std::uint32_t agent_id = 0;
   std::uint64_t view_digest = 0;
   std::uint64_t coalition_digest = 0;
-  std::int64_t evader = -1;             // its own group: the evader, or -1
-  std::vector<std::uint32_t> members;   // its own group's members, sorted
+  std::int64_t evader = -1;            // its own group: the evader, or -1
+  std::vector<std::uint32_t> members;  // its own group's members, sorted
 };
 
 // RoleCommit{e, r, id, digest}, with the view so that a peer can verify and adopt it.
@@ -86,8 +86,8 @@ struct GridMapMsg {
   std::uint64_t run_id = 0;
   // The run's configuration (DESIGN §7: one run, one configuration).
   std::uint64_t seed = 0;
-  std::string coalition;             // yamam or agr
-  std::string planner;               // qlearning, shortest or greedy
+  std::string coalition;              // yamam or agr
+  std::string planner;                // qlearning, shortest or greedy
   std::uint64_t scenario_digest = 0;  // world::scenarioDigest of scenario_text
   std::string scenario_text;          // world::describeScenario, one "key: value" line per setting
 };
@@ -124,9 +124,9 @@ struct MoveIntentMsg {
   std::uint32_t tick = 0;
   std::uint8_t action = 0;  // world::Action
   std::int32_t group = -1;
-  std::uint8_t played = 0;  // the previous tick: had a role (1) or not (0); anything else is refused
-  double omega = 0;         // the previous tick: ω after it
-  double reward = 0;        // the previous tick: reward
+  std::uint8_t played = 0;    // the previous tick: had a role (1) or not (0); anything else is refused
+  double omega = 0;           // the previous tick: ω after it
+  double reward = 0;          // the previous tick: reward
   std::uint32_t refused = 0;  // samples this agent has refused so far (for the run's results)
 };
 

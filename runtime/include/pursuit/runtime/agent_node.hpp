@@ -38,13 +38,13 @@ struct AgentNodeOptions {
   bool heartbeats = true;  // false in process: every pursuer is live, nobody sends AgentStatus
   std::chrono::milliseconds heartbeat = kDefaultHeartbeat;
   std::chrono::milliseconds lease = kDefaultLease;
-  // Round 0's deadline (then doubled per round, DESIGN §5). Leases find the lost; DDS repairs what is lost on the
-  // wire: the deadline only ends a round stuck for another reason, and must outlast a slow but healthy one (50
-  // pursuers on 2 cores: 0.2-0.8 s, the first epoch after start-up up to 3 s).
+  // Round 0's deadline (then doubled per round, DESIGN §5). Leases find the lost; DDS repairs what is lost on
+  // the wire: the deadline only ends a round stuck for another reason, and must outlast a slow but healthy
+  // one (50 pursuers on 2 cores: 0.2-0.8 s, the first epoch after start-up up to 3 s).
   std::chrono::milliseconds round_timeout{2000};
-  std::size_t distance_fields = 64;            // cache bound of the agent's own distance fields
-  std::uint64_t nonce = 0;            // this process's, in every heartbeat (tells two processes of one id apart)
-  std::uint64_t scenario_digest = 0;  // world::scenarioDigest of the scenario, in every heartbeat
+  std::size_t distance_fields = 64;  // cache bound of the agent's own distance fields
+  std::uint64_t nonce = 0;  // this process's, in every heartbeat (tells two processes of one id apart)
+  std::uint64_t scenario_digest = 0;           // world::scenarioDigest of the scenario, in every heartbeat
   world::GeodesicDistances* shared = nullptr;  // in process: one precomputed cache for every agent
   GameCache* games = nullptr;                  // in process: one for every agent
 };
@@ -60,7 +60,9 @@ class AgentNode {
   // (a second world on the domain, or a forgery), as is any malformed sample (dds::wellFormed).
   void handle(const dds::Delivery& delivery, dds::Clock::time_point now);
   // The same for a message without a known writer (tests and in-process callers: an all-zero sender).
-  void handle(const protocol::Message& message, dds::Clock::time_point now) { handle(dds::Delivery{message, {}}, now); }
+  void handle(const protocol::Message& message, dds::Clock::time_point now) {
+    handle(dds::Delivery{message, {}}, now);
+  }
   void tick(dds::Clock::time_point now);  // heartbeats, leases, agreement deadlines
   bool finished() const;                  // the world announced the end of the run
   bool failed() const;                    // the map on the wire is not the scenario's, or the id is taken

@@ -22,7 +22,8 @@ class RefusalLog {
 
   // A sample from `from` refused for `reason` (a fixed phrase: what is counted and rate-limited), with
   // `detail` (this sample's particulars, e.g. the offending value) in the line when one is written.
-  void refuse(const dds::Sender& from, std::string_view reason, std::string_view detail, dds::Clock::time_point now);
+  void refuse(const dds::Sender& from, std::string_view reason, std::string_view detail,
+              dds::Clock::time_point now);
   // Writes a line for every sender and reason refused since its last line (at the end of a run).
   void flush();
 

@@ -4,12 +4,11 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "pursuit/coordinator/coalition.hpp"
 #include "pursuit/core/result.hpp"
@@ -20,15 +19,16 @@ struct EpochRecord {
   std::uint32_t episode = 0;
   std::uint32_t task_epoch = 0;
   std::uint32_t start_tick = 0;
-  std::uint32_t rounds = 1;          // agreement rounds used: highest committed round + 1 (1 when nothing failed)
-  std::uint64_t agreement_us = 0;    // epoch start to the last commit, wall clock (0 in process)
-  double tsd = 0;                    // of the highest committed round
+  std::uint32_t rounds = 1;  // agreement rounds used: highest committed round + 1 (1 when nothing failed)
+  std::uint64_t agreement_us = 0;  // epoch start to the last commit, wall clock (0 in process)
+  double tsd = 0;                  // of the highest committed round
   // Coalition samples the pursuers read in the epoch until they decided: the sum over pursuers of the
   // count in each one's latest commit (a pursuer that committed again after a re-coalition counts once).
   std::uint64_t deliveries = 0;
-  std::vector<std::uint32_t> view;   // the view of the highest committed round (empty in process)
-  std::vector<coordinator::Group> groups;          // the groups finally played (the epoch's last full tick)
-  std::vector<coordinator::Group> initial_groups;  // the groups of its first full tick (differ after a re-coalition)
+  std::vector<std::uint32_t> view;         // the view of the highest committed round (empty in process)
+  std::vector<coordinator::Group> groups;  // the groups finally played (the epoch's last full tick)
+  std::vector<coordinator::Group>
+      initial_groups;  // the groups of its first full tick (differ after a re-coalition)
 };
 
 // Why the world declared an agent lost (DESIGN §7).
@@ -58,7 +58,7 @@ struct EpisodeRecord {
   double mean_evader_utility = 0;
   std::uint32_t refused_moves = 0;
   std::uint64_t digest = 0;
-  std::uint64_t wall_us = 0;  // first state to last report, wall clock (0 in process)
+  std::uint64_t wall_us = 0;          // first state to last report, wall clock (0 in process)
   std::vector<std::uint32_t> absent;  // agents lost before the episode began and not heard since: not spawned
 };
 

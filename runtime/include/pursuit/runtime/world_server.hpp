@@ -28,14 +28,15 @@ struct WorldOptions {
   bool random_spawn = false;
   std::string coalition = "yamam";  // recorded in the results; the agents choose it
   std::chrono::milliseconds intent_timeout{2000};
-  std::chrono::milliseconds lease = kDefaultLease;    // an agent silent for longer (any message counts) is lost
-  std::chrono::milliseconds startup{60000}; // how long to wait for every agent of the scenario to appear
+  std::chrono::milliseconds lease = kDefaultLease;  // an agent silent for longer (any message counts) is lost
+  std::chrono::milliseconds startup{60000};  // how long to wait for every agent of the scenario to appear
   bool use_leases = true;                    // false in process: every agent is live and present
   std::uint64_t run_id = 1;
   bool flush_trace = false;
   // Pacing: a state goes out no sooner than this after the previous one (for watching a run live, and for
   // tests that act on a given tick); 0: as soon as every intent is in.
-  std::chrono::milliseconds min_tick{0};  // flush the trace after every tick, for observers that read it while it grows
+  std::chrono::milliseconds min_tick{
+      0};  // flush the trace after every tick, for observers that read it while it grows
 };
 
 class WorldServer {
@@ -50,7 +51,9 @@ class WorldServer {
   // A sample and its writer: malformed ones are refused (dds::wellFormed), a map is another world's.
   void handle(const dds::Delivery& delivery, dds::Clock::time_point now);
   // The same without a known writer (tests and in-process callers: an all-zero sender).
-  void handle(const protocol::Message& message, dds::Clock::time_point now) { handle(dds::Delivery{message, {}}, now); }
+  void handle(const protocol::Message& message, dds::Clock::time_point now) {
+    handle(dds::Delivery{message, {}}, now);
+  }
   // Intent deadlines, leases, the wait for agents at start.
   void tick(dds::Clock::time_point now);
 

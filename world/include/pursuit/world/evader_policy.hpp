@@ -5,9 +5,9 @@
 #include <string>
 #include <string_view>
 
+#include "pursuit/core/result.hpp"
 #include "pursuit/world/game.hpp"
 #include "pursuit/world/geodesic.hpp"
-#include "pursuit/core/result.hpp"
 #include "pursuit/world/rng.hpp"
 
 namespace pursuit::world {

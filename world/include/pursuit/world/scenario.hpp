@@ -7,16 +7,16 @@
 #include <string_view>
 #include <vector>
 
+#include "pursuit/core/result.hpp"
 #include "pursuit/world/evader_policy.hpp"
 #include "pursuit/world/grid.hpp"
-#include "pursuit/core/result.hpp"
 
 namespace pursuit::world {
 
 // The distance fields hold 16-bit distances, so a grid has fewer than 65535 cells (256×255 at most; the
 // wire bound of GridMap.cells is 1048576).
 inline constexpr int kMaxGridCells = 65534;
-inline constexpr int kMaxAgents = 4096;        // WorldState.agents bound on the wire
+inline constexpr int kMaxAgents = 4096;  // WorldState.agents bound on the wire
 
 struct PursuerSpec {
   std::uint32_t id = 0;
