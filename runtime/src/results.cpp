@@ -59,81 +59,98 @@ Summary summarize(const RunResult& run) {
   return s;
 }
 
+namespace {
+
+using nlohmann::json;
+
+json episodeJson(const EpisodeRecord& e) {
+  json times = json::object();
+  for (const auto& [id, t] : e.capture_times) times[std::to_string(id)] = t ? json(*t) : json(nullptr);
+  return {{"episode", e.episode},
+          {"ticks", e.ticks},
+          {"capture_times", times},
+          {"captured", e.captured},
+          {"mean_omega", e.mean_omega},
+          {"mean_reward", e.mean_reward},
+          {"mean_evader_utility", e.mean_evader_utility},
+          {"refused_moves", e.refused_moves},
+          {"digest", hex16(e.digest)},
+          {"wall_us", e.wall_us},
+          {"absent", e.absent}};
+}
+
+json groupsJson(const std::vector<coordinator::Group>& groups) {
+  json out = json::array();
+  for (const auto& g : groups) out.push_back({{"evader", g.evader}, {"pursuers", g.pursuers}});
+  return out;
+}
+
+json epochJson(const EpochRecord& ep) {
+  return {{"episode", ep.episode},
+          {"task_epoch", ep.task_epoch},
+          {"start_tick", ep.start_tick},
+          {"rounds", ep.rounds},
+          {"agreement_us", ep.agreement_us},
+          {"deliveries", ep.deliveries},
+          {"tsd", ep.tsd},
+          {"view", ep.view},
+          {"groups", groupsJson(ep.groups)},
+          {"initial_groups", groupsJson(ep.initial_groups)}};
+}
+
+json lostJson(const LostRecord& l) {
+  return {{"agent", l.agent}, {"role", l.role},           {"episode", l.episode},
+          {"tick", l.tick},   {"silent_ms", l.silent_ms}, {"reason", std::string(nameOf(l.reason))}};
+}
+
+// {total, world: by reason, agents: by id}: the samples the run refused.
+json refusedJson(const RefusedRecord& refused) {
+  json agents = json::object();
+  std::uint64_t total = 0;
+  for (const auto& [reason, n] : refused.world) total += n;
+  for (const auto& [agent, n] : refused.agents) {
+    agents[std::to_string(agent)] = n;
+    total += n;
+  }
+  return {{"total", total}, {"world", refused.world}, {"agents", agents}};
+}
+
+json summaryJson(const Summary& s) {
+  return {{"episodes", s.episodes},
+          {"mean_capture_time", s.mean_capture_time},
+          {"median_capture_time", s.median_capture_time},
+          {"stddev_capture_time", s.stddev_capture_time},
+          {"capture_rate", s.capture_rate},
+          {"mean_omega", s.mean_omega},
+          {"mean_reward", s.mean_reward},
+          {"mean_evader_utility", s.mean_evader_utility}};
+}
+
+template <typename T, typename ToJson>
+json arrayOf(const std::vector<T>& items, ToJson toJson) {
+  json out = json::array();
+  for (const T& item : items) out.push_back(toJson(item));
+  return out;
+}
+
+}  // namespace
+
 nlohmann::json toJson(const RunResult& run) {
-  using nlohmann::json;
-  json episodes = json::array();
-  for (const auto& e : run.episodes) {
-    json times = json::object();
-    for (const auto& [id, t] : e.capture_times) times[std::to_string(id)] = t ? json(*t) : json(nullptr);
-    episodes.push_back({{"episode", e.episode},
-                        {"ticks", e.ticks},
-                        {"capture_times", times},
-                        {"captured", e.captured},
-                        {"mean_omega", e.mean_omega},
-                        {"mean_reward", e.mean_reward},
-                        {"mean_evader_utility", e.mean_evader_utility},
-                        {"refused_moves", e.refused_moves},
-                        {"digest", hex16(e.digest)},
-                        {"wall_us", e.wall_us},
-                        {"absent", e.absent}});
-  }
-  auto groupsJson = [](const std::vector<coordinator::Group>& groups) {
-    json out = json::array();
-    for (const auto& g : groups) out.push_back({{"evader", g.evader}, {"pursuers", g.pursuers}});
-    return out;
-  };
-  json epochs = json::array();
-  for (const auto& ep : run.epochs)
-    epochs.push_back({{"episode", ep.episode},
-                      {"task_epoch", ep.task_epoch},
-                      {"start_tick", ep.start_tick},
-                      {"rounds", ep.rounds},
-                      {"agreement_us", ep.agreement_us},
-                      {"deliveries", ep.deliveries},
-                      {"tsd", ep.tsd},
-                      {"view", ep.view},
-                      {"groups", groupsJson(ep.groups)},
-                      {"initial_groups", groupsJson(ep.initial_groups)}});
-  json lost = json::array();
-  for (const auto& l : run.lost)
-    lost.push_back({{"agent", l.agent},
-                    {"role", l.role},
-                    {"episode", l.episode},
-                    {"tick", l.tick},
-                    {"silent_ms", l.silent_ms},
-                    {"reason", std::string(nameOf(l.reason))}});
-  json refused_agents = json::object();
-  std::uint64_t refused_total = 0;
-  for (const auto& [reason, n] : run.refused.world) refused_total += n;
-  for (const auto& [agent, n] : run.refused.agents) {
-    refused_agents[std::to_string(agent)] = n;
-    refused_total += n;
-  }
   json other_worlds = json::array();
   for (const auto& o : run.other_worlds)
     other_worlds.push_back({{"participant", o.participant}, {"scenario", o.scenario}, {"run_id", o.run_id}});
-  const json refused = {{"total", refused_total}, {"world", run.refused.world}, {"agents", refused_agents}};
-  const Summary s = summarize(run);
   return {{"scenario", run.scenario},
           {"seed", run.seed},
           {"coalition", run.coalition},
           {"planner", run.planner},
           {"spawn", run.spawn},
           {"max_ticks", run.max_ticks},
-          {"episodes", episodes},
-          {"epochs", epochs},
-          {"lost", lost},
-          {"refused", refused},
+          {"episodes", arrayOf(run.episodes, episodeJson)},
+          {"epochs", arrayOf(run.epochs, epochJson)},
+          {"lost", arrayOf(run.lost, lostJson)},
+          {"refused", refusedJson(run.refused)},
           {"other_worlds", other_worlds},
-          {"summary",
-           {{"episodes", s.episodes},
-            {"mean_capture_time", s.mean_capture_time},
-            {"median_capture_time", s.median_capture_time},
-            {"stddev_capture_time", s.stddev_capture_time},
-            {"capture_rate", s.capture_rate},
-            {"mean_omega", s.mean_omega},
-            {"mean_reward", s.mean_reward},
-            {"mean_evader_utility", s.mean_evader_utility}}}};
+          {"summary", summaryJson(summarize(run))}};
 }
 
 std::string formatTable1(const std::vector<RunResult>& runs) {

@@ -458,16 +458,22 @@ TEST(Agreement, TyingOfAGroupWithAPursuerOutsideTheEpochIsNotAdvertised) {
 // advert (2, 1, 2), against (1, 0, 0) holding one tying entry {evader 2, [1], the double whose bits are 2}.
 // The digest length-prefixes every list, so the two cannot hash alike.
 TEST(Agreement, ViewsThatDifferOnlyInWhereAListEndsHaveDifferentDigests) {
-  proto::SkillAdvertMsg first{0, 0, 1, 0, 0};
-  proto::SkillAdvertMsg second{0, 0, 2, 1, 2};
-  proto::SkillAdvertMsg tied{0, 0, 1, 0, 0};
+  auto advert = [](std::uint32_t id, std::uint32_t ts, std::uint32_t ta) {
+    proto::SkillAdvertMsg m;
+    m.agent_id = id;
+    m.tasks_achieved = ts;
+    m.tasks_affected = ta;
+    return m;
+  };
   double bits_two = 0;
   const std::uint64_t two = 2;
   std::memcpy(&bits_two, &two, sizeof bits_two);
+  proto::SkillAdvertMsg tied = advert(1, 0, 0);
   tied.tying.push_back({2, {1}, bits_two});
-  EXPECT_NE(c::Agreement::viewDigest(1, {first, second}), c::Agreement::viewDigest(1, {tied}));
+  EXPECT_NE(c::Agreement::viewDigest(1, {advert(1, 0, 0), advert(2, 1, 2)}),
+            c::Agreement::viewDigest(1, {tied}));
   // and a list's end moved from one tying entry to the next
-  proto::SkillAdvertMsg a{0, 0, 1, 0, 0}, b{0, 0, 1, 0, 0};
+  proto::SkillAdvertMsg a = advert(1, 0, 0), b = advert(1, 0, 0);
   a.tying = {{2, {1, 3}, 0.5}};
   b.tying = {{2, {1}, 0.5}};
   EXPECT_NE(c::Agreement::viewDigest(1, {a}), c::Agreement::viewDigest(1, {b}));
