@@ -33,7 +33,9 @@ WORKDIR /src
 COPY CMakeLists.txt ./
 COPY cmake/ cmake/
 COPY idl/ idl/
+COPY core/ core/
 COPY world/ world/
+COPY protocol/ protocol/
 COPY coordinator/ coordinator/
 COPY agents/ agents/
 COPY dds/ dds/
