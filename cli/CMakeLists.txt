@@ -18,7 +18,7 @@ add_library(pursuit_app
 )
 add_library(pursuit::app ALIAS pursuit_app)
 target_include_directories(pursuit_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(pursuit_app PUBLIC pursuit::core pursuit::runtime pursuit::dds pursuit::bus pursuit::agents pursuit::coordinator pursuit::world
+target_link_libraries(pursuit_app PUBLIC pursuit::core pursuit::view pursuit::runtime pursuit::dds pursuit::bus pursuit::agents pursuit::coordinator pursuit::world
                       nlohmann_json::nlohmann_json
                       PRIVATE spdlog::spdlog)
 

@@ -10,7 +10,8 @@ set(PURSUIT_LAYERS
   "bus:core,protocol"
   "dds:core,protocol,bus,idl"
   "runtime:core,world,protocol,coordinator,agents,bus"
-  "app:core,world,protocol,coordinator,agents,bus,dds,runtime")
+  "view:core,protocol,runtime"
+  "app:core,world,protocol,coordinator,agents,bus,dds,runtime,view")
 
 function(pursuit_check_layers)
   foreach(row IN LISTS PURSUIT_LAYERS)

@@ -1,0 +1,20 @@
+# The view's faces (DESIGN §8): the model of the run they draw, the page's frames, the HTTP/WebSocket server
+# (Boost.Beast, header-only), the terminal (ncurses) and the page itself, built into the library. Used by
+# the `pursuit` executable only; not part of the installed CMake package (docs/decisions.md).
+find_package(Boost 1.74 REQUIRED)
+find_package(Threads REQUIRED)
+set(CURSES_NEED_NCURSES TRUE)
+find_package(Curses REQUIRED)
+
+add_library(pursuit_view
+  src/run_model.cpp
+  src/frames.cpp
+  src/web_server.cpp
+  src/terminal.cpp
+)
+add_library(pursuit::view ALIAS pursuit_view)
+pursuit_embed_file(pursuit_view ${CMAKE_CURRENT_SOURCE_DIR}/web/index.html pursuit::view pageHtml)
+target_include_directories(pursuit_view PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_include_directories(pursuit_view SYSTEM PRIVATE ${Boost_INCLUDE_DIRS} ${CURSES_INCLUDE_DIRS})
+target_link_libraries(pursuit_view PUBLIC pursuit::core pursuit::protocol pursuit::runtime
+                      PRIVATE nlohmann_json::nlohmann_json Threads::Threads ${CURSES_LIBRARIES})

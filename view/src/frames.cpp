@@ -1,0 +1,2 @@
+// Placeholder (development skeleton).
+#include "pursuit/view/frames.hpp"
