@@ -11,6 +11,10 @@ add_library(pursuit_view
   src/frames.cpp
   src/web_server.cpp
   src/terminal.cpp
+  src/terminal_layout.cpp
+  src/terminal_grid.cpp
+  src/terminal_panel.cpp
+  src/terminal_probe.cpp
 )
 add_library(pursuit::view ALIAS pursuit_view)
 pursuit_embed_file(pursuit_view ${CMAKE_CURRENT_SOURCE_DIR}/web/index.html pursuit::view pageHtml)
