@@ -73,11 +73,15 @@ struct Loss {
 struct EpochView {
   std::uint32_t number = 0;
   std::uint32_t start_tick = 0;
-  bool decided = false;        // a commit of this epoch from every pursuer of its view was seen
-  double tsd = 0;              // TSD of the committed coalition (the commits' field)
-  std::uint32_t rounds = 0;    // the commits' round + 1
-  std::uint32_t deliveries = 0;  // the most coalition samples one pursuer read until it decided
-  std::optional<double> latency_ms;  // first advert of the epoch seen → last commit seen (viewer's clock)
+  bool decided = false;  // a commit of this epoch from every pursuer of its view was seen
+  // As results.json counts them: the TSD of the highest committed round, that round + 1, and the sum over
+  // the committers of the coalition samples each read until it decided (its latest commit's count).
+  double tsd = 0;
+  std::uint32_t rounds = 0;
+  std::uint64_t deliveries = 0;
+  // The epoch's start (its first state or advert seen, whichever came first) to its last commit seen, on
+  // this viewer's clock; in a replay, the world's agreement_us.
+  std::optional<double> latency_ms;
 };
 
 struct Series {
@@ -99,6 +103,9 @@ class RunModel {
   void onIntent(const protocol::MoveIntentMsg& intent);
   // A replay's tick: its state and the mean Ω its trace line records (there are no intents to average).
   void onReplayedTick(const protocol::WorldStateMsg& state, double mean_omega);
+  // A replay's record of a task epoch's agreement (results.json's epochs[]): what its commits said.
+  void onEpochRecord(std::uint32_t number, double tsd, std::uint32_t rounds, std::uint64_t deliveries,
+                     double latency_ms);
   // The run's world is gone and the next map starts a new run (a long-lived viewer): forget this one.
   void reset();
 
@@ -109,18 +116,34 @@ class RunModel {
   const std::optional<RunInfo>& run() const { return run_; }
   const std::optional<DrawnState>& state() const { return state_; }
   const std::map<std::uint32_t, std::deque<std::pair<int, int>>>& trails() const { return trails_; }
-  const std::vector<Capture>& captures() const { return captures_; }  // this episode's
-  const std::vector<Loss>& losses() const { return losses_; }         // the run's
-  const EpochView& epoch() const { return epoch_; }
+  const std::vector<Capture>& captures() const { return captures_; }            // this episode's
+  const std::vector<Loss>& losses() const { return losses_; }                   // the run's
+  EpochView epoch() const;                                                      // the current task epoch's
   const std::map<std::uint32_t, double>& omegaOf() const { return omega_of_; }  // pursuer → its latest Ω
   const Series& series() const { return series_; }
+  // What the last state added to the series, for the frame that carries it.
+  const std::optional<std::pair<std::uint32_t, double>>& omegaPoint() const { return omega_point_; }
+  const std::optional<std::pair<std::uint32_t, std::uint32_t>>& captureTime() const { return capture_time_; }
   // Increases by one with every change a face should draw.
   std::uint64_t version() const { return version_; }
 
  private:
-  void newEpisode(const protocol::WorldStateMsg& state);
-  void noteLossesAndCaptures(const protocol::WorldStateMsg& state);
+  // What the viewer saw of one task epoch's agreement (adverts and commits may come before its state).
+  struct EpochSeen {
+    std::optional<Clock::time_point> first_seen;  // its first state or advert
+    std::optional<Clock::time_point> last_commit;
+    std::map<std::uint32_t, protocol::RoleCommitMsg> commits;  // committer → its latest commit
+    std::optional<EpochView> recorded;                         // a replay's record
+  };
+  static constexpr std::size_t kEpochsKept = 8;  // the newest; older ones are forgotten
+
+  void beginEpisode(const protocol::WorldStateMsg& state);
+  void noteDepartures(const protocol::WorldStateMsg& state);
+  void notePoints(const protocol::WorldStateMsg& state);
   void takeState(const protocol::WorldStateMsg& state);
+  EpochSeen* epochSeen(std::uint32_t number);
+  void seenAt(std::uint32_t number, Clock::time_point at);
+  void changed() { ++version_; }
 
   SourceKind source_;
   std::string where_;
@@ -130,11 +153,14 @@ class RunModel {
   std::map<std::uint32_t, std::deque<std::pair<int, int>>> trails_;
   std::vector<Capture> captures_;
   std::vector<Loss> losses_;
-  EpochView epoch_;
-  std::map<std::uint32_t, std::size_t> epoch_committed_;  // commits of this epoch: pursuer → its view's size
-  std::optional<Clock::time_point> epoch_first_advert_;
+  std::map<std::uint32_t, EpochSeen> epochs_;
+  std::uint32_t epoch_start_tick_ = 0;
   std::map<std::uint32_t, double> omega_of_;
-  std::map<std::uint32_t, double> tick_omega_;  // this tick's intents: pursuer → Ω after the tick before
+  // The intents of the state's tick that report a played tick: pursuer → Ω after the tick before.
+  std::uint32_t intents_tick_ = 0;
+  std::map<std::uint32_t, double> tick_omega_;
+  std::optional<std::pair<std::uint32_t, double>> omega_point_;          // the last tick's mean Ω
+  std::optional<std::pair<std::uint32_t, std::uint32_t>> capture_time_;  // an episode that just ended
   Series series_;
   std::uint64_t version_ = 0;
 };

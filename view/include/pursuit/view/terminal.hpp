@@ -16,7 +16,7 @@ class TerminalView {
  public:
   // Takes over the terminal; an error when stdout is not one (or TERM names none ncurses knows).
   static Result<std::unique_ptr<TerminalView>> open(bool controls);  // controls: a replay's keys shown
-  virtual ~TerminalView() = default;  // gives the terminal back as it was
+  virtual ~TerminalView() = default;                                 // gives the terminal back as it was
 
   virtual void draw(const RunModel& model) = 0;  // redraws when the model or the terminal's size changed
   virtual Key poll() = 0;                        // never waits; a resize is handled here

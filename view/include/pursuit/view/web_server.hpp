@@ -30,9 +30,9 @@ class WebServer {
 
   // Called on the server's thread; they must lock what they read.
   struct Hooks {
-    std::function<std::string()> snapshot;                  // a connection's first frame
-    std::function<std::string()> state_json;                // GET /state.json
-    std::function<void(const std::string&)> control;        // a text message from a page; may be empty
+    std::function<std::string()> snapshot;            // a connection's first frame
+    std::function<std::string()> state_json;          // GET /state.json
+    std::function<void(const std::string&)> control;  // a text message from a page; may be empty
   };
 
   // Binds and listens before it returns: the error names the address and why (in use, not permitted, not
@@ -40,7 +40,7 @@ class WebServer {
   static Result<std::unique_ptr<WebServer>> start(const Endpoint& at, std::string_view page, Hooks hooks);
   virtual ~WebServer() = default;
 
-  virtual Endpoint bound() const = 0;  // the address and the port actually bound
+  virtual Endpoint bound() const = 0;           // the address and the port actually bound
   virtual void publish(std::string frame) = 0;  // to every open WebSocket
   virtual std::size_t connections() const = 0;  // open WebSockets
   virtual std::uint64_t resyncs() const = 0;    // snapshots sent to connections that fell behind
