@@ -173,16 +173,16 @@ chtype CursesView::attrOf(const term::Glyph& g) const {
   return 0;
 }
 
+// ASCII, not the line-drawing set: it reads the same on every terminal and in a terminal's text capture.
 void CursesView::paintFrame(const term::Layout& l) {
   const int right = l.grid_x + l.grid_cols, bottom = l.grid_y + l.grid_rows;
-  mvaddch(0, 0, ACS_ULCORNER);
-  mvhline(0, 1, ACS_HLINE, l.grid_cols);
-  mvaddch(0, right, ACS_URCORNER);
-  mvvline(1, 0, ACS_VLINE, l.grid_rows);
-  mvvline(1, right, ACS_VLINE, l.grid_rows);
-  mvaddch(bottom, 0, ACS_LLCORNER);
-  mvhline(bottom, 1, ACS_HLINE, l.grid_cols);
-  mvaddch(bottom, right, ACS_LRCORNER);
+  for (int y : {0, bottom}) {
+    mvaddch(y, 0, '+');
+    mvhline(y, 1, '-', l.grid_cols);
+    mvaddch(y, right, '+');
+  }
+  mvvline(1, 0, '|', l.grid_rows);
+  mvvline(1, right, '|', l.grid_rows);
 }
 
 void CursesView::paint(const RunModel& model, const term::Layout& l) {
@@ -195,8 +195,7 @@ void CursesView::paint(const RunModel& model, const term::Layout& l) {
       if (g.mark != term::Mark::kFree)
         mvaddch(l.grid_y + y, l.grid_x + x, static_cast<chtype>(g.ch) | attrOf(g));
     }
-  const term::PanelOptions o{l.panel_w, l.panel_rows, controls_, playback_};
-  const std::vector<term::PanelLine> lines = term::panelLines(model, palette_, o);
+  const std::vector<term::PanelLine> lines = term::panelLines(model, palette_, l, {controls_, playback_});
   for (std::size_t i = 0; i < lines.size(); ++i) {
     const chtype attr = colourOf(lines[i].colour) | (lines[i].bold || lines[i].colour >= 0 ? A_BOLD : 0);
     attrset(attr);
@@ -204,7 +203,7 @@ void CursesView::paint(const RunModel& model, const term::Layout& l) {
   }
   attrset(A_NORMAL);
   // The last cell of the last row stays empty: writing there would scroll some terminals.
-  mvaddnstr(l.legend_y, 0, term::legendLine(palette_, l, l.cols - 1).c_str(), l.cols - 1);
+  mvaddnstr(l.legend_y, 0, term::legendLine(palette_, l.cols - 1).c_str(), l.cols - 1);
 }
 
 void CursesView::paintTooSmall(const term::Layout& l) {

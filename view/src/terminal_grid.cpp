@@ -8,47 +8,45 @@ namespace pursuit::view::term {
 
 namespace {
 
-// The grid reduced to blocks of l.block_w × l.block_h cells, one glyph each.
+// The grid reduced to the layout's blocks of cells, one glyph each.
 class Blocks {
  public:
   Blocks(const RunInfo& run, const Layout& l)
       : run_(run),
         l_(l),
-        cols_((run.width + l.block_w - 1) / l.block_w),
-        rows_((run.height + l.block_h - 1) / l.block_h),
+        cols_(l.blockCols()),
+        rows_(l.grid_rows),
         glyphs_(static_cast<std::size_t>(cols_ * rows_)) {}
 
   int cols() const { return cols_; }
   int rows() const { return rows_; }
-  const Glyph& at(int bx, int by) const { return glyphs_[static_cast<std::size_t>(by * cols_ + bx)]; }
+  const Glyph& at(int bx, int by) const { return glyphs_[index(bx, by)]; }
 
   // A wall where at least half the block's cells are obstacles, part wall where some are.
   void addWalls() {
-    for (int by = 0; by < rows_; ++by)
-      for (int bx = 0; bx < cols_; ++bx) {
-        int cells = 0, walls = 0;
-        for (int y = by * l_.block_h; y < std::min(run_.height, (by + 1) * l_.block_h); ++y)
-          for (int x = bx * l_.block_w; x < std::min(run_.width, (bx + 1) * l_.block_w); ++x) {
-            ++cells;
-            walls += run_.cells[static_cast<std::size_t>(y * run_.width + x)] != 0;
-          }
-        if (2 * walls >= cells && walls > 0)
-          put(bx, by, {'#', Mark::kWall, -1});
-        else if (walls > 0)
-          put(bx, by, {'+', Mark::kPartWall, -1});
+    std::vector<int> cells(glyphs_.size()), walls(glyphs_.size());
+    for (int y = 0; y < run_.height; ++y)
+      for (int x = 0; x < run_.width; ++x) {
+        const std::size_t i = index(l_.blockOfX(x), l_.blockOfY(y));
+        ++cells[i];
+        walls[i] += run_.cells[static_cast<std::size_t>(y * run_.width + x)] != 0;
       }
+    for (std::size_t i = 0; i < glyphs_.size(); ++i) {
+      if (walls[i] > 0 && 2 * walls[i] >= cells[i])
+        glyphs_[i] = {'#', Mark::kWall, -1};
+      else if (walls[i] > 0)
+        glyphs_[i] = {'+', Mark::kPartWall, -1};
+    }
   }
   // The glyph at grid cell (x, y), unless its block already shows something of higher precedence.
   void putAt(int x, int y, Glyph g) {
     if (x < 0 || y < 0 || x >= run_.width || y >= run_.height) return;
-    put(x / l_.block_w, y / l_.block_h, g);
+    Glyph& cell = glyphs_[index(l_.blockOfX(x), l_.blockOfY(y))];
+    if (g.mark > cell.mark) cell = g;
   }
 
  private:
-  void put(int bx, int by, Glyph g) {
-    Glyph& cell = glyphs_[static_cast<std::size_t>(by * cols_ + bx)];
-    if (g.mark > cell.mark) cell = g;
-  }
+  std::size_t index(int bx, int by) const { return static_cast<std::size_t>(by * cols_ + bx); }
 
   const RunInfo& run_;
   const Layout& l_;
@@ -111,16 +109,17 @@ int Palette::indexOf(std::int64_t evader) const {
 }
 
 std::vector<Glyph> gridGlyphs(const RunModel& model, const Palette& palette, const Layout& l) {
-  if (l.too_small || !model.run() || model.run()->width <= 0) return {};
+  if (l.too_small || !model.run() || l.map_w <= 0 || l.map_h <= 0) return {};
   const RunInfo& run = *model.run();
+  if (run.width != l.map_w || run.height != l.map_h) return {};
   if (run.cells.size() != static_cast<std::size_t>(run.width) * static_cast<std::size_t>(run.height))
     return {};
   Blocks blocks(run, l);
   blocks.addWalls();
   addRun(blocks, model, palette);
   std::vector<Glyph> screen(static_cast<std::size_t>(l.grid_cols * l.grid_rows));
-  for (int by = 0; by < std::min(blocks.rows(), l.grid_rows); ++by)
-    for (int bx = 0; bx < blocks.cols() && (bx + 1) * l.cell_w <= l.grid_cols; ++bx) {
+  for (int by = 0; by < blocks.rows(); ++by)
+    for (int bx = 0; bx < blocks.cols(); ++bx) {
       const Glyph& g = blocks.at(bx, by);
       for (int i = 0; i < l.cell_w; ++i) {
         Glyph& cell = screen[static_cast<std::size_t>(by * l.grid_cols + bx * l.cell_w + i)];

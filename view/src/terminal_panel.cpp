@@ -38,6 +38,7 @@ void pack(Lines& out, const std::string& label, const std::vector<std::string>& 
   std::string line = label;
   std::size_t on_line = 0;  // items on this line
   for (const std::string& item : items) {
+    if (item.empty()) continue;
     std::string before = on_line > 0 ? sep : (line.empty() ? "" : " ");
     if (on_line > 0 && static_cast<int>(line.size() + before.size() + item.size()) > width) {
       out.push_back({line, colour});
@@ -77,11 +78,20 @@ void addSource(Lines& out, const RunModel& model, int width) {
   wrap(out, "status: " + model.statusText(), width, 3);
 }
 
-void addRun(Lines& out, const RunInfo& run) {
+void addRun(Lines& out, const RunInfo& run, const Layout& l) {
   out.push_back({"scenario " + run.scenario});
-  out.push_back({format("seed %llu", static_cast<unsigned long long>(run.seed))});
-  out.push_back({"coalition " + run.coalition + "  planner " + run.planner});
+  pack(out, "",
+       {format("seed %llu", static_cast<unsigned long long>(run.seed)), "coalition " + run.coalition,
+        "planner " + run.planner},
+       l.panel_w);
   out.push_back({format("digest %016llx", static_cast<unsigned long long>(run.scenario_digest))});
+  std::string scale;
+  if (l.scaledDown())
+    scale = format("1 char = %.1fx%.1f cells", static_cast<double>(l.map_w) / l.blockCols(),
+                   static_cast<double>(l.map_h) / l.grid_rows);
+  else if (l.cell_w > 1)
+    scale = "1 cell = 2 chars";
+  pack(out, "", {format("grid %dx%d", run.width, run.height), scale}, l.panel_w);
 }
 
 void addState(Lines& out, const DrawnState& s, const EpochView& e, int width) {
@@ -89,7 +99,8 @@ void addState(Lines& out, const DrawnState& s, const EpochView& e, int width) {
   out.push_back({format("task epoch %u (from tick %u)", s.task_epoch, e.start_tick)});
   std::vector<std::string> items = {"TSD -", "rounds -", "deliveries -", "latency -"};
   if (e.decided) {
-    items = {format("TSD %.3f", e.tsd), format("rounds %u", e.rounds), format("deliveries %u", e.deliveries),
+    items = {format("TSD %.3f", e.tsd), format("rounds %u", e.rounds),
+             format("deliveries %llu", static_cast<unsigned long long>(e.deliveries)),
              e.latency_ms ? format("latency %.1f ms", *e.latency_ms) : "latency -"};
   }
   pack(out, "", items, width);
@@ -137,18 +148,17 @@ void addOmegaAndEvents(Lines& out, const RunModel& model, int width) {
   pack(out, format("lost %zu:", losses.size()), lost, width);
 }
 
-Lines keyLines(const PanelOptions& o) {
+Lines keyLines(const PanelOptions& o, int width) {
   Lines keys;
   if (!o.controls) return {{"keys: q quit"}};
-  if (!o.playback.empty()) keys.push_back({"replay: " + o.playback, -1, true});
-  keys.push_back({"keys: space pause/play  n/-> step"});
-  keys.push_back({"      +/- speed  q quit"});
+  if (!o.playback.empty()) wrap(keys, "replay: " + o.playback, width, 2);
+  pack(keys, "keys:", {"space pause/play", "n/-> step", "+/- speed", "q quit"}, width);
   return keys;
 }
 
 // The body cut to the room the keys leave, the keys at the bottom, every line cut to the width.
-Lines fit(Lines body, Lines keys, const PanelOptions& o) {
-  const std::size_t rows = static_cast<std::size_t>(std::max(0, o.rows));
+Lines fit(Lines body, Lines keys, const Layout& l) {
+  const std::size_t rows = static_cast<std::size_t>(std::max(0, l.panel_rows));
   if (keys.size() > rows) keys.resize(rows);
   const std::size_t room = rows - keys.size();
   if (body.size() > room) {
@@ -159,36 +169,35 @@ Lines fit(Lines body, Lines keys, const PanelOptions& o) {
   while (body.size() < room) body.push_back({});
   body.insert(body.end(), keys.begin(), keys.end());
   for (PanelLine& line : body)
-    if (static_cast<int>(line.text.size()) > o.width)
-      line.text.resize(static_cast<std::size_t>(std::max(0, o.width)));
+    if (static_cast<int>(line.text.size()) > l.panel_w)
+      line.text.resize(static_cast<std::size_t>(std::max(0, l.panel_w)));
   return body;
 }
 
 }  // namespace
 
-std::vector<PanelLine> panelLines(const RunModel& model, const Palette& palette, const PanelOptions& o) {
+std::vector<PanelLine> panelLines(const RunModel& model, const Palette& palette, const Layout& l,
+                                  const PanelOptions& o) {
   Lines body;
-  addSource(body, model, o.width);
-  if (model.run()) addRun(body, *model.run());
+  addSource(body, model, l.panel_w);
+  if (model.run()) addRun(body, *model.run(), l);
   if (model.state()) {
-    addState(body, *model.state(), model.epoch(), o.width);
-    addCoalition(body, model, palette, o.width);
+    addState(body, *model.state(), model.epoch(), l.panel_w);
+    addCoalition(body, model, palette, l.panel_w);
   }
-  addOmegaAndEvents(body, model, o.width);
-  return fit(std::move(body), keyLines(o), o);
+  addOmegaAndEvents(body, model, l.panel_w);
+  return fit(std::move(body), keyLines(o, l.panel_w), l);
 }
 
-std::string legendLine(const Palette& palette, const Layout& l, int width) {
+std::string legendLine(const Palette& palette, int width) {
   const int n = static_cast<int>(std::min<std::size_t>(palette.evaders().size(), 26));
-  std::string text;
-  if (n <= 1)
-    text = "A evader  a its pursuers";
-  else
-    text = format("A-%c evaders  a-%c their pursuers", Palette::evaderLetter(n - 1),
-                  Palette::pursuerLetter(n - 1));
-  text += "  p spare  # wall  + part wall  x capture  . trail";
-  if (l.block_w > 1 || l.block_h > 1) text += format("  1 char = %dx%d cells", l.block_w, l.block_h);
-  if (l.cell_w > 1) text += "  2 chars = 1 cell";
+  const std::string rest = "  p spare  # wall  + part wall  x capture  . trail";
+  const char last = Palette::evaderLetter(std::max(n - 1, 0)),
+             last_small = Palette::pursuerLetter(std::max(n - 1, 0));
+  std::string text = n <= 1 ? "A evader  a its pursuers" + rest
+                            : format("A-%c evaders  a-%c their pursuers", last, last_small) + rest;
+  if (static_cast<int>(text.size()) > width && n > 1)
+    text = format("A-%c evaders  a-%c pursuers", last, last_small) + rest;
   if (static_cast<int>(text.size()) > width) text.resize(static_cast<std::size_t>(std::max(0, width)));
   return text;
 }

@@ -18,17 +18,16 @@ struct PanelLine {
 };
 
 struct PanelOptions {
-  int width = 0;          // characters a line may have
-  int rows = 0;           // lines the panel may have
   bool controls = false;  // a replay: the keys at the bottom
   std::string playback;   // a replay's state ("paused", "x2"), shown with the keys; may be empty
 };
 
-// At most o.rows lines of at most o.width characters; what does not fit is cut from the bottom up (the keys
-// stay).
-std::vector<PanelLine> panelLines(const RunModel& model, const Palette& palette, const PanelOptions& o);
+// At most l.panel_rows lines of at most l.panel_w characters; what does not fit is cut from the bottom up
+// (the keys stay).
+std::vector<PanelLine> panelLines(const RunModel& model, const Palette& palette, const Layout& l,
+                                  const PanelOptions& o);
 
-// The last row: what the letters mean and the scale, cut to `width`.
-std::string legendLine(const Palette& palette, const Layout& l, int width);
+// The last row: what the letters mean, cut to `width`.
+std::string legendLine(const Palette& palette, int width);
 
 }  // namespace pursuit::view::term
