@@ -8,6 +8,8 @@ add_library(pursuit_app
   src/launch_command.cpp
   src/supervisor.cpp
   src/view_command.cpp
+  src/view_faces.cpp
+  src/replay_command.cpp
   src/progress.cpp
   src/report_command.cpp
   src/report_runs.cpp

@@ -316,16 +316,49 @@ CLI::App* addLaunchCommand(CLI::App& app, LaunchArgs& launch, std::string& resta
   return launch_cmd;
 }
 
+void addServeOption(CLI::App* cmd, std::string& serve) {
+  cmd->add_option("--serve", serve,
+                  "Serve the page that follows the run at http://[HOST:]PORT/ (HOST 127.0.0.1 unless given: "
+                  "0.0.0.0 shares it with other machines; PORT 0: any free port), and /state.json");
+}
+
 // `view`: a running domain watched.
 CLI::App* addViewCommand(CLI::App& app, ViewArgs& view) {
-  CLI::App* view_cmd =
-      app.add_subcommand("view", "Watch a running domain: the map, then one line per world state");
+  CLI::App* view_cmd = app.add_subcommand(
+      "view",
+      "Watch a running domain: the grid and the panel in the terminal (lines on a pipe), and with "
+      "--serve in a browser");
   addDomainOption(view_cmd, view.domain);
+  addServeOption(view_cmd, view.serve);
+  view_cmd->add_flag("--lines", view.lines,
+                     "Print the map, then one line per world state (the default when stdout is no terminal)");
   view_cmd->add_flag("--once", view.once, "Exit as soon as the map has arrived");
   view_cmd->add_option("--timeout", view.timeout_s, "Give up (exit 1) after this many seconds (0: never)");
   addNetworkOptions(view_cmd, view.network);
   addSecureOption(view_cmd, view.secure);
+  view_cmd->footer(
+      "The lines end with the run (exit 0; 1 when the world refused it). The terminal and --serve stay "
+      "until q or Ctrl-C and follow the next run on the domain: exit 0 when the run they showed was over, "
+      "130 when stopped before. q quits the terminal view.");
   return view_cmd;
+}
+
+// `replay`: a finished run shown again.
+CLI::App* addReplayCommand(CLI::App& app, ReplayArgs& replay) {
+  CLI::App* cmd = app.add_subcommand(
+      "replay", "Show a finished run (its trace.jsonl and results.json) as `view` shows a live one");
+  cmd->add_option("--run", replay.run, "The run folder (pursuit sim, world or launch --out)")->required();
+  addServeOption(cmd, replay.serve);
+  cmd->add_option("--speed", replay.speed, "Ticks a second, in tens (1: 10 ticks/s)")
+      ->check(CLI::Range(0.01, 1000.0));
+  cmd->add_flag("--lines", replay.lines,
+                "Print the map, then one line per tick (the default when stdout is no terminal)");
+  cmd->add_flag("--paused", replay.paused, "Start paused: step with the page's controls or the n key");
+  cmd->footer(
+      "Keys in the terminal, buttons on the page: space pause/play, n step, + and - speed, q quit. Lines "
+      "end with the run (exit 0); the terminal and --serve stay until q or Ctrl-C. Exit 2: the folder has "
+      "no trace.jsonl or results.json, or they are not pursuit's.");
+  return cmd;
 }
 
 }  // namespace pursuit::cli

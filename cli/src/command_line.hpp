@@ -35,5 +35,6 @@ CLI::App* addWorldCommand(CLI::App& app, WorldArgs& world);
 CLI::App* addAgentCommand(CLI::App& app, AgentArgs& agent);
 CLI::App* addLaunchCommand(CLI::App& app, LaunchArgs& launch, std::string& restart);  // restart: --restart
 CLI::App* addViewCommand(CLI::App& app, ViewArgs& view);
+CLI::App* addReplayCommand(CLI::App& app, ReplayArgs& replay);
 
 }  // namespace pursuit::cli

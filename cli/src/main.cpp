@@ -83,6 +83,7 @@ int main(int argc, char** argv) {
   std::string restart = "no";  // launch --restart, parsed after the command line
   pursuit::cli::LaunchArgs launch;
   pursuit::cli::ViewArgs view;
+  pursuit::cli::ReplayArgs replay;
   CLI::App* sim_cmd = pursuit::cli::addSimCommand(app, sim);
   CLI::App* report_cmd = pursuit::cli::addReportCommand(app, report);
   CLI::App* solve_cmd = pursuit::cli::addSolveCommand(app, solve);
@@ -90,6 +91,7 @@ int main(int argc, char** argv) {
   CLI::App* agent_cmd = pursuit::cli::addAgentCommand(app, agent);
   CLI::App* launch_cmd = pursuit::cli::addLaunchCommand(app, launch, restart);
   CLI::App* view_cmd = pursuit::cli::addViewCommand(app, view);
+  CLI::App* replay_cmd = pursuit::cli::addReplayCommand(app, replay);
 
   try {
     app.parse(argc, argv);
@@ -108,6 +110,7 @@ int main(int argc, char** argv) {
   if (*world_cmd) return pursuit::cli::runWorld(world);
   if (*agent_cmd) return pursuit::cli::runAgent(agent);
   if (*view_cmd) return pursuit::cli::runView(view);
+  if (*replay_cmd) return pursuit::cli::runReplay(replay);
   if (*launch_cmd) return runLaunchCommand(launch, restart, log_level);
   return kUsageError;
 }

@@ -1,65 +1,69 @@
-// `pursuit view`: a read-only observer of a running domain — the map, then one line per world state.
+// `pursuit view`: a read-only observer of a running domain, through the faces of view_faces.hpp (lines,
+// the terminal, the page of --serve).
 #include <iostream>
 #include <map>
 #include <optional>
+#include <set>
 
 #include "pursuit/cli/process_commands.hpp"
 #include "pursuit/dds/dds_bus.hpp"
 #include "pursuit/dds/validate.hpp"
 #include "pursuit/runtime/refusal_log.hpp"
+#include "view_faces.hpp"
 
 namespace pursuit::cli {
 
 namespace {
 
-// The lines a view prints; the exit code when a state ends the view (the run is over, or was refused).
-void printMap(const protocol::GridMapMsg& map) {
-  int obstacles = 0;
-  for (auto c : map.cells) obstacles += c;
-  std::cout << "map " << map.width << "x" << map.height << " scenario '" << map.scenario << "' obstacles "
-            << obstacles << std::endl;
-  std::cout << "run seed " << map.seed << " coalition " << map.coalition << " scenario digest " << std::hex
-            << map.scenario_digest << std::dec << std::endl;
-}
-std::optional<int> printState(const protocol::WorldStateMsg& st, bool once) {
-  std::cout << "episode " << st.episode << " tick " << st.tick << " task_epoch " << st.task_epoch
-            << " agents " << st.agents.size() << " phase " << static_cast<int>(st.phase) << std::endl;
-  if (st.phase == protocol::Phase::kRunOver && !once) return 0;
-  if (st.phase == protocol::Phase::kRefused) {
-    std::cerr << "pursuit view: the world refused to start the run (its log says which agents cannot reach "
-                 "which)\n";
-    return 1;
-  }
-  return std::nullopt;
-}
-
-// Follows the run's world: the writer of the first well-formed map (as for the agents). Samples of any other
-// participant are refused, logged a line a second at most; states that come before the map wait for it.
+// Follows the run's world: the writer of the first well-formed map (as for the agents). Map and state
+// samples of any other participant are refused, logged a line a second at most; states that come before the
+// map wait for it. The agents' samples (intents, adverts, commits) are taken for the agents of the world's
+// latest state. A long-lived view (the terminal, --serve) follows the next run once this one is over.
 class ViewFollower {
  public:
-  explicit ViewFollower(const ViewArgs& args) : args_(args) {}
+  ViewFollower(const ViewArgs& args, ViewFaces& faces, bool long_lived)
+      : args_(args), faces_(faces), long_lived_(long_lived) {}
   bool haveMap() const { return have_map_; }
 
   // One delivery; an exit code when it ends the view.
   std::optional<int> take(const dds::Delivery& d) {
     const protocol::Message& m = d.message;
+    const view::Clock::time_point at = view::Clock::now();
     if (Status valid = dds::wellFormed(m); !valid) {
       refusals_.refuse(d.sender,
                        "a malformed " + std::string(protocol::topicName(protocol::topicOf(m))) + " sample",
                        valid.error().message, dds::Clock::now());
       return std::nullopt;
     }
-    if (std::holds_alternative<protocol::GridMapMsg>(m) && !world_) world_ = d.sender;
-    if (world_ && d.sender != *world_) return stranger(d);
+    const bool world_topic =
+        std::holds_alternative<protocol::GridMapMsg>(m) || std::holds_alternative<protocol::WorldStateMsg>(m);
+    if (!world_topic) return takeAgentSample(d, at);
+    if (std::holds_alternative<protocol::GridMapMsg>(m) && (!world_ || (over_ && d.sender != *world_)))
+      newRun(d.sender);
+    if (d.sender != *world_) return stranger(d);
     if (auto* map = std::get_if<protocol::GridMapMsg>(&m)) return onMap(*map);
-    if (auto* st = std::get_if<protocol::WorldStateMsg>(&m)) {  // the map first, then the states
-      if (have_map_) return printState(*st, args_.once);
-      before_map_[d.sender] = *st;
+    auto& st = std::get<protocol::WorldStateMsg>(m);  // the map first, then the states
+    if (!have_map_) {
+      before_map_[d.sender] = st;
+      return std::nullopt;
     }
-    return std::nullopt;
+    return onState(st, at);
   }
 
  private:
+  void newRun(const dds::Sender& world) {
+    if (world_) faces_.reset();
+    world_ = world;
+    have_map_ = over_ = false;
+    agents_.clear();
+  }
+  std::optional<int> takeAgentSample(const dds::Delivery& d, view::Clock::time_point at) {
+    if (!have_map_ || agents_.count(protocol::keyOf(d.message)) == 0) return std::nullopt;
+    if (auto* a = std::get_if<protocol::SkillAdvertMsg>(&d.message)) faces_.advert(*a, at);
+    if (auto* c = std::get_if<protocol::RoleCommitMsg>(&d.message)) faces_.commit(*c, at);
+    if (auto* i = std::get_if<protocol::MoveIntentMsg>(&d.message)) faces_.intent(*i);
+    return std::nullopt;
+  }
   std::optional<int> stranger(const dds::Delivery& d) {
     if (have_map_ || std::holds_alternative<protocol::GridMapMsg>(d.message))
       refusals_.refuse(d.sender, "a sample of a participant that is not the run's world",
@@ -69,19 +73,34 @@ class ViewFollower {
     return std::nullopt;
   }
   std::optional<int> onMap(const protocol::GridMapMsg& map) {
-    printMap(map);
+    if (have_map_) return std::nullopt;  // the same map again (a second reader's copy)
+    faces_.map(map);
     have_map_ = true;
     if (args_.once) return 0;
     std::optional<int> code;
     if (auto early = before_map_.find(*world_); early != before_map_.end())
-      code = printState(early->second, args_.once);
+      code = onState(early->second, view::Clock::now());
     before_map_.clear();
     return code;
   }
+  std::optional<int> onState(const protocol::WorldStateMsg& st, view::Clock::time_point at) {
+    faces_.state(st, at);
+    agents_.clear();
+    for (const auto& a : st.agents) agents_.insert(a.agent_id);
+    if (st.phase == protocol::Phase::kRefused)
+      std::cerr << "pursuit view: the world refused to start the run (its log says which agents cannot reach "
+                   "which)\n";
+    over_ = st.phase == protocol::Phase::kRunOver || st.phase == protocol::Phase::kRefused;
+    if (!over_ || long_lived_) return std::nullopt;
+    return st.phase == protocol::Phase::kRunOver && !args_.once ? 0 : 1;
+  }
 
   const ViewArgs& args_;
+  ViewFaces& faces_;
+  const bool long_lived_;
   std::optional<dds::Sender> world_;
-  bool have_map_ = false;
+  bool have_map_ = false, over_ = false;
+  std::set<std::uint32_t> agents_;                             // on the grid in the world's latest state
   std::map<dds::Sender, protocol::WorldStateMsg> before_map_;  // each writer's latest state before the map
   runtime::RefusalLog refusals_{"view"};
 };
@@ -98,6 +117,37 @@ void sayNothingCame(const ViewArgs& args, bool have_map) {
             << "\n";
 }
 
+Result<std::unique_ptr<dds::Bus>> openObserver(const ViewArgs& args, const dds::NetworkConfig& network,
+                                               const dds::SecurityFiles& security) {
+  dds::DdsOptions options{args.domain, "pursuit view", {}, network, security};
+  options.topics.add(protocol::Topic::kMap)
+      .add(protocol::Topic::kState)
+      .add(protocol::Topic::kIntent)
+      .add(protocol::Topic::kAdvert)
+      .add(protocol::Topic::kCommit);
+  options.writes = {};  // an observer writes nothing
+  return dds::makeDdsBus(options);
+}
+
+// Until the view ends: the exit code.
+int follow(const ViewArgs& args, Face face, dds::Bus& bus, ViewFaces& faces) {
+  const auto deadline =
+      dds::Clock::now() + std::chrono::seconds(args.timeout_s == 0 ? 1u << 30 : args.timeout_s);
+  const bool long_lived = faces.serving() || face == Face::kTerminal;
+  ViewFollower view(args, faces, long_lived);
+  const auto step = std::chrono::milliseconds(face == Face::kTerminal ? 40 : 100);
+  while (!stopRequested() && dds::Clock::now() < deadline) {
+    if (faces.poll() == view::Key::kQuit) return 0;
+    auto d = bus.receive(std::min(deadline, dds::Clock::now() + step));
+    if (!d) continue;
+    if (auto code = view.take(*d)) return *code;
+  }
+  if (stopRequested()) return 130;
+  if (long_lived && faces.status() == view::RunStatus::kOver) return 0;
+  sayNothingCame(args, view.haveMap());
+  return 1;
+}
+
 }  // namespace
 
 int runView(const ViewArgs& args) {
@@ -105,25 +155,34 @@ int runView(const ViewArgs& args) {
   if (!network) return kUsageError;
   auto security = securityOrSay(args.secure, "view", "view");
   if (!security) return kUsageError;
-  dds::DdsOptions options{args.domain, "pursuit view", {}, *network, *security};
-  options.topics.add(protocol::Topic::kMap).add(protocol::Topic::kState);
-  options.writes = {};  // an observer writes nothing
-  auto bus = dds::makeDdsBus(options);
+  std::optional<view::Endpoint> serve;
+  if (!args.serve.empty()) {
+    auto endpoint = view::parseEndpoint(args.serve);
+    if (!endpoint) {
+      std::cerr << "pursuit view: " << endpoint.error().message << "\n";
+      return kUsageError;
+    }
+    serve = endpoint.value();
+  }
+  const Face face = defaultFace(args.lines);
+  FaceOptions face_options{face, serve, false, {}};
+  auto faces = ViewFaces::open(view::SourceKind::kDds, "domain " + std::to_string(args.domain), face_options);
+  if (!faces) {
+    std::cerr << "pursuit view: " << faces.error().message << "\n";
+    return kUsageError;
+  }
+  if (auto url = faces.value()->url())
+    std::cerr << "pursuit view: the page is at " << *url << " (following domain " << args.domain << ")"
+              << std::endl;
+  auto bus = openObserver(args, *network, *security);
   if (!bus) {
+    faces.value().reset();
     std::cerr << "pursuit view: " << bus.error().message << "\n";
     return 1;
   }
-  const auto deadline =
-      dds::Clock::now() + std::chrono::seconds(args.timeout_s == 0 ? 1u << 30 : args.timeout_s);
-  ViewFollower view(args);
-  while (!stopRequested() && dds::Clock::now() < deadline) {
-    auto d = bus.value()->receive(std::min(deadline, dds::Clock::now() + std::chrono::milliseconds(100)));
-    if (!d) continue;
-    if (auto code = view.take(*d)) return *code;
-  }
-  if (stopRequested()) return 130;
-  sayNothingCame(args, view.haveMap());
-  return 1;
+  const int code = follow(args, face, *bus.value(), *faces.value());
+  faces.value().reset();  // the terminal back before the last words
+  return code;
 }
 
 }  // namespace pursuit::cli

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <numeric>
 #include <sstream>
+#include <stdexcept>
 
 namespace pursuit::runtime {
 namespace {
@@ -133,6 +134,57 @@ json arrayOf(const std::vector<T>& items, ToJson toJson) {
   return out;
 }
 
+json gridJson(const RunGrid& grid) {
+  json rows = json::array();
+  for (int y = 0; y < grid.height; ++y) {
+    std::string row(static_cast<std::size_t>(grid.width), '.');
+    for (int x = 0; x < grid.width; ++x)
+      if (grid.cells[static_cast<std::size_t>(y * grid.width + x)] != 0)
+        row[static_cast<std::size_t>(x)] = '#';
+    rows.push_back(std::move(row));
+  }
+  return {{"width", grid.width}, {"height", grid.height}, {"rows", std::move(rows)}};
+}
+
+RunGrid gridFromJson(const json& j) {
+  RunGrid grid;
+  grid.width = j.at("width").get<int>();
+  grid.height = j.at("height").get<int>();
+  const json& rows = j.at("rows");
+  if (grid.width <= 0 || grid.height <= 0 || rows.size() != static_cast<std::size_t>(grid.height))
+    throw std::invalid_argument("grid: " + std::to_string(rows.size()) + " rows for a " +
+                                std::to_string(grid.width) + "x" + std::to_string(grid.height) + " grid");
+  for (const json& row : rows) {
+    const auto text = row.get<std::string>();
+    if (text.size() != static_cast<std::size_t>(grid.width))
+      throw std::invalid_argument("grid: a row of " + std::to_string(text.size()) + " cells, not " +
+                                  std::to_string(grid.width));
+    for (char c : text) grid.cells.push_back(c == '#' ? 1 : 0);
+  }
+  return grid;
+}
+
+EpochRecord epochFromJson(const json& e) {
+  EpochRecord r;
+  r.episode = e.at("episode").get<std::uint32_t>();
+  r.task_epoch = e.at("task_epoch").get<std::uint32_t>();
+  r.start_tick = e.at("start_tick").get<std::uint32_t>();
+  r.rounds = e.at("rounds").get<std::uint32_t>();
+  r.agreement_us = e.at("agreement_us").get<std::uint64_t>();
+  r.deliveries = e.at("deliveries").get<std::uint64_t>();
+  r.tsd = e.at("tsd").get<double>();
+  return r;
+}
+
+LostRecord lostFromJson(const json& l) {
+  LostRecord r;
+  r.agent = l.at("agent").get<std::uint32_t>();
+  r.role = l.at("role").get<std::string>();
+  r.episode = l.at("episode").get<std::uint32_t>();
+  r.tick = l.at("tick").get<std::uint32_t>();
+  return r;
+}
+
 }  // namespace
 
 nlohmann::json toJson(const RunResult& run) {
@@ -140,6 +192,8 @@ nlohmann::json toJson(const RunResult& run) {
   for (const auto& o : run.other_worlds)
     other_worlds.push_back({{"participant", o.participant}, {"scenario", o.scenario}, {"run_id", o.run_id}});
   return {{"scenario", run.scenario},
+          {"scenario_digest", hex16(run.scenario_digest)},
+          {"grid", gridJson(run.grid)},
           {"seed", run.seed},
           {"coalition", run.coalition},
           {"planner", run.planner},
@@ -212,6 +266,13 @@ Result<RunResult> runFromJson(const nlohmann::json& j) {
       r.refused_moves = e.at("refused_moves").get<std::uint32_t>();
       run.episodes.push_back(std::move(r));
     }
+    if (auto grid = j.find("grid"); grid != j.end()) run.grid = gridFromJson(*grid);
+    if (auto digest = j.find("scenario_digest"); digest != j.end())
+      run.scenario_digest = std::stoull(digest->get<std::string>(), nullptr, 16);
+    if (auto epochs = j.find("epochs"); epochs != j.end())
+      for (const json& e : *epochs) run.epochs.push_back(epochFromJson(e));
+    if (auto lost = j.find("lost"); lost != j.end())
+      for (const json& l : *lost) run.lost.push_back(lostFromJson(l));
     return run;
   } catch (const std::exception& e) {  // json::exception, and std::stoul on an evader id that is no number
     return Error{std::string("not a results.json of pursuit: ") + e.what()};

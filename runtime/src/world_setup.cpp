@@ -37,6 +37,8 @@ protocol::GridMapMsg mapOf(const world::Scenario& sc, const WorldOptions& option
 RunResult runOf(const world::Scenario& sc, const WorldOptions& options) {
   RunResult run;
   run.scenario = sc.name;
+  run.scenario_digest = world::scenarioDigest(sc);
+  run.grid = {sc.grid.width(), sc.grid.height(), sc.grid.cells()};
   run.seed = options.seed;
   run.coalition = options.coalition;
   run.planner = sc.planner.kind;

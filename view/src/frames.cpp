@@ -144,15 +144,17 @@ std::string runFrame(const RunModel& model) {
   return j.dump();
 }
 
-std::string stateFrame(const RunModel& model) {
+std::string stateFrame(const RunModel& model, bool with_points) {
   json j = stateJsonOf(model);
   j["type"] = "state";
   j["captures"] = capturesJson(model);
   j["losses"] = lossesJson(model);
-  j["omega_point"] =
-      model.omegaPoint() ? json{model.omegaPoint()->first, model.omegaPoint()->second} : json(nullptr);
-  j["capture_time"] =
-      model.captureTime() ? json{model.captureTime()->first, model.captureTime()->second} : json(nullptr);
+  j["omega_point"] = with_points && model.omegaPoint()
+                         ? json{model.omegaPoint()->first, model.omegaPoint()->second}
+                         : json(nullptr);
+  j["capture_time"] = with_points && model.captureTime()
+                          ? json{model.captureTime()->first, model.captureTime()->second}
+                          : json(nullptr);
   return j.dump();
 }
 

@@ -118,7 +118,9 @@ struct ViewArgs {
   std::uint32_t timeout_s = 0;  // 0: until the run is over
   dds::NetworkOptions network;
   std::string
-      secure;  // --secure DIR (scripts/make-certs.sh): DDS Security with its certificates; empty: none
+      secure;         // --secure DIR (scripts/make-certs.sh): DDS Security with its certificates; empty: none
+  std::string serve;  // --serve [HOST:]PORT: the page over HTTP; empty: none
+  bool lines = false;  // --lines: one line per state even on a terminal
 };
 
 // The DDS Security files of `identity` in `--secure dir` (none when `dir` is empty), or nullopt after
@@ -131,7 +133,17 @@ std::optional<dds::NetworkConfig> resolveNetworkOrSay(const dds::NetworkOptions&
                                                       const char* command);
 
 int runWorld(const WorldArgs& args);
+// `pursuit replay --run DIR`: a finished run through the faces of `view`.
+struct ReplayArgs {
+  std::string run;      // the run folder: trace.jsonl and results.json
+  std::string serve;    // --serve [HOST:]PORT
+  double speed = 1;     // × 10 ticks a second
+  bool lines = false;   // --lines
+  bool paused = false;  // --paused: start paused (step with the page's controls or the keys)
+};
+
 int runView(const ViewArgs& args);
+int runReplay(const ReplayArgs& args);
 int runAgent(const AgentArgs& args);
 int runLaunch(const LaunchArgs& args);
 

@@ -76,8 +76,16 @@ struct RefusedRecord {
   std::map<std::uint32_t, std::uint64_t> agents;
 };
 
+// The run's grid, for the views of a finished run (replay): in results.json as rows of '.' and '#'.
+struct RunGrid {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> cells;  // row-major, 1 = obstacle; empty when results.json has no grid
+};
+
 struct RunResult {
   std::string scenario;
+  std::uint64_t scenario_digest = 0;  // world::scenarioDigest; in results.json as 16 hex digits
+  RunGrid grid;
   std::uint64_t seed = 0;
   std::string coalition;
   std::string planner;
@@ -109,8 +117,9 @@ nlohmann::json toJson(const RunResult& run);
 // times of YAMAM and AGR beside the paper's (when both methods ran).
 std::string formatTable1(const std::vector<RunResult>& runs);
 
-// A results.json read back (what `pursuit report` plots): the run's settings and its episodes; the error
-// names the field that is missing or of the wrong type.
+// A results.json read back (what `pursuit report` plots and `replay` shows): the run's settings, its grid,
+// episodes, epochs and losses; the error names the field that is missing or of the wrong type. The grid is
+// left empty, and epochs and losses too, for a results.json of an older pursuit that has none.
 Result<RunResult> runFromJson(const nlohmann::json& results);
 
 // Table 1 of the paper: AGR (its pursuers plan with an MDP) and YAMAM (Q-learning), 40 episodes.

@@ -1,0 +1,144 @@
+// The faces of `view` and `replay` (see view_faces.hpp).
+#include "view_faces.hpp"
+
+#include <unistd.h>
+
+#include <iostream>
+
+#include "pursuit/view/frames.hpp"
+#include "pursuit/view/page.hpp"
+
+namespace pursuit::cli {
+
+namespace {
+
+// The lines of the line face: the map, then one line per world state. Scripts read them: unchanged.
+void printMap(const protocol::GridMapMsg& map) {
+  int obstacles = 0;
+  for (auto c : map.cells) obstacles += c;
+  std::cout << "map " << map.width << "x" << map.height << " scenario '" << map.scenario << "' obstacles "
+            << obstacles << std::endl;
+  std::cout << "run seed " << map.seed << " coalition " << map.coalition << " scenario digest " << std::hex
+            << map.scenario_digest << std::dec << std::endl;
+}
+void printState(const protocol::WorldStateMsg& st) {
+  std::cout << "episode " << st.episode << " tick " << st.tick << " task_epoch " << st.task_epoch
+            << " agents " << st.agents.size() << " phase " << static_cast<int>(st.phase) << std::endl;
+}
+
+}  // namespace
+
+Face defaultFace(bool lines) { return lines || isatty(STDOUT_FILENO) == 0 ? Face::kLines : Face::kTerminal; }
+
+ViewFaces::ViewFaces(view::SourceKind source, std::string where, Face face, bool controls)
+    : model_(source, std::move(where)), face_(face), controls_(controls) {}
+
+ViewFaces::~ViewFaces() {
+  server_.reset();  // its threads read the model: stopped first
+  terminal_.reset();
+}
+
+Result<std::unique_ptr<ViewFaces>> ViewFaces::open(view::SourceKind source, std::string where,
+                                                   const FaceOptions& options) {
+  std::unique_ptr<ViewFaces> faces(new ViewFaces(source, std::move(where), options.face, options.controls));
+  if (options.serve) {
+    ViewFaces* self = faces.get();
+    view::WebServer::Hooks hooks{
+        [self] {
+          return self->model_.with(
+              [&](const view::RunModel& m) { return snapshotFrame(m, self->controls_); });
+        },
+        [self] { return self->model_.with([](const view::RunModel& m) { return view::stateJson(m); }); },
+        options.on_control};
+    auto server = view::WebServer::start(*options.serve, view::pageHtml(), std::move(hooks));
+    if (!server) return server.error();
+    faces->server_ = std::move(server).value();
+  }
+  if (options.face == Face::kTerminal) {
+    auto terminal = view::TerminalView::open(options.controls);
+    if (!terminal) return Error{"the terminal view: " + terminal.error().message + " (--lines prints lines)"};
+    faces->terminal_ = std::move(terminal).value();
+  }
+  return faces;
+}
+
+std::optional<std::string> ViewFaces::url() const {
+  if (!server_) return std::nullopt;
+  return "http://" + server_->bound().text() + "/";
+}
+
+view::RunStatus ViewFaces::status() {
+  return model_.with([](const view::RunModel& m) { return m.status(); });
+}
+
+void ViewFaces::publishState(bool with_points) {
+  if (!server_) return;
+  server_->publish(model_.with([&](const view::RunModel& m) { return view::stateFrame(m, with_points); }));
+}
+
+void ViewFaces::map(const protocol::GridMapMsg& map) {
+  if (face_ == Face::kLines) printMap(map);
+  if (!server_) return model_.with([&](view::RunModel& m) { m.onMap(map); });
+  auto [run, status] = model_.with([&](view::RunModel& m) {
+    m.onMap(map);
+    return std::pair{view::runFrame(m), view::statusFrame(m)};
+  });
+  server_->publish(std::move(run));
+  server_->publish(std::move(status));
+}
+
+void ViewFaces::state(const protocol::WorldStateMsg& state, view::Clock::time_point at) {
+  if (face_ == Face::kLines) printState(state);
+  const auto [before, after] = model_.with([&](view::RunModel& m) {
+    const view::RunStatus was = m.status();
+    m.onState(state, at);
+    return std::pair{was, m.status()};
+  });
+  if (server_ && before != after)
+    server_->publish(model_.with([](const view::RunModel& m) { return view::statusFrame(m); }));
+  publishState(true);
+}
+
+void ViewFaces::replayedTick(const protocol::WorldStateMsg& state, double mean_omega) {
+  if (face_ == Face::kLines) printState(state);
+  const auto [before, after] = model_.with([&](view::RunModel& m) {
+    const view::RunStatus was = m.status();
+    m.onReplayedTick(state, mean_omega);
+    return std::pair{was, m.status()};
+  });
+  if (server_ && before != after)
+    server_->publish(model_.with([](const view::RunModel& m) { return view::statusFrame(m); }));
+  publishState(true);
+}
+
+void ViewFaces::epochRecord(std::uint32_t number, double tsd, std::uint32_t rounds, std::uint64_t deliveries,
+                            double latency_ms) {
+  model_.with([&](view::RunModel& m) { m.onEpochRecord(number, tsd, rounds, deliveries, latency_ms); });
+}
+
+void ViewFaces::advert(const protocol::SkillAdvertMsg& advert, view::Clock::time_point at) {
+  model_.with([&](view::RunModel& m) { m.onAdvert(advert, at); });
+}
+
+void ViewFaces::commit(const protocol::RoleCommitMsg& commit, view::Clock::time_point at) {
+  model_.with([&](view::RunModel& m) { m.onCommit(commit, at); });
+  publishState(false);  // the panel's epoch changed; the plots' points were sent with the state
+}
+
+void ViewFaces::intent(const protocol::MoveIntentMsg& intent) {
+  model_.with([&](view::RunModel& m) { m.onIntent(intent); });
+}
+
+void ViewFaces::reset() {
+  model_.with([](view::RunModel& m) { m.reset(); });
+  if (server_)
+    server_->publish(model_.with([&](const view::RunModel& m) { return snapshotFrame(m, controls_); }));
+}
+
+view::Key ViewFaces::poll() {
+  if (!terminal_) return view::Key::kNone;
+  model_.with([&](const view::RunModel& m) { terminal_->draw(m); });
+  return terminal_->poll();
+}
+
+}  // namespace pursuit::cli

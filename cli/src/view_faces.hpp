@@ -1,0 +1,67 @@
+// The faces of `view` and `replay` over one model of the run (view::RunModel): lines on stdout, the
+// terminal (ncurses), and the page of `--serve` (view::WebServer). A sample goes into the model once; each
+// face draws from it: the lines print it, the server publishes its frame, the terminal redraws on poll().
+// The feeding thread only; the server's threads read the model under its lock.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "pursuit/core/result.hpp"
+#include "pursuit/protocol/messages.hpp"
+#include "pursuit/view/run_model.hpp"
+#include "pursuit/view/terminal.hpp"
+#include "pursuit/view/web_server.hpp"
+
+namespace pursuit::cli {
+
+enum class Face { kLines, kTerminal, kNone };
+
+struct FaceOptions {
+  Face face = Face::kLines;
+  std::optional<view::Endpoint> serve;  // --serve
+  bool controls = false;                // a replay: pause, step and speed from the page and the keys
+  // A page's control message ({"op":...}), on the server's thread.
+  std::function<void(const std::string&)> on_control;
+};
+
+// Which face stdout gets: --lines forces lines; otherwise the terminal when stdout is one.
+Face defaultFace(bool lines);
+
+class ViewFaces {
+ public:
+  // Opens the terminal and starts the server; the error says which could not be (bad TERM, port in use).
+  static Result<std::unique_ptr<ViewFaces>> open(view::SourceKind source, std::string where,
+                                                 const FaceOptions& options);
+  ~ViewFaces();
+
+  void map(const protocol::GridMapMsg& map);
+  void state(const protocol::WorldStateMsg& state, view::Clock::time_point at);
+  void replayedTick(const protocol::WorldStateMsg& state, double mean_omega);
+  void epochRecord(std::uint32_t number, double tsd, std::uint32_t rounds, std::uint64_t deliveries,
+                   double latency_ms);
+  void advert(const protocol::SkillAdvertMsg& advert, view::Clock::time_point at);
+  void commit(const protocol::RoleCommitMsg& commit, view::Clock::time_point at);
+  void intent(const protocol::MoveIntentMsg& intent);
+  void reset();  // a new run follows: the faces forget this one
+
+  // Draws the terminal and reads its keys (kNone without one). Never waits.
+  view::Key poll();
+  std::optional<std::string> url() const;  // the page's address, with --serve
+  bool serving() const { return server_ != nullptr; }
+  view::RunStatus status();
+
+ private:
+  ViewFaces(view::SourceKind source, std::string where, Face face, bool controls);
+  void publishState(bool with_points);
+
+  view::LockedModel model_;
+  Face face_;
+  bool controls_;
+  std::unique_ptr<view::TerminalView> terminal_;
+  std::unique_ptr<view::WebServer> server_;
+};
+
+}  // namespace pursuit::cli
