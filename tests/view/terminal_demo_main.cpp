@@ -3,12 +3,13 @@
 // lost in the first episode, episodes of 60 ticks, one agreement per task epoch; the model fed through its
 // on*() methods as a viewer would be. Keys as a replay's: space pause/play, n or → step, +/- speed, q quit.
 //
-//   terminal_demo [--paused] [--ticks-per-second N]    exit 0 on q, 1 when the terminal cannot be opened,
-//                                                       2 on a bad argument
+//   terminal_demo [--paused] [--pause-at EPISODE:TICK] [--ticks-per-second N]
+//   exit 0 on q, 1 when the terminal cannot be opened, 2 on a bad argument
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <random>
 #include <string>
 #include <thread>
@@ -47,6 +48,9 @@ class DemoRun {
     publish();
   }
   const view::RunModel& model() const { return model_; }
+  bool at(std::uint32_t episode, std::uint32_t tick) const {
+    return state_.episode == episode && state_.tick == tick;
+  }
 
   // One tick of the synthetic game: every agent one step, then its events, then the state published.
   void step() {
@@ -158,14 +162,20 @@ class DemoRun {
 int main(int argc, char** argv) {
   bool paused = false;
   double rate = 10;  // ticks a second
+  std::optional<std::pair<unsigned, unsigned>> pause_at;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--paused") {
       paused = true;
+    } else if (unsigned e = 0, t = 0;
+               arg == "--pause-at" && i + 1 < argc && std::sscanf(argv[i + 1], "%u:%u", &e, &t) == 2) {
+      pause_at = {e, t};
+      ++i;
     } else if (arg == "--ticks-per-second" && i + 1 < argc && std::atof(argv[i + 1]) > 0) {
       rate = std::atof(argv[++i]);
     } else {
-      std::fprintf(stderr, "terminal_demo: unknown argument '%s' (--paused, --ticks-per-second N)\n",
+      std::fprintf(stderr,
+                   "terminal_demo: unknown argument '%s' (--paused, --pause-at E:T, --ticks-per-second N)\n",
                    argv[i]);
       return 2;
     }
@@ -191,6 +201,7 @@ int main(int argc, char** argv) {
     term.showPlayback(playback);
     if (!paused && view::Clock::now() >= next) {
       run.step();
+      if (pause_at && run.at(pause_at->first, pause_at->second)) paused = true;
       next = view::Clock::now() + std::chrono::microseconds(static_cast<long>(1e6 / rate));
     }
     term.draw(run.model());

@@ -31,7 +31,7 @@ struct Screen {
   ~Screen() {
     if (screen != nullptr) {
       set_term(screen);
-      curs_set(1);
+      curs_set(cursor == 2 ? 2 : 1);
       endwin();
       delscreen(screen);
     }
@@ -40,6 +40,7 @@ struct Screen {
   }
   SCREEN* screen = nullptr;
   FILE* keys = nullptr;  // /dev/tty, opened when stdin is not a terminal
+  int cursor = ERR;  // the cursor's visibility before the view hid it (ERR: not known, shown normally after)
 };
 
 constexpr short kEvaderColours[] = {COLOR_RED,  COLOR_GREEN,   COLOR_YELLOW,
@@ -59,12 +60,12 @@ bool startColours() {
 }
 
 // The modes of the face: keys one by one without echo or waiting, function keys decoded, no cursor.
-Status takeModes() {
+Status takeModes(Screen& screen) {
   if (cbreak() == ERR || noecho() == ERR || nodelay(stdscr, TRUE) == ERR || keypad(stdscr, TRUE) == ERR)
     return Error{"the terminal would not take the view's input modes (cbreak, noecho, keypad)"};
   intrflush(stdscr, FALSE);
-  set_escdelay(25);  // Esc quits without the default second of waiting for an escape sequence
-  curs_set(0);       // not every terminal can hide it; no error then
+  set_escdelay(25);             // Esc quits without the default second of waiting for an escape sequence
+  screen.cursor = curs_set(0);  // not every terminal can hide it; no error then
   return {};
 }
 
@@ -207,12 +208,12 @@ void CursesView::paint(const RunModel& model, const term::Layout& l) {
 }
 
 void CursesView::paintTooSmall(const term::Layout& l) {
-  const int width = l.cols - 1;
-  if (width <= 0 || l.rows <= 0) return;
-  mvaddnstr(0, 0, "terminal too small", width);
-  char need[64];
-  std::snprintf(need, sizeof need, "need %dx%d, have %dx%d", term::kMinCols, term::kMinRows, l.cols, l.rows);
-  if (l.rows > 1) mvaddnstr(1, 0, need, width);
+  const int width = l.cols - 1;  // the last column of the last row stays empty
+  char need[32], have[32];
+  std::snprintf(need, sizeof need, "need %dx%d", term::kMinCols, term::kMinRows);
+  std::snprintf(have, sizeof have, "have %dx%d", l.cols, l.rows);
+  const char* lines[] = {"terminal too small", need, have};
+  for (int i = 0; i < 3 && i < l.rows && width > 0; ++i) mvaddnstr(i, 0, lines[i], width);
 }
 
 }  // namespace
@@ -233,7 +234,7 @@ Result<std::unique_ptr<TerminalView>> TerminalView::open(bool controls) {
   std::fflush(stdout);
   screen->screen = newterm(nullptr, stdout, keys);
   if (screen->screen == nullptr) return Error{"ncurses could not take the terminal (newterm failed)"};
-  if (Status modes = takeModes(); !modes) return modes.error();
+  if (Status modes = takeModes(*screen); !modes) return modes.error();
   const bool colours = startColours();
   return std::unique_ptr<TerminalView>(new CursesView(std::move(screen), controls, colours));
 }

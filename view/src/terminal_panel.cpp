@@ -73,8 +73,14 @@ void wrap(Lines& out, const std::string& text, int width, std::size_t most) {
   out.insert(out.end(), lines.begin(), lines.end());
 }
 
+// The source and where: a long where (a run folder's path) keeps its end, which names the run.
 void addSource(Lines& out, const RunModel& model, int width) {
-  out.push_back({(model.source() == SourceKind::kDds ? "live: " : "replay: ") + model.where(), -1, true});
+  const std::string kind = model.source() == SourceKind::kDds ? "live: " : "replay: ";
+  std::string where = model.where();
+  const int room = width - static_cast<int>(kind.size());
+  if (static_cast<int>(where.size()) > room && room > 3)
+    where = "..." + where.substr(where.size() - static_cast<std::size_t>(room - 3));
+  out.push_back({kind + where, -1, true});
   wrap(out, "status: " + model.statusText(), width, 3);
 }
 
