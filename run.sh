@@ -10,7 +10,9 @@ PACKAGES=(cmake g++ make python3 iproute2 nftables util-linux docker.io docker-c
           libfastrtps-dev fastddsgen fastdds-tools cyclonedds-dev cyclonedds-tools openssl libssl-dev
           clang-14 libclang-rt-14-dev llvm-14  # libFuzzer, the sanitizers' runtimes, llvm-symbolizer
           dpkg-dev file  # package: dpkg-shlibdeps computes the Depends, CPack finds the ELF files with file
-          ccache clang-format clang-tidy)  # build: the second vendor tree reuses the first's objects; the habits
+          ccache clang-format clang-tidy  # build: the second vendor tree reuses the first's objects; the habits
+          libboost-dev libncurses-dev  # the view: its web server (Boost.Beast) and its terminal (ncurses)
+          chromium tmux)  # the view's tests: a headless browser (with npm's playwright-core) and a terminal
 VENDORS=(fastdds cyclonedds)
 JOBS=$(nproc 2>/dev/null || echo 2)
 

@@ -13,7 +13,8 @@ ARG PURSUIT_DDS=fastdds
 FROM debian:bookworm AS build
 ARG PURSUIT_DDS
 # The tests and the benchmarks are not built here (PURSUIT_BUILD_TESTS/BENCH=OFF below), so neither GoogleTest,
-# Google Benchmark nor the tests/ and bench/ folders are needed. OpenSSL checks the --secure files (dds/). fastddsgen is a Java program: the JRE comes
+# Google Benchmark nor the tests/ and bench/ folders are needed. OpenSSL checks the --secure files (dds/);
+# Boost (Beast, header-only) serves the view's page and ncurses draws its terminal (view/). fastddsgen is a Java program: the JRE comes
 # through its dependencies, default-jre-headless is named so that it does not depend on them.
 RUN set -eux; \
     case "$PURSUIT_DDS" in \
@@ -23,7 +24,8 @@ RUN set -eux; \
     esac; \
     apt-get update; \
     DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
-      cmake g++ make libeigen3-dev libspdlog-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libssl-dev $vendor; \
+      cmake g++ make libeigen3-dev libspdlog-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libssl-dev \
+      libboost-dev libncurses-dev $vendor; \
     rm -rf /var/lib/apt/lists/*
 
 WORKDIR /src
@@ -40,6 +42,7 @@ COPY coordinator/ coordinator/
 COPY agents/ agents/
 COPY dds/ dds/
 COPY runtime/ runtime/
+COPY view/ view/
 COPY cli/ cli/
 # Named by the install rules (cmake/PursuitInstall.cmake), which this build does not run (the runtime stage
 # copies them from the context); copied so that the build stage holds every folder the CMake files name.
@@ -65,7 +68,7 @@ RUN set -eux; \
     esac; \
     apt-get update; \
     DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
-      libspdlog1.10 libfmt9 libyaml-cpp0.7 $vendor; \
+      libspdlog1.10 libfmt9 libyaml-cpp0.7 libncursesw6 $vendor; \
     apt-get clean; \
     rm -rf /var/lib/apt/lists/*; \
     groupadd --system pursuit; \

@@ -4,6 +4,7 @@
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
 set(CURSES_NEED_NCURSES TRUE)
+set(CURSES_NEED_WIDE TRUE)
 find_package(Curses REQUIRED)
 
 add_library(pursuit_view
