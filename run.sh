@@ -149,17 +149,45 @@ tidy() {
   return $rc
 }
 
-# Runs "$@" where DDS traffic cannot leave this machine: in a private network namespace when we may create
-# one (root), otherwise as it is.
-on_private_network() {
+# The demo's DDS traffic stays on this machine: in a private network namespace, made once, when we may create
+# one (root; demo_ns names it), otherwise on this machine's network as it is.
+demo_ns=""
+private_network() {
   local ns="pursuit-demo-$$"
   if [ "$(id -u)" -eq 0 ] && ip netns add "$ns" 2>/dev/null; then
     ip netns exec "$ns" ip link set lo up
     trap 'ip netns pids '"$ns"' 2>/dev/null | xargs -r kill 2>/dev/null; ip netns del '"$ns"' 2>/dev/null || true' EXIT
-    ip netns exec "$ns" "$@"
-  else
-    "$@"
+    demo_ns="$ns"
   fi
+}
+on_private_network() { if [ -n "$demo_ns" ]; then ip netns exec "$demo_ns" "$@"; else "$@"; fi; }
+
+# The demo watched live: `pursuit view --serve` follows both runs, its page on this machine's
+# 127.0.0.1:PORT (PURSUIT_DEMO_PORT, default 8080) while its DDS traffic stays in the namespace
+# (scripts/listen-then-exec.py makes the socket here). Nobody has to open it; a busy port only costs the view.
+view_pid=""
+watch_demo() {
+  local port="${PURSUIT_DEMO_PORT:-8080}" exe=build/fastdds/cli/pursuit
+  local view=("$exe" view --domain 11 --lines --serve fd:3)
+  python3 scripts/listen-then-exec.py "127.0.0.1:$port" \
+    ${demo_ns:+ip netns exec "$demo_ns"} "${view[@]}" > out/demo/view.log 2> out/demo/view.err &
+  view_pid=$!
+  for _ in $(seq 1 100); do
+    grep -q "the page is at" out/demo/view.err 2>/dev/null && break
+    kill -0 "$view_pid" 2>/dev/null || break
+    sleep 0.1
+  done
+  if grep -q "the page is at" out/demo/view.err; then
+    echo "== watch it live: open http://127.0.0.1:$port/ in a browser on this machine"
+  else
+    echo "run.sh demo: no live view ($(head -n 1 out/demo/view.err)); the demo goes on without it" >&2
+    view_pid=""
+  fi
+}
+stop_watching() {
+  [ -n "$view_pid" ] || return 0
+  kill -INT "$view_pid" 2>/dev/null || true
+  wait "$view_pid" 2>/dev/null || echo "run.sh demo: the live view exited $? (out/demo/view.err)" >&2
 }
 
 case "${1:-}" in
@@ -167,6 +195,9 @@ case "${1:-}" in
     build
     export FASTRTPS_DEFAULT_PROFILES_FILE="$PWD/config/fastdds/localhost.xml"
     export CYCLONEDDS_URI="file://$PWD/config/cyclonedds/localhost.xml"
+    mkdir -p out/demo
+    private_network
+    watch_demo
     for method in yamam agr; do  # launch runs AGR with shortest, as the paper did
       echo "== $method: world + 12 agent processes over $(build/fastdds/cli/pursuit --version)"
       on_private_network build/fastdds/cli/pursuit launch --scenario scenarios/paper.yaml --episodes 40 \
@@ -180,6 +211,7 @@ case "${1:-}" in
         exit 1
       fi
     done
+    stop_watching
     build/fastdds/cli/pursuit report --run out/demo --scenario scenarios/paper.yaml
     ;;
   test)

@@ -142,8 +142,10 @@ int follow(const ViewArgs& args, Face face, dds::Bus& bus, ViewFaces& faces) {
     if (!d) continue;
     if (auto code = view.take(*d)) return *code;
   }
-  if (stopRequested()) return 130;
-  if (long_lived && faces.status() == view::RunStatus::kOver) return 0;
+  // A long-lived face stopped after the run it showed was over: it did what it was asked.
+  const bool shown = long_lived && faces.status() == view::RunStatus::kOver;
+  if (stopRequested()) return shown ? 0 : 130;
+  if (shown) return 0;
   sayNothingCame(args, view.haveMap());
   return 1;
 }
