@@ -121,6 +121,15 @@ pursuit_unit_test(cli_tests
 )
 # The view: its model of the run and the frames of the page.
 pursuit_unit_test(view_tests view/run_model_test.cpp)
+# The terminal face (view/src/terminal*.cpp) under tmux (view/terminal.sh): terminal_demo draws a synthetic
+# run; the panel, the grid, resizes down to a tiny terminal, letters without colours, the keys, exit 0 on q;
+# `pursuit replay` on the terminal and its lines on a pipe.
+add_executable(terminal_demo view/terminal_demo_main.cpp)
+target_link_libraries(terminal_demo PRIVATE pursuit::view)
+add_test(NAME view.terminal COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view/terminal.sh
+         --demo $<TARGET_FILE:terminal_demo> --exe $<TARGET_FILE:pursuit> --scenario ${PROJECT_SOURCE_DIR}/scenarios/paper.yaml
+         --work ${CMAKE_CURRENT_BINARY_DIR}/view_terminal)
+set_tests_properties(view.terminal PROPERTIES LABELS unit TIMEOUT 180)
 # The gettid cache of the Fast DDS build (dds/fastdds/tid_cache.cpp), opt-in in pursuit::dds
 # (PURSUIT_FASTDDS_TID_CACHE) but always tested in a Fast DDS tree: compiled into the test itself, whose
 # process alone gets its `syscall`. Fast DDS only by nature: the cache answers Fast DDS's gettid calls, and
@@ -142,14 +151,6 @@ add_test(NAME cli.report COMMAND ${CMAKE_COMMAND}
          -DPURSUIT=$<TARGET_FILE:pursuit> -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/report
          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/report.cmake)
 set_tests_properties(cli.report PROPERTIES LABELS unit TIMEOUT 300)
-# The terminal face (view/src/terminal*.cpp) under tmux (view/terminal.sh): terminal_demo draws a synthetic
-# run; the panel, the grid, resizes down to a tiny terminal, letters without colours, the keys, exit 0 on q.
-add_executable(terminal_demo view/terminal_demo_main.cpp)
-target_link_libraries(terminal_demo PRIVATE pursuit::view)
-add_test(NAME view.terminal COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view/terminal.sh
-         --demo $<TARGET_FILE:terminal_demo> --exe $<TARGET_FILE:pursuit> --scenario ${PROJECT_SOURCE_DIR}/scenarios/paper.yaml
-         --work ${CMAKE_CURRENT_BINARY_DIR}/view_terminal)
-set_tests_properties(view.terminal PROPERTIES LABELS unit TIMEOUT 180)
 
 # Real DDS processes (label `integration`): the same names in both vendors' build trees. Each test runs in
 # its own network namespace with a watchdog (run_dds.sh); exit 77 means the machine cannot host one.
