@@ -169,7 +169,8 @@ echo "== pursuit replay of a pursuit sim run"
 ticks=$(wc -l < "$work/run/trace.jsonl")
 start replay 120x40 env TERM=screen-256color "$exe" replay --run "$work/run" --speed 100
 wait_screen replay 30 "$(frame 80) replay: (run |\.\.\.).*/run$" "status: run over" "scenario paper" \
-  "seed 7  coalition yamam" "episode 1  tick [0-9]+  run over" "keys: space pause/play" "^A-B evaders"
+  "seed 7  coalition yamam" "episode 1  tick [0-9]+  run over" "mean omega [0-9.]+ \(tick [0-9]+\)" \
+  "keys: space pause/play" "^A-B evaders"
 grep -qE '^\|[^|]*#' "$work/screen" || fail "replay: no walls in the grid"
 T resize-window -t replay -x 90 -y 28
 wait_screen replay 5 "$(frame 59) replay: (run |\.\.\.).*/run$" "status: run over"

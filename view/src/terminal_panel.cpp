@@ -141,6 +141,8 @@ void addOmegaAndEvents(Lines& out, const RunModel& model, int width) {
   std::vector<std::string> omega;
   for (const auto& [id, value] : model.omegaOf()) omega.push_back(format("%u:%.2f", id, value));
   if (!omega.empty()) pack(out, "omega", omega, width, -1, " ");
+  if (const auto& series = model.series().omega; !series.empty())  // a replay has only this one
+    out.push_back({format("mean omega %.3f (tick %u)", series.back().second, series.back().first)});
   std::vector<std::string> times;
   const auto& ct = model.series().capture_times;
   for (std::size_t i = ct.size() > 12 ? ct.size() - 12 : 0; i < ct.size(); ++i)
