@@ -1,6 +1,7 @@
 // `pursuit replay --run DIR`: a finished run's trace.jsonl and results.json through the faces of `view`
 // (view_faces.hpp), at a pace the page's controls and the terminal's keys set.
 #include <algorithm>
+#include <cstdio>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -137,6 +138,11 @@ struct Pace {
     if (op == "speed" && j.contains("value") && j["value"].is_number())
       speed = std::clamp(j["value"].get<double>(), 0.01, 1000.0);
   }
+  std::string text() const {
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "%g", kTicksPerSecond * speed);
+    return (playing ? "playing, " : "paused, ") + std::string(rate) + " ticks/s";
+  }
   std::chrono::nanoseconds period() const {
     return std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / (kTicksPerSecond * speed)));
   }
@@ -148,7 +154,9 @@ void feedEpoch(const ReplayedRun& r, std::size_t k, ViewFaces& faces) {
   for (const auto& e : r.run.epochs)
     if (e.task_epoch == t.task_epoch && e.episode == t.episode)
       faces.epochRecord(e.task_epoch, e.tsd, e.rounds, e.deliveries,
-                        static_cast<double>(e.agreement_us) / 1e3);
+                        e.agreement_us == 0
+                            ? std::nullopt
+                            : std::optional<double>(static_cast<double>(e.agreement_us) / 1e3));
 }
 
 // Plays every tick, then the run's end; then, for a long-lived face, waits for q or a signal.
@@ -161,6 +169,7 @@ int play(const ReplayedRun& r, ViewFaces& faces, Pace pace, Controls& controls, 
     if (key == view::Key::kQuit) return 0;
     pace.apply(key);
     for (const auto& text : controls.take()) pace.apply(text);
+    faces.playback(pace.text());
     const auto now = view::Clock::now();
     const bool due = k <= r.ticks.size() && ((pace.playing && now >= next) || pace.steps > 0);
     if (due && k < r.ticks.size()) {

@@ -1,6 +1,8 @@
 // The faces of `view` and `replay` (see view_faces.hpp).
 #include "view_faces.hpp"
 
+#include <spdlog/sinks/ringbuffer_sink.h>
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <iostream>
@@ -26,6 +28,24 @@ void printState(const protocol::WorldStateMsg& st) {
             << " agents " << st.agents.size() << " phase " << static_cast<int>(st.phase) << std::endl;
 }
 
+// The default logger's lines held in memory from now until destroyed, then written to stderr.
+class HeldLog {
+ public:
+  HeldLog() : logger_(spdlog::default_logger()), saved_(logger_->sinks()) { logger_->sinks() = {held_}; }
+  ~HeldLog() {
+    logger_->sinks() = saved_;
+    for (const std::string& line : held_->last_formatted()) std::cerr << line;
+  }
+  HeldLog(const HeldLog&) = delete;
+  HeldLog& operator=(const HeldLog&) = delete;
+
+ private:
+  std::shared_ptr<spdlog::logger> logger_;
+  std::vector<spdlog::sink_ptr> saved_;
+  std::shared_ptr<spdlog::sinks::ringbuffer_sink_mt> held_ =
+      std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(1000);
+};
+
 }  // namespace
 
 Face defaultFace(bool lines) { return lines || isatty(STDOUT_FILENO) == 0 ? Face::kLines : Face::kTerminal; }
@@ -36,6 +56,7 @@ ViewFaces::ViewFaces(view::SourceKind source, std::string where, Face face, bool
 ViewFaces::~ViewFaces() {
   server_.reset();  // its threads read the model: stopped first
   terminal_.reset();
+  held_log_.reset();  // after the terminal is given back
 }
 
 Result<std::unique_ptr<ViewFaces>> ViewFaces::open(view::SourceKind source, std::string where,
@@ -58,6 +79,7 @@ Result<std::unique_ptr<ViewFaces>> ViewFaces::open(view::SourceKind source, std:
     auto terminal = view::TerminalView::open(options.controls);
     if (!terminal) return Error{"the terminal view: " + terminal.error().message + " (--lines prints lines)"};
     faces->terminal_ = std::move(terminal).value();
+    faces->held_log_ = std::make_shared<HeldLog>();
   }
   return faces;
 }
@@ -111,8 +133,12 @@ void ViewFaces::replayedTick(const protocol::WorldStateMsg& state, double mean_o
   publishState(true);
 }
 
+void ViewFaces::playback(const std::string& text) {
+  if (terminal_) terminal_->showPlayback(text);
+}
+
 void ViewFaces::epochRecord(std::uint32_t number, double tsd, std::uint32_t rounds, std::uint64_t deliveries,
-                            double latency_ms) {
+                            std::optional<double> latency_ms) {
   model_.with([&](view::RunModel& m) { m.onEpochRecord(number, tsd, rounds, deliveries, latency_ms); });
 }
 

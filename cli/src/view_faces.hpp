@@ -1,7 +1,8 @@
 // The faces of `view` and `replay` over one model of the run (view::RunModel): lines on stdout, the
 // terminal (ncurses), and the page of `--serve` (view::WebServer). A sample goes into the model once; each
 // face draws from it: the lines print it, the server publishes its frame, the terminal redraws on poll().
-// The feeding thread only; the server's threads read the model under its lock.
+// The feeding thread only; the server's threads read the model under its lock. While the terminal is drawn
+// the log's lines are held (the last 1000) and written to stderr once it is given back.
 #pragma once
 
 #include <functional>
@@ -41,7 +42,8 @@ class ViewFaces {
   void state(const protocol::WorldStateMsg& state, view::Clock::time_point at);
   void replayedTick(const protocol::WorldStateMsg& state, double mean_omega);
   void epochRecord(std::uint32_t number, double tsd, std::uint32_t rounds, std::uint64_t deliveries,
-                   double latency_ms);
+                   std::optional<double> latency_ms);
+  void playback(const std::string& text);  // a replay's pace, beside the terminal's keys
   void advert(const protocol::SkillAdvertMsg& advert, view::Clock::time_point at);
   void commit(const protocol::RoleCommitMsg& commit, view::Clock::time_point at);
   void intent(const protocol::MoveIntentMsg& intent);
@@ -61,6 +63,7 @@ class ViewFaces {
   Face face_;
   bool controls_;
   std::unique_ptr<view::TerminalView> terminal_;
+  std::shared_ptr<void> held_log_;  // while the terminal is drawn, the log waits for it to close
   std::unique_ptr<view::WebServer> server_;
 };
 

@@ -78,7 +78,7 @@ void RunModel::onCommit(const protocol::RoleCommitMsg& commit, Clock::time_point
 }
 
 void RunModel::onEpochRecord(std::uint32_t number, double tsd, std::uint32_t rounds, std::uint64_t deliveries,
-                             double latency_ms) {
+                             std::optional<double> latency_ms) {
   EpochView v;
   v.number = number;
   v.decided = true;

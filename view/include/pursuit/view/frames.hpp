@@ -39,10 +39,10 @@ namespace pursuit::view {
 
 std::string snapshotFrame(const RunModel& model, bool controls);
 std::string statusFrame(const RunModel& model);
-std::string runFrame(const RunModel& model);    // the model has a run
+std::string runFrame(const RunModel& model);  // the model has a run
 // The model has a state. with_points: the points the last state added to the plots (omega_point,
 // capture_time); false when the frame only brings the panel up to date (a commit), so none is sent twice.
 std::string stateFrame(const RunModel& model, bool with_points = true);
-std::string stateJson(const RunModel& model);   // GET /state.json
+std::string stateJson(const RunModel& model);  // GET /state.json
 
 }  // namespace pursuit::view

@@ -104,8 +104,9 @@ class RunModel {
   // A replay's tick: its state and the mean Ω its trace line records (there are no intents to average).
   void onReplayedTick(const protocol::WorldStateMsg& state, double mean_omega);
   // A replay's record of a task epoch's agreement (results.json's epochs[]): what its commits said.
+  // latency_ms: none when the world measured none (agreement_us 0: a run in one process).
   void onEpochRecord(std::uint32_t number, double tsd, std::uint32_t rounds, std::uint64_t deliveries,
-                     double latency_ms);
+                     std::optional<double> latency_ms);
   // The run's world is gone and the next map starts a new run (a long-lived viewer): forget this one.
   void reset();
 
