@@ -10,6 +10,9 @@ add_library(pursuit_view
   src/run_model.cpp
   src/frames.cpp
   src/web_server.cpp
+  src/web_endpoint.cpp
+  src/web_http.cpp
+  src/web_socket.cpp
   src/terminal.cpp
 )
 add_library(pursuit::view ALIAS pursuit_view)
