@@ -119,6 +119,7 @@ pursuit_unit_test(cli_tests
   cli/simulation_test.cpp
   cli/progress_test.cpp
 )
+pursuit_unit_test(view_tests view/web_server_test.cpp)
 # The gettid cache of the Fast DDS build (dds/fastdds/tid_cache.cpp), opt-in in pursuit::dds
 # (PURSUIT_FASTDDS_TID_CACHE) but always tested in a Fast DDS tree: compiled into the test itself, whose
 # process alone gets its `syscall`. Fast DDS only by nature: the cache answers Fast DDS's gettid calls, and
