@@ -119,8 +119,8 @@ pursuit_unit_test(cli_tests
   cli/simulation_test.cpp
   cli/progress_test.cpp
 )
-# The view: its model of the run and the frames of the page.
-pursuit_unit_test(view_tests view/run_model_test.cpp)
+# The view: its model of the run, the frames of the page, and its HTTP/WebSocket server on real sockets.
+pursuit_unit_test(view_tests view/run_model_test.cpp view/web_server_test.cpp)
 # The terminal face (view/src/terminal*.cpp) under tmux (view/terminal.sh): terminal_demo draws a synthetic
 # run; the panel, the grid, resizes down to a tiny terminal, letters without colours, the keys, exit 0 on q;
 # `pursuit replay` on the terminal and its lines on a pipe.
