@@ -31,7 +31,8 @@ const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 const probe = (page) => page.evaluate(() => {
   const v = window.pursuitView;
   return v ? { drawn: JSON.stringify(v.drawn), framesDrawn: v.framesDrawn, connected: v.connected,
-    status: v.status, statusKind: v.statusKind, runInfo: v.runInfo } : null;
+    status: v.status, statusKind: v.statusKind, runInfo: v.runInfo,
+    shown: ['episode', 'tick'].map((id) => Number((document.getElementById(id) || {}).textContent)) } : null;
 });
 
 async function waitFor(what, seconds, condition) {
@@ -82,12 +83,13 @@ async function sample(browser, first) {
   const mine = new Sampler(path.join(opts.out, 'drawn.jsonl'));
   const late = new Sampler(path.join(opts.out, 'late_drawn.jsonl'));
   const deadline = Date.now() + (opts['expect-run-over'] ? opts.timeout : opts.seconds) * 1000;
-  let second = null, caughtUp = null, lateOpened = 0, over = false, lastProbe = null;
+  let second = null, caughtUp = null, lateOpened = 0, over = false;
+  const shown = [];  // the episode and tick the panel showed, as order() numbers
   while (Date.now() < deadline) {
     const [p, q] = await Promise.all([probe(first.page), second ? probe(second.page) : null]);
     mine.take(p);
+    if (p && p.shown.every(Number.isInteger)) shown.push(p.shown[0] * 1e9 + p.shown[1]);
     late.take(q);
-    lastProbe = p;
     if (p && p.statusKind === 'over') over = true;
     // Late: after some ticks, or once the run is over (then it must catch up with the final state).
     if (!second && mine.samples.length && (over || ticksSeen(mine) >= opts['late-after'])) {
@@ -104,7 +106,7 @@ async function sample(browser, first) {
   mine.close();
   late.close();
   if (opts['expect-run-over'] && !over) fail('run-over', `the page did not show the run over within ${opts.timeout} s`);
-  return { mine, late, second, caughtUp, lastProbe, over };
+  return { mine, late, second, caughtUp, over, shown };
 }
 
 // Distinct ticks seen so far (a new episode counts on).
@@ -119,6 +121,8 @@ async function judge(r) {
   if (!mine.samples.length) fail('tick-advances', 'nothing was drawn with a state');
   else if (order(mine.samples[mine.samples.length - 1]) <= order(mine.samples[0]))
     fail('tick-advances', `the drawn tick stayed at episode ${mine.samples[0].episode} tick ${mine.samples[0].tick}`);
+  if (r.shown.length < 2 || r.shown[r.shown.length - 1] <= r.shown[0])
+    fail('tick-advances', `the panel's episode and tick did not advance (${r.shown.length} readings)`);
   if (!second) fail('late-page', `never opened: the run did not advance ${opts['late-after']} ticks`);
   else if (caughtUp.seconds === null || caughtUp.seconds > CATCH_UP_S) {
     const got = late.samples.length ? late.samples[late.samples.length - 1] : null;
