@@ -91,7 +91,8 @@ test('a snapshot without a run: the status shown, nothing drawn', async () => {
   assert.equal(v.runInfo, null);
   assert.equal(v.drawn, null);
   assert.equal(v.framesDrawn, 0);
-  assert.equal(await page.textContent('#statusText'), 'waiting for a world on domain 3');
+  await until(page, 'the status shown',
+    () => document.getElementById('statusText').textContent === 'waiting for a world on domain 3');
   assert.equal(await page.isVisible('#banner'), false);
   assert.deepEqual(problems, []);
   await page.context().close();
@@ -225,7 +226,7 @@ test('replay controls: shown only when the snapshot says so, each sends its op',
   const deadline = Date.now() + DEADLINE_MS;
   while (conn.messages.length < 4 && Date.now() < deadline) await new Promise((r) => setTimeout(r, 20));
   assert.deepEqual(conn.messages, [{ op: 'pause' }, { op: 'play' }, { op: 'step' }, { op: 'speed', value: 2 }]);
-  assert.equal(await page.textContent('#mode'), 'replay');
+  await until(page, 'the mode shown', () => document.getElementById('mode').textContent === 'replay');
   assert.deepEqual(problems, []);
   await page.context().close();
 });
