@@ -55,6 +55,13 @@ install_missing() {
 
 other() { [ "$1" = fastdds ] && echo cyclonedds || echo fastdds; }
 
+# The view's browser tests' packages (tests/browser/package-lock.json: playwright-core drives Debian's
+# chromium; ws). Node and npm come with node, not from this list.
+browser_tools() {
+  command -v npm > /dev/null || { echo "run.sh: npm is needed for the view's browser tests (install nodejs)" >&2; return 1; }
+  (cd tests/browser && npm ci --no-audit --no-fund --loglevel=error > /dev/null)
+}
+
 # The two vendor trees compile the same vendor-neutral sources (every module but dds/, and the tests) with the
 # same flags: a compiler cache local to build/ compiles each of them once, and the second tree reuses the
 # objects (paths relative to the checkout, so a moved checkout still hits).
@@ -217,6 +224,7 @@ case "${1:-}" in
   test)
     build
     status=0
+    browser_tools || exit 1
     echo "== habits: formatting, and clang-tidy on the files of the last commit"
     format_check || status=1
     if git rev-parse --verify -q HEAD~1 >/dev/null 2>&1; then tidy HEAD~1 || status=1; fi

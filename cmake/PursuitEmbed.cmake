@@ -12,8 +12,8 @@ if(DEFINED INPUT)
        "// Generated from ${INPUT} by cmake/PursuitEmbed.cmake; do not edit.\n"
        "#include <string_view>\n"
        "namespace ${NAMESPACE} {\n"
-       "namespace { const char kBytes[] = {\n${bytes}0x00};\n}\n"
-       "std::string_view ${FUNCTION}() { return {kBytes, ${size}}; }\n"
+       "namespace { const unsigned char kBytes[] = {\n${bytes}0x00};\n}\n"
+       "std::string_view ${FUNCTION}() { return {reinterpret_cast<const char*>(kBytes), ${size}}; }\n"
        "}  // namespace ${NAMESPACE}\n")
   file(RENAME "${OUTPUT}.tmp" "${OUTPUT}")
   return()

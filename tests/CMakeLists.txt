@@ -130,6 +130,13 @@ add_test(NAME view.terminal COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view/termin
          --demo $<TARGET_FILE:terminal_demo> --exe $<TARGET_FILE:pursuit> --scenario ${PROJECT_SOURCE_DIR}/scenarios/paper.yaml
          --work ${CMAKE_CURRENT_BINARY_DIR}/view_terminal)
 set_tests_properties(view.terminal PROPERTIES LABELS unit TIMEOUT 180)
+# The page against synthetic frames (tests/browser, node's test runner; `./run.sh test` runs npm ci there).
+add_test(NAME view.page COMMAND node --test WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/browser)
+set_tests_properties(view.page PROPERTIES LABELS unit TIMEOUT 180)
+# `replay` of a sim run (view/replay.sh): its lines, its /state.json tick by tick against the trace, the
+# bad folders, addresses and ports (exit 2).
+add_test(NAME view.replay COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view/replay.sh --exe $<TARGET_FILE:pursuit>)
+set_tests_properties(view.replay PROPERTIES LABELS unit TIMEOUT 180)
 # The gettid cache of the Fast DDS build (dds/fastdds/tid_cache.cpp), opt-in in pursuit::dds
 # (PURSUIT_FASTDDS_TID_CACHE) but always tested in a Fast DDS tree: compiled into the test itself, whose
 # process alone gets its `syscall`. Fast DDS only by nature: the cache answers Fast DDS's gettid calls, and
@@ -188,6 +195,18 @@ if(PURSUIT_OTHER_EXE)
   add_test(NAME dds.late_observer_other_vendor COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/late_observer.sh
            --exe $<TARGET_FILE:pursuit> --observer ${PURSUIT_OTHER_EXE})
   set_tests_properties(dds.late_observer_other_vendor PROPERTIES LABELS integration TIMEOUT 120 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endif()
+
+# `view --serve` on a launch run (view/serve.sh): /state.json and a headless Chromium page against the
+# trace, a late page, 20 WebSocket clients at once, the digests of sim; screenshots in view_serve/. The
+# other vendor's run watched by this vendor's view.
+add_test(NAME dds.view_serve COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view/serve.sh --exe $<TARGET_FILE:pursuit>
+         --artifacts ${CMAKE_CURRENT_BINARY_DIR}/view_serve)
+set_tests_properties(dds.view_serve PROPERTIES LABELS integration TIMEOUT 330 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+if(PURSUIT_OTHER_EXE)
+  add_test(NAME dds.view_serve_other_vendor COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view/serve.sh
+           --exe $<TARGET_FILE:pursuit> --other ${PURSUIT_OTHER_EXE} --artifacts ${CMAKE_CURRENT_BINARY_DIR}/view_serve_other_vendor)
+  set_tests_properties(dds.view_serve_other_vendor PROPERTIES LABELS integration TIMEOUT 330 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 endif()
 
 # A hostile participant on the run's domain: every kind of bad message, refused, the digests unchanged.

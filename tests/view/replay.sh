@@ -47,7 +47,8 @@ PY
 # The page's server: every state it shows is the trace's. 20 ticks a second: the poller sees most ticks.
 timeout 120 "$exe" replay --run "$work/run" --serve 127.0.0.1:0 --speed 2 > /dev/null 2> "$work/serve.err" &
 pids+=($!)
-wait_until 10 test -n "$(port_of "$work/serve.err")" || { cat "$work/serve.err" >&2; fail "no URL printed"; }
+has_port() { [ -n "$(port_of "$1")" ]; }
+wait_until 10 has_port "$work/serve.err" || { cat "$work/serve.err" >&2; fail "no URL printed"; }
 port="$(port_of "$work/serve.err")"
 timeout 120 python3 "$here/state_poll.py" poll "http://127.0.0.1:$port/state.json" "$work/polled.jsonl" --seconds 100
 python3 "$here/state_poll.py" compare "$work/polled.jsonl" "$work/run/trace.jsonl" --min $(( ticks / 2 ))

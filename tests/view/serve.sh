@@ -33,7 +33,8 @@ episodes=3
 ( on "$exe" view --domain 12 --serve 127.0.0.1:0 --lines > "$work/view.out" 2> "$work/view.err" ) &
 view=$!
 url() { grep -oE 'http://127\.0\.0\.1:[0-9]+/' "$work/view.err" | head -n 1; }
-wait_until 10 test -n "$(url)" || { cat "$work/view.err" >&2; fail "the view printed no URL"; }
+has_url() { [ -n "$(url)" ]; }
+wait_until 10 has_url || { cat "$work/view.err" >&2; fail "the view printed no URL"; }
 base="$(url)"
 in_ns() { ip netns exec "$ns" "$@"; }
 in_ns curl -sf "${base}state.json" > "$work/waiting.json" || fail "GET /state.json failed"
@@ -64,11 +65,11 @@ if a != b:
 print("  ok: the watched run's digests equal sim's:", b)
 PY
 wait "$poller" || { cat "$work/poll.out" >&2; fail "the /state.json poller"; }
-python3 "$here/state_poll.py" compare "$work/polled.jsonl" "$work/out/trace.jsonl" --min 50 ||
+python3 "$here/state_poll.py" compare "$work/polled.jsonl" "$work/out/trace.jsonl" --min 50 --groups previous ||
   fail "/state.json showed what the trace does not have"
 wait "$page" || { cat "$work/page.out" >&2; fail "the page check (tests/browser/check_page.js)"; }
 cat "$work/page.out"
-python3 "$here/state_poll.py" compare "$artifacts/drawn.jsonl" "$work/out/trace.jsonl" --min 20 ||
+python3 "$here/state_poll.py" compare "$artifacts/drawn.jsonl" "$work/out/trace.jsonl" --min 20 --groups previous ||
   fail "the page drew what the trace does not have"
 wait "$clients" || { cat "$work/clients.out" >&2; fail "the WebSocket clients"; }
 cat "$work/clients.out"

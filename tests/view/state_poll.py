@@ -2,9 +2,13 @@
 """Polls a view's /state.json until the run is over, and checks every state it saw against the run's trace.
 
 usage: state_poll.py poll URL OUT.jsonl [--seconds S]   (exits 0 once /state.json says the run is over)
-       state_poll.py compare OUT.jsonl TRACE.jsonl [--min N]
+       state_poll.py compare OUT.jsonl TRACE.jsonl [--min N] [--groups same|previous]
 The comparison: each polled state (episode, tick, agents) must equal the trace line of the same episode and
-tick, agent by agent (id, role, x, y, group); at least N distinct ticks must have been seen.
+tick, agent by agent (id, role, x, y, group); at least N distinct ticks must have been seen. The groups:
+a world state of tick T carries the groups its pursuers announced with their intents of tick T-1 (none at
+tick 0), while the trace line of tick T has those of tick T (runtime/src/world_server.cpp, advance()): for a
+live view, `--groups previous` compares a state's groups with the trace line before it. A replay shows the
+trace lines as they are (`same`, the default).
 """
 import json
 import sys
@@ -37,11 +41,24 @@ def poll(url, out, seconds):
     sys.exit(f"state_poll: the run was not over after {seconds} s ({seen} states polled; last error {last})")
 
 
-def compare(polled, trace, minimum):
+def expected(trace, groups):
+    """(episode, tick) -> the sorted (id, role, x, y, group) the view must show for it."""
     lines = {}
+    previous = {}
     for line in open(trace):
         t = json.loads(line)
-        lines[(t["episode"], t["tick"])] = sorted(tuple(a) for a in t["agents"])
+        if groups == "previous":
+            before = previous.get((t["episode"], t["tick"] - 1), {})
+            agents = [(a[0], a[1], a[2], a[3], before.get(a[0], -1)) for a in t["agents"]]
+        else:
+            agents = [tuple(a) for a in t["agents"]]
+        previous[(t["episode"], t["tick"])] = {a[0]: a[4] for a in t["agents"]}
+        lines[(t["episode"], t["tick"])] = sorted(agents)
+    return lines
+
+
+def compare(polled, trace, minimum, groups):
+    lines = expected(trace, groups)
     ticks = set()
     for line in open(polled):
         s = json.loads(line)
@@ -56,13 +73,14 @@ def compare(polled, trace, minimum):
         ticks.add(key)
     if len(ticks) < minimum:
         sys.exit(f"state_poll: only {len(ticks)} distinct ticks were seen (at least {minimum} expected)")
-    print(f"state_poll: {len(ticks)} distinct ticks shown, each equal to the trace")
+    print(f"state_poll: {len(ticks)} distinct ticks shown, each equal to the trace (groups: {groups})")
 
 
 if __name__ == "__main__":
     if len(sys.argv) >= 4 and sys.argv[1] == "poll":
         poll(sys.argv[2], sys.argv[3], float(sys.argv[5]) if len(sys.argv) > 5 else 120)
     elif len(sys.argv) >= 4 and sys.argv[1] == "compare":
-        compare(sys.argv[2], sys.argv[3], int(sys.argv[5]) if len(sys.argv) > 5 else 1)
+        extra = dict(zip(sys.argv[4::2], sys.argv[5::2]))
+        compare(sys.argv[2], sys.argv[3], int(extra.get("--min", 1)), extra.get("--groups", "same"))
     else:
         sys.exit(__doc__)

@@ -44,12 +44,21 @@ Result<std::string> parseHost(std::string_view host, bool bracketed) {
 }  // namespace
 
 std::string Endpoint::text() const {
+  if (fd >= 0) return "fd:" + std::to_string(fd);
   const std::string port_text = std::to_string(port);
   if (host.find(':') != std::string::npos) return "[" + host + "]:" + port_text;
   return host + ":" + port_text;
 }
 
 Result<Endpoint> parseEndpoint(std::string_view text) {
+  if (text.substr(0, 3) == "fd:") {
+    const auto number = parsePort(text.substr(3));
+    if (!number || *number > 1023)
+      return Error{named(text) + ": fd:N needs a descriptor number from 0 to 1023"};
+    Endpoint inherited;
+    inherited.fd = *number;
+    return inherited;
+  }
   std::string_view host;
   std::string_view port = text;
   const bool bracketed = !text.empty() && text.front() == '[';

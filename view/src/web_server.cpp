@@ -5,6 +5,8 @@
 // if the io thread itself falls that far behind, what it holds is dropped and every connection is resynced.
 #include "pursuit/view/web_server.hpp"
 
+#include <sys/socket.h>
+
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/post.hpp>
 #include <boost/asio/steady_timer.hpp>
@@ -35,6 +37,7 @@ class Server final : public WebServer {
   ~Server() override;
 
   Status listen(const Endpoint& at);
+  Status adopt(int fd);
   void run();
 
   Endpoint bound() const override { return bound_; }
@@ -82,7 +85,29 @@ void Server::shutdown() {
   work_.reset();
 }
 
+// The listening socket the process inherited as descriptor `fd` (socket activation), taken over.
+Status Server::adopt(int fd) {
+  const std::string named = "--serve fd:" + std::to_string(fd);
+  int listening = 0;
+  socklen_t size = sizeof listening;
+  sockaddr_storage address{};
+  socklen_t address_size = sizeof address;
+  if (::getsockopt(fd, SOL_SOCKET, SO_ACCEPTCONN, &listening, &size) != 0 || listening == 0 ||
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&address), &address_size) != 0 ||
+      (address.ss_family != AF_INET && address.ss_family != AF_INET6))
+    return Error{named + ": descriptor " + std::to_string(fd) +
+                 " is not a listening TCP socket (the process that starts the view must pass one)"};
+  beast::error_code error;
+  acceptor_.assign(address.ss_family == AF_INET ? tcp::v4() : tcp::v6(), fd, error);
+  const tcp::endpoint local = error ? tcp::endpoint{} : acceptor_.local_endpoint(error);
+  if (error) return Error{named + ": " + error.message()};
+  bound_ = Endpoint{local.address().to_string(), local.port()};
+  accept();
+  return {};
+}
+
 Status Server::listen(const Endpoint& at) {
+  if (at.fd >= 0) return adopt(at.fd);
   beast::error_code error;
   const auto address = net::ip::make_address(at.host == "localhost" ? "127.0.0.1" : at.host, error);
   if (error) return Error{"'" + at.host + "' is not an IPv4 or IPv6 address"};

@@ -18,10 +18,12 @@ namespace pursuit::view {
 struct Endpoint {
   std::string host = "127.0.0.1";
   std::uint16_t port = 0;
-  std::string text() const;  // "127.0.0.1:8080"; an IPv6 host in brackets
+  int fd = -1;  // "fd:N": a listening TCP socket inherited as file descriptor N (socket activation)
+  std::string text() const;  // "127.0.0.1:8080"; an IPv6 host in brackets; "fd:3" before it is served
 };
 // "[HOST:]PORT" (HOST an IPv4 or IPv6 address, or "localhost"; IPv6 in brackets: "[::1]:8080"); the
-// error names what is wrong with the text. Port 0 asks the system for a free one.
+// error names what is wrong with the text. Port 0 asks the system for a free one. Or "fd:N" (N from 0 to
+// 1023): serve on the listening socket inherited as descriptor N, bound by whoever started the process.
 Result<Endpoint> parseEndpoint(std::string_view text);
 
 class WebServer {
