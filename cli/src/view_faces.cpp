@@ -112,9 +112,9 @@ void ViewFaces::map(const protocol::GridMapMsg& map) {
 void ViewFaces::state(const protocol::WorldStateMsg& state, view::Clock::time_point at) {
   if (face_ == Face::kLines) printState(state);
   const auto [before, after] = model_.with([&](view::RunModel& m) {
-    const view::RunStatus was = m.status();
+    std::string was = m.statusText();
     m.onState(state, at);
-    return std::pair{was, m.status()};
+    return std::pair{std::move(was), m.statusText()};
   });
   if (server_ && before != after)
     server_->publish(model_.with([](const view::RunModel& m) { return view::statusFrame(m); }));
@@ -124,9 +124,9 @@ void ViewFaces::state(const protocol::WorldStateMsg& state, view::Clock::time_po
 void ViewFaces::replayedTick(const protocol::WorldStateMsg& state, double mean_omega) {
   if (face_ == Face::kLines) printState(state);
   const auto [before, after] = model_.with([&](view::RunModel& m) {
-    const view::RunStatus was = m.status();
+    std::string was = m.statusText();
     m.onReplayedTick(state, mean_omega);
-    return std::pair{was, m.status()};
+    return std::pair{std::move(was), m.statusText()};
   });
   if (server_ && before != after)
     server_->publish(model_.with([](const view::RunModel& m) { return view::statusFrame(m); }));

@@ -19,6 +19,9 @@ const opts = parseOptions('check_page', {
   seconds: { kind: 'number', default: 10, min: 1, help: 'how long to sample without --expect-run-over' },
   'late-after': { kind: 'int', default: 20, min: 1, help: 'open the second page after this many ticks' },
   timeout: { kind: 'number', default: 120, min: 5, help: 'give up after this many seconds' },
+  'expect-waiting': { kind: 'string',
+    help: 'first the page must show this status (before any world), screenshot DIR/waiting.png, then ' +
+      'create DIR/waiting.seen and give the map 10 s from then' },
 });
 const SAMPLE_MS = 50, MAP_S = 10, CATCH_UP_S = 5;
 
@@ -63,6 +66,7 @@ async function run() {
   try {
     const first = await openPage(browser);
     await first.page.goto(opts.url);
+    if (opts['expect-waiting'] && !(await sawWaiting(first.page))) return { browser };
     const started = Date.now();
     const shown = await waitFor('map', MAP_S, async () => {
       const p = await probe(first.page);
@@ -76,6 +80,25 @@ async function run() {
     fail('browser', e.message.split('\n')[0]);
     return { browser };
   }
+}
+
+// The page says it waits (--expect-waiting TEXT) before any world: the screenshot, then DIR/waiting.seen
+// for the caller, which starts the world.
+async function sawWaiting(page) {
+  const text = opts['expect-waiting'];
+  const seen = await waitFor('waiting', 30, async () => {
+    const p = await probe(page);
+    const visible = await page.evaluate((t) => document.body.innerText.includes(t), text);
+    return p && p.connected && visible ? p : null;  // shown on the page, not only in its model
+  });
+  if (!seen) {
+    const p = await probe(page);
+    fail('waiting', `the page did not show '${text}' within 30 s (it showed '${p ? p.status : 'nothing'}')`);
+    return false;
+  }
+  await page.screenshot({ path: path.join(opts.out, 'waiting.png') });
+  fs.writeFileSync(path.join(opts.out, 'waiting.seen'), seen.status + '\n');
+  return true;
 }
 
 // Samples the first page until the run is over (or --seconds), opening the late page on the way.

@@ -45,9 +45,16 @@ check "before the world, /state.json says: $(cat "$work/waiting.json")"
 ( in_ns timeout 200 python3 "$here/state_poll.py" poll "${base}state.json" "$work/polled.jsonl" --seconds 180 \
     > "$work/poll.out" 2>&1 ) & poller=$!
 ( in_ns timeout 200 env NODE_PATH="$node_modules" node "$root/tests/browser/check_page.js" --url "$base" \
-    --out "$artifacts" --expect-run-over --timeout 180 > "$work/page.out" 2>&1 ) & page=$!
+    --out "$artifacts" --expect-run-over --timeout 180 --expect-waiting "waiting for a world on domain 12" \
+    > "$work/page.out" 2>&1 ) & page=$!
 ( in_ns timeout 200 env NODE_PATH="$node_modules" node "$here/ws_clients.js" --url "${base}ws" --clients 20 \
     --seconds 180 > "$work/clients.out" 2>&1 ) & clients=$!
+
+# The world starts once the page has said it waits for one (the page gives the map 10 s from then).
+page_waits() { [ -f "$artifacts/waiting.seen" ] || ! kill -0 "$page" 2>/dev/null; }
+wait_until 60 page_waits || fail "the page never said it was waiting for a world"
+[ -f "$artifacts/waiting.seen" ] || { cat "$work/page.out" >&2; fail "the page check ended before the run"; }
+check "the page said: $(cat "$artifacts/waiting.seen")"
 
 args=(launch --scenario "$root/scenarios/paper.yaml" --episodes $episodes --domain 12 --min-tick-ms 40
       --out "$work/out" --timeout 200)
@@ -71,6 +78,8 @@ wait "$page" || { cat "$work/page.out" >&2; fail "the page check (tests/browser/
 cat "$work/page.out"
 python3 "$here/state_poll.py" compare "$artifacts/drawn.jsonl" "$work/out/trace.jsonl" --min 20 --groups previous ||
   fail "the page drew what the trace does not have"
+python3 "$here/state_poll.py" compare "$artifacts/late_drawn.jsonl" "$work/out/trace.jsonl" --groups previous ||
+  fail "the page opened late drew what the trace does not have"
 wait "$clients" || { cat "$work/clients.out" >&2; fail "the WebSocket clients"; }
 cat "$work/clients.out"
 in_ns curl -sf "${base}state.json" | grep -q '"status":"over"' || fail "after the run, /state.json does not say over"
