@@ -52,7 +52,8 @@ wait_until 10 has_port "$work/serve.err" || { cat "$work/serve.err" >&2; fail "n
 port="$(port_of "$work/serve.err")"
 timeout 120 python3 "$here/state_poll.py" poll "http://127.0.0.1:$port/state.json" "$work/polled.jsonl" --seconds 100
 python3 "$here/state_poll.py" compare "$work/polled.jsonl" "$work/run/trace.jsonl" --min $(( ticks / 2 ))
-curl -sf "http://127.0.0.1:$port/" | grep -q '<canvas' || fail "GET / is not the page"
+curl -sf "http://127.0.0.1:$port/" > "$work/page.html" || fail "GET / failed"
+grep -q '<canvas' "$work/page.html" || fail "GET / is not the page"
 
 # Bad input: exit 2, the reason named.
 as_user=()  # expect2 as this user; a privileged port needs an unprivileged one

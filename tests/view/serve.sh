@@ -82,7 +82,8 @@ python3 "$here/state_poll.py" compare "$artifacts/late_drawn.jsonl" "$work/out/t
   fail "the page opened late drew what the trace does not have"
 wait "$clients" || { cat "$work/clients.out" >&2; fail "the WebSocket clients"; }
 cat "$work/clients.out"
-in_ns curl -sf "${base}state.json" | grep -q '"status":"over"' || fail "after the run, /state.json does not say over"
+in_ns curl -sf "${base}state.json" > "$work/over.json" || fail "GET /state.json failed after the run"
+grep -q '"status":"over"' "$work/over.json" || fail "after the run, /state.json says $(cat "$work/over.json")"
 kill -INT "$view"
 view_status=0
 wait "$view" || view_status=$?
