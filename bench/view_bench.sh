@@ -37,14 +37,16 @@ launch() {  # launch EXE OUT
     --timeout 600 > /dev/null 2> "$2.err"
 }
 start_view() {  # start_view EXE: the view's pid in $view, its URL in $url
-  in_ns "$1" view --domain 21 --lines --serve 127.0.0.1:0 > /dev/null 2> "$work/view.err" &
-  view=$!
+  ( exec ip netns exec "$ns" env FASTRTPS_DEFAULT_PROFILES_FILE="$root/config/fastdds/localhost.xml" \
+      CYCLONEDDS_URI="file://$root/config/cyclonedds/localhost.xml" \
+      "$1" view --domain 21 --lines --serve 127.0.0.1:0 > /dev/null 2> "$work/view.err" ) &
+  view=$!  # the view itself: ip netns exec and env exec too
   for _ in $(seq 1 100); do grep -q "the page is at" "$work/view.err" && break; sleep 0.1; done
   url="$(grep -oE 'http://127\.0\.0\.1:[0-9]+/' "$work/view.err" | head -n 1)"
   [ -n "$url" ] || { cat "$work/view.err" >&2; exit 1; }
 }
-stop_view() {  # prints the viewer's peak RSS in kB
-  awk '/VmHWM/ {print $2}' "/proc/$view/status"
+stop_view() {  # the viewer's peak RSS in kB into $rss (not in a subshell: the view is this shell's child)
+  rss="$(awk '/VmHWM/ {print $2}' "/proc/$view/status")"
   kill -INT "$view"
   wait "$view" || { echo "view_bench.sh: the view exited $?" >&2; exit 1; }
 }
@@ -61,7 +63,8 @@ for run in $(seq 1 "$runs"); do
     launch "$exe" "$work/clients"
     wait "$clients"
     clients_rate="$(rate "$work/clients/results.json")"
-    clients_rss="$(stop_view)"
+    stop_view
+    clients_rss="$rss"
     start_view "$exe"
     in_ns node "$root/bench/view_pages.js" --url "$url" --pages 5 --seconds 600 > "$work/pages.json" &
     pages=$!
@@ -69,7 +72,8 @@ for run in $(seq 1 "$runs"); do
     launch "$exe" "$work/pages"
     wait "$pages"
     pages_rate="$(rate "$work/pages/results.json")"
-    pages_rss="$(stop_view)"
+    stop_view
+    pages_rss="$rss"
     python3 - "$v" "$run" "$bare" "$clients_rate" "$pages_rate" "$clients_rss" "$pages_rss" "$work/pages.json" \
       >> "$rows" <<'PY'
 import json, statistics, sys

@@ -17,8 +17,9 @@ namespace {
 
 // Follows the run's world: the writer of the first well-formed map (as for the agents). Map and state
 // samples of any other participant are refused, logged a line a second at most; states that come before the
-// map wait for it. The agents' samples (intents, adverts, commits) are taken for the agents of the world's
-// latest state. A long-lived view (the terminal, --serve) follows the next run once this one is over.
+// map wait for it. The pursuers' adverts and commits (the panel's Ω and agreement) are taken for the agents
+// of the world's latest state. A long-lived view (the terminal, --serve) follows the next run once this one
+// is over.
 class ViewFollower {
  public:
   ViewFollower(const ViewArgs& args, ViewFaces& faces, bool long_lived)
@@ -61,7 +62,6 @@ class ViewFollower {
     if (!have_map_ || agents_.count(protocol::keyOf(d.message)) == 0) return std::nullopt;
     if (auto* a = std::get_if<protocol::SkillAdvertMsg>(&d.message)) faces_.advert(*a, at);
     if (auto* c = std::get_if<protocol::RoleCommitMsg>(&d.message)) faces_.commit(*c, at);
-    if (auto* i = std::get_if<protocol::MoveIntentMsg>(&d.message)) faces_.intent(*i);
     return std::nullopt;
   }
   std::optional<int> stranger(const dds::Delivery& d) {
@@ -122,7 +122,6 @@ Result<std::unique_ptr<dds::Bus>> openObserver(const ViewArgs& args, const dds::
   dds::DdsOptions options{args.domain, "pursuit view", {}, network, security};
   options.topics.add(protocol::Topic::kMap)
       .add(protocol::Topic::kState)
-      .add(protocol::Topic::kIntent)
       .add(protocol::Topic::kAdvert)
       .add(protocol::Topic::kCommit);
   options.writes = {};  // an observer writes nothing
@@ -138,7 +137,8 @@ int follow(const ViewArgs& args, Face face, dds::Bus& bus, ViewFaces& faces) {
   const auto step = std::chrono::milliseconds(face == Face::kTerminal ? 40 : 100);
   while (!stopRequested() && dds::Clock::now() < deadline) {
     if (faces.poll() == view::Key::kQuit) return 0;
-    auto d = bus.receive(std::min(deadline, dds::Clock::now() + step));
+    const auto wait = faces.statePending() ? ViewFaces::kFramePeriod : step;
+    auto d = bus.receive(std::min(deadline, dds::Clock::now() + wait));
     if (!d) continue;
     if (auto code = view.take(*d)) return *code;
   }

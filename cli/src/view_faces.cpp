@@ -93,9 +93,24 @@ view::RunStatus ViewFaces::status() {
   return model_.with([](const view::RunModel& m) { return m.status(); });
 }
 
-void ViewFaces::publishState(bool with_points) {
+// A state for the page: its points join the pending ones; the frame goes when due (or `now`: an episode's
+// end, the run's, a status that changed). Nobody connected: nothing to send, the snapshot has it all.
+void ViewFaces::publishState(bool with_points, bool now) {
   if (!server_) return;
-  server_->publish(model_.with([&](const view::RunModel& m) { return view::stateFrame(m, with_points); }));
+  if (with_points) model_.with([&](const view::RunModel& m) { pending_points_.add(m); });
+  state_pending_ = true;
+  flushState(now);
+}
+
+void ViewFaces::flushState(bool now) {
+  const auto at = view::Clock::now();
+  if (!state_pending_ || (!now && at - last_frame_ < kFramePeriod)) return;
+  if (server_->connections() > 0)
+    server_->publish(
+        model_.with([&](const view::RunModel& m) { return view::stateFrame(m, pending_points_); }));
+  pending_points_ = {};
+  state_pending_ = false;
+  last_frame_ = at;
 }
 
 void ViewFaces::map(const protocol::GridMapMsg& map) {
@@ -118,7 +133,7 @@ void ViewFaces::state(const protocol::WorldStateMsg& state, view::Clock::time_po
   });
   if (server_ && before != after)
     server_->publish(model_.with([](const view::RunModel& m) { return view::statusFrame(m); }));
-  publishState(true);
+  publishState(true, before != after || state.phase != protocol::Phase::kRunning);
 }
 
 void ViewFaces::replayedTick(const protocol::WorldStateMsg& state, double mean_omega) {
@@ -130,7 +145,7 @@ void ViewFaces::replayedTick(const protocol::WorldStateMsg& state, double mean_o
   });
   if (server_ && before != after)
     server_->publish(model_.with([](const view::RunModel& m) { return view::statusFrame(m); }));
-  publishState(true);
+  publishState(true, before != after || state.phase != protocol::Phase::kRunning);
 }
 
 void ViewFaces::playback(const std::string& text) {
@@ -148,11 +163,7 @@ void ViewFaces::advert(const protocol::SkillAdvertMsg& advert, view::Clock::time
 
 void ViewFaces::commit(const protocol::RoleCommitMsg& commit, view::Clock::time_point at) {
   model_.with([&](view::RunModel& m) { m.onCommit(commit, at); });
-  publishState(false);  // the panel's epoch changed; the plots' points were sent with the state
-}
-
-void ViewFaces::intent(const protocol::MoveIntentMsg& intent) {
-  model_.with([&](view::RunModel& m) { m.onIntent(intent); });
+  publishState(false, false);  // the panel's epoch changed
 }
 
 void ViewFaces::reset() {
@@ -162,6 +173,7 @@ void ViewFaces::reset() {
 }
 
 view::Key ViewFaces::poll() {
+  flushState(false);
   if (!terminal_) return view::Key::kNone;
   model_.with([&](const view::RunModel& m) { terminal_->draw(m); });
   return terminal_->poll();

@@ -12,6 +12,7 @@
 
 #include "pursuit/core/result.hpp"
 #include "pursuit/protocol/messages.hpp"
+#include "pursuit/view/frames.hpp"
 #include "pursuit/view/run_model.hpp"
 #include "pursuit/view/terminal.hpp"
 #include "pursuit/view/web_server.hpp"
@@ -46,24 +47,32 @@ class ViewFaces {
   void playback(const std::string& text);  // a replay's pace, beside the terminal's keys
   void advert(const protocol::SkillAdvertMsg& advert, view::Clock::time_point at);
   void commit(const protocol::RoleCommitMsg& commit, view::Clock::time_point at);
-  void intent(const protocol::MoveIntentMsg& intent);
   void reset();  // a new run follows: the faces forget this one
 
-  // Draws the terminal and reads its keys (kNone without one). Never waits.
+  // Sends the page's pending state frame when due, draws the terminal and reads its keys (kNone without
+  // one). Never waits.
   view::Key poll();
+  // A state frame waits for its time (at most one per kFramePeriod): poll() again within that.
+  bool statePending() const { return state_pending_; }
+  static constexpr std::chrono::milliseconds kFramePeriod{16};
   std::optional<std::string> url() const;  // the page's address, with --serve
   bool serving() const { return server_ != nullptr; }
   view::RunStatus status();
 
  private:
   ViewFaces(view::SourceKind source, std::string where, Face face, bool controls);
-  void publishState(bool with_points);
+  void publishState(bool with_points, bool now);
+  void flushState(bool now);
 
   view::LockedModel model_;
   Face face_;
   bool controls_;
   std::unique_ptr<view::TerminalView> terminal_;
-  std::shared_ptr<void> held_log_;  // while the terminal is drawn, the log waits for it to close
+  std::shared_ptr<void> held_log_;
+  // The page's state frames, at most one per kFramePeriod: the points of the states in between.
+  view::PlotPoints pending_points_;
+  bool state_pending_ = false;
+  view::Clock::time_point last_frame_{};  // while the terminal is drawn, the log waits for it to close
   std::unique_ptr<view::WebServer> server_;
 };
 

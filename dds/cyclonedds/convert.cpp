@@ -81,6 +81,7 @@ void toWire(const WorldStateMsg& m, WorldStateWire& w) {
   point(w.sample.captured, w.captured);
   point(w.sample.refused, w.refused);
   w.sample.epoch_start_tick = m.epoch_start_tick;
+  w.sample.omega = m.omega;
 }
 
 Message fromWire(const pursuit_WorldState& w) {
@@ -98,6 +99,7 @@ Message fromWire(const pursuit_WorldState& w) {
   m.captured = copyOf(w.captured);
   m.refused = copyOf(w.refused);
   m.epoch_start_tick = w.epoch_start_tick;
+  m.omega = w.omega;
   return m;
 }
 

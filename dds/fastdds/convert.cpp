@@ -55,6 +55,7 @@ GridMapMsg fromWire(const ::pursuit::GridMap& w) {
   w.captured(m.captured);
   w.refused(m.refused);
   w.epoch_start_tick(m.epoch_start_tick);
+  w.omega(m.omega);
   return w;
 }
 
@@ -70,6 +71,7 @@ WorldStateMsg fromWire(const ::pursuit::WorldState& w) {
   m.captured = w.captured();
   m.refused = w.refused();
   m.epoch_start_tick = w.epoch_start_tick();
+  m.omega = w.omega();
   return m;
 }
 

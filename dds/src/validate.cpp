@@ -89,6 +89,7 @@ Why check(const WorldStateMsg& m) {
     return w;
   if (!knownPhase(m.phase))
     return Error{"WorldState.phase " + std::to_string(static_cast<int>(m.phase)) + " is not a phase"};
+  if (auto w = outside("WorldState.omega", m.omega, 0.0, 1.0); !w) return w;
   for (const auto& a : m.agents) {
     if (auto w = role("WorldState.agents.role", a.role); !w) return w;
     if (a.group < -1) return Error{"WorldState.agents.group " + std::to_string(a.group) + " is below -1"};

@@ -69,7 +69,8 @@ struct WorldServer::State {
   std::unique_ptr<world::Game> game;
   std::uint32_t episode = 0;
   world::TickReport last_report;
-  TickIntents intents;                           // for the tick awaited
+  double last_omega = 0;  // the mean Ω of the tick played last (its trace line's), for the next state
+  TickIntents intents;    // for the tick awaited
   std::map<std::uint32_t, std::int32_t> groups;  // last group each pursuer announced
   bool evader_left = false;  // an evader on the grid was lost during this tick: a new task epoch
   std::uint64_t missing = 0;
@@ -103,6 +104,7 @@ struct WorldServer::State {
     m.captured = last_report.captured;
     m.refused = last_report.refused;
     m.epoch_start_tick = epochs.startTick();
+    m.omega = last_omega;
     sender.publish(std::move(m), now);
     intents.clear();
   }
@@ -120,6 +122,7 @@ struct WorldServer::State {
     for (std::uint32_t id : absent)
       spdlog::warn("world: episode {} begins without {}: lost, and not heard since", episode, roster.who(id));
     last_report = {};
+    last_omega = 0;
     groups.clear();
     stage = Stage::kRunning;
     epochs.begin(episode, game->tick(), now);
@@ -133,6 +136,7 @@ struct WorldServer::State {
       if (roster.role(id) == Role::kPursuer) groups[id] = in.group;
     const auto means = metrics.addReports(intents.all(), game->tick());
     trace.write(*game, episode, epochs.number(), groups, means.omega, means.reward);
+    last_omega = means.omega;
     if (stage == Stage::kEpisodeOver) return finishEpisode(now);
     if (auto members = intents.fullTickGroups(*game, roster)) epochs.recordGroups(*members);
     const TickIntents::Moves moves = intents.moves(*game, roster);

@@ -69,6 +69,15 @@ expect_exit(2 "--interface 203.0.113.77: no interface" ${PURSUIT} view --interfa
 expect_exit(2 "--dds-profile ${WORK_DIR}/missing.xml: no such file" ${PURSUIT} launch --scenario ${paper} --dds-profile ${WORK_DIR}/missing.xml)
 file(WRITE "${WORK_DIR}/not-dds.xml" "<?xml version=\"1.0\"?>\n<!-- a comment -->\n<html/>\n")
 expect_exit(2 "not a DDS XML profile \\(root element <html>\\)" ${PURSUIT} view --dds-profile ${WORK_DIR}/not-dds.xml)
+# The views' own options (README, "Watch a run"): a bad --serve before DDS starts, a replay of a folder that
+# holds no run, a speed out of range.
+expect_exit(2 "--serve 'abc': the port must be a number from 0 to 65535" ${PURSUIT} view --serve abc --lines)
+expect_exit(2 "an IPv6 address goes in brackets" ${PURSUIT} view --serve ::1:8080 --lines)
+expect_exit(2 "has no trace.jsonl and no results.json" ${PURSUIT} replay --run ${WORK_DIR} --lines)
+expect_exit(2 "--speed" ${PURSUIT} replay --run ${WORK_DIR} --speed 0)
+expect_exit(2 "--run is required" ${PURSUIT} replay)
+expect_exit(0 "follow the next run on the domain" ${PURSUIT} view --help)
+expect_exit(0 "space pause/play, n step" ${PURSUIT} replay --help)
 expect_exit(2 "--id 'seven': expected an agent id of the scenario or 'auto'" ${PURSUIT} agent --role pursuer --id seven --scenario ${paper})
 expect_exit(2 "--id 100: .*agent 100 is an evader|agent 100 is an evader" ${PURSUIT} agent --role pursuer --id 100 --scenario ${paper})
 if(VENDOR STREQUAL "cyclonedds")

@@ -89,21 +89,29 @@ TEST(RunModel, AnEpisodeThatEndsGivesItsCaptureTimeOnceAndANewEpisodeClearsTheEp
   EXPECT_EQ(m.trails().at(1).size(), 1u);
 }
 
-TEST(RunModel, MeanOmegaOfATickIsTheMeanOfTheIntentsThatPlayedIt) {
+TEST(RunModel, TheMeanOmegaAStateCarriesIsThePointOfTheTickBeforeAndEachPursuersOmegaItsAdverts) {
   RunModel m(SourceKind::kDds, "domain 0");
   m.onMap(mapOf(1));
   m.onState(stateOf(1, 3, {kPursuer1, kPursuer2, kEvader9}), Clock::now());
-  proto::MoveIntentMsg a, b, evader;
-  a.agent_id = 1, a.episode = 1, a.tick = 3, a.played = 1, a.omega = 0.2;
-  b.agent_id = 2, b.episode = 1, b.tick = 3, b.played = 1, b.omega = 0.6;
-  evader.agent_id = 9, evader.episode = 1, evader.tick = 3, evader.played = 0, evader.omega = 5;
-  for (const auto& i : {a, b, evader}) m.onIntent(i);
-  m.onState(stateOf(1, 4, {kPursuer1, kPursuer2, kEvader9}), Clock::now());
+  auto next = stateOf(1, 4, {kPursuer1, kPursuer2, kEvader9});
+  next.omega = 0.4;  // the intents of tick 3, as the trace line of tick 3 has it
+  m.onState(next, Clock::now());
   ASSERT_TRUE(m.omegaPoint());
   EXPECT_EQ(m.omegaPoint()->first, 3u);
   EXPECT_DOUBLE_EQ(m.omegaPoint()->second, 0.4);
+  m.onState(next, Clock::now());           // the same state again: no second point for tick 3
+  ASSERT_EQ(m.series().omega.size(), 2u);  // ticks 2 (the first state's) and 3
+  EXPECT_EQ(m.series().omega.back(), (std::pair<std::uint32_t, double>{3, 0.4}));
+  proto::SkillAdvertMsg advert;
+  advert.epoch = 1;
+  advert.agent_id = 2;
+  advert.omega = 0.6;
+  m.onAdvert(advert, Clock::now());
   EXPECT_DOUBLE_EQ(m.omegaOf().at(2), 0.6);
-  EXPECT_EQ(m.omegaOf().count(9), 0u);
+  advert.epoch = 0;  // an advert of an older epoch (a late sample) does not overwrite it
+  advert.omega = 0.2;
+  m.onAdvert(advert, Clock::now());
+  EXPECT_DOUBLE_EQ(m.omegaOf().at(2), 0.6);
 }
 
 TEST(RunModel, TheEpochIsDecidedWhenEveryMemberOfTheTopRoundsViewCommitted) {
@@ -133,6 +141,21 @@ TEST(RunModel, TheEpochIsDecidedWhenEveryMemberOfTheTopRoundsViewCommitted) {
   EXPECT_NEAR(*e.latency_ms, 30.0, 1e-6);  // from the first advert, not the state
 }
 
+TEST(RunModel, ARefusedRunAndARunOverSayWhatHappened) {
+  RunModel m(SourceKind::kDds, "domain 0");
+  m.onMap(mapOf(1));
+  auto refused = stateOf(0, 0, {});
+  refused.phase = proto::Phase::kRefused;
+  m.onState(refused, Clock::now());
+  EXPECT_EQ(m.status(), RunStatus::kRefused);
+  EXPECT_NE(m.statusText().find("refused: the world would not start the run"), std::string::npos);
+  auto over = stateOf(1, 9, {kPursuer1});
+  over.phase = proto::Phase::kRunOver;
+  m.onState(over, Clock::now());
+  EXPECT_EQ(m.statusText(), "run over");
+  EXPECT_EQ(json::parse(statusFrame(m))["status"], "over");
+}
+
 TEST(RunModel, AMapOfAnotherRunForgetsTheOldRun) {
   RunModel m(SourceKind::kDds, "domain 0");
   m.onMap(mapOf(1));
@@ -152,16 +175,21 @@ TEST(Frames, TheRunFrameCarriesTheObstaclesAsRunLengthsAndUint64AsText) {
   EXPECT_EQ(j["scenario_digest"], "0000000000000abc");
 }
 
-TEST(Frames, AStateFrameWithoutPointsDoesNotRepeatThePlotsPoints) {
+TEST(Frames, AStateFrameCarriesThePointsOfTheStatesItStandsForAndNoneWhenItOnlyUpdatesThePanel) {
   RunModel m(SourceKind::kReplay, "run x");
   m.onMap(mapOf(1));
   m.onReplayedTick(stateOf(1, 0, {kPursuer1}), 0.3);
-  EXPECT_EQ(json::parse(stateFrame(m, true))["omega_point"], (json{0, 0.3}));
-  EXPECT_TRUE(json::parse(stateFrame(m, false))["omega_point"].is_null());
+  PlotPoints points;
+  points.add(m);
+  m.onReplayedTick(stateOf(1, 1, {kPursuer1}), 0.5);
+  points.add(m);  // two states, one frame: both points
+  EXPECT_EQ(json::parse(stateFrame(m, points))["omega_points"], (json{{0, 0.3}, {1, 0.5}}));
+  EXPECT_EQ(json::parse(stateFrame(m))["omega_points"], json::array());
+  EXPECT_EQ(json::parse(stateFrame(m))["trails"], (json{{1, {{0, 0}}}}));
   const json snap = json::parse(snapshotFrame(m, true));
   EXPECT_EQ(snap["type"], "snapshot");
   EXPECT_EQ(snap["controls"], true);
-  EXPECT_EQ(snap["series"]["omega"], (json{{0, 0.3}}));
+  EXPECT_EQ(snap["series"]["omega"], (json{{0, 0.3}, {1, 0.5}}));
   EXPECT_GT(snap["paper"]["agr"].get<double>(), snap["paper"]["yamam"].get<double>());
 }
 

@@ -138,15 +138,12 @@ class DemoRun {
       for (std::uint32_t id : view) model_.onCommit({state_.task_epoch, 0, id, 1, 2, view, 3.25, 7}, now);
     }
     for (const auto& a : state_.agents)
-      if (a.role == 0) {
-        protocol::MoveIntentMsg intent;
-        intent.agent_id = a.agent_id;
-        intent.episode = state_.episode;
-        intent.tick = state_.tick;
-        intent.group = a.group;
-        intent.played = 1;
-        intent.omega = 0.1 + 0.05 * a.agent_id + 0.001 * state_.tick;
-        model_.onIntent(intent);
+      if (a.role == 0) {  // each pursuer's advert of the epoch, with its Ω
+        protocol::SkillAdvertMsg advert;
+        advert.epoch = state_.task_epoch;
+        advert.agent_id = a.agent_id;
+        advert.omega = 0.1 + 0.05 * a.agent_id + 0.001 * state_.tick;
+        model_.onAdvert(advert, now);
       }
   }
 

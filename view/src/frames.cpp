@@ -144,17 +144,22 @@ std::string runFrame(const RunModel& model) {
   return j.dump();
 }
 
-std::string stateFrame(const RunModel& model, bool with_points) {
+void PlotPoints::add(const RunModel& model) {
+  if (model.omegaPoint()) omega.push_back(*model.omegaPoint());
+  if (model.captureTime()) capture_time = model.captureTime();
+}
+
+std::string stateFrame(const RunModel& model, const PlotPoints& points) {
   json j = stateJsonOf(model);
   j["type"] = "state";
   j["captures"] = capturesJson(model);
   j["losses"] = lossesJson(model);
-  j["omega_point"] = with_points && model.omegaPoint()
-                         ? json{model.omegaPoint()->first, model.omegaPoint()->second}
-                         : json(nullptr);
-  j["capture_time"] = with_points && model.captureTime()
-                          ? json{model.captureTime()->first, model.captureTime()->second}
-                          : json(nullptr);
+  j["trails"] = trailsJson(model);
+  json omega = json::array();
+  for (const auto& [tick, value] : points.omega) omega.push_back({tick, value});
+  j["omega_points"] = std::move(omega);
+  j["capture_time"] =
+      points.capture_time ? json{points.capture_time->first, points.capture_time->second} : json(nullptr);
   return j.dump();
 }
 

@@ -67,6 +67,10 @@ void RunModel::seenAt(std::uint32_t number, Clock::time_point at) {
 
 void RunModel::onAdvert(const protocol::SkillAdvertMsg& advert, Clock::time_point at) {
   seenAt(advert.epoch, at);
+  if (state_ && state_->task_epoch <= advert.epoch) {
+    omega_of_[advert.agent_id] = advert.omega;
+    changed();
+  }
 }
 
 void RunModel::onCommit(const protocol::RoleCommitMsg& commit, Clock::time_point at) {
@@ -126,20 +130,11 @@ EpochView RunModel::epoch() const {
   return v;
 }
 
-void RunModel::onIntent(const protocol::MoveIntentMsg& intent) {
-  if (!state_ || intent.episode != state_->episode || intent.tick != state_->tick || !intent.played) return;
-  if (intents_tick_ != intent.tick) tick_omega_.clear();
-  intents_tick_ = intent.tick;
-  tick_omega_[intent.agent_id] = intent.omega;
-  omega_of_[intent.agent_id] = intent.omega;
-}
-
 void RunModel::beginEpisode(const protocol::WorldStateMsg& state) {
   (void)state;
   trails_.clear();
   captures_.clear();
   series_.omega.clear();
-  tick_omega_.clear();
 }
 
 // Who left the grid since the state before: the evaders the state reports captured (where they were
@@ -161,19 +156,16 @@ void RunModel::noteDepartures(const protocol::WorldStateMsg& state) {
   }
 }
 
-// The points the plots gain with this state: the mean Ω of the tick before (the intents that reported a
-// played tick, as the world's trace averages them), and the capture time of an episode that ended.
+// The points the plots gain with this state: the mean Ω of the tick before (the world's state carries what
+// its trace line has), and the capture time of an episode that ended.
 void RunModel::notePoints(const protocol::WorldStateMsg& state) {
   omega_point_.reset();
   capture_time_.reset();
-  if (source_ == SourceKind::kDds && state_ && state_->episode == state.episode && !tick_omega_.empty() &&
-      intents_tick_ == state_->tick) {
-    double sum = 0;
-    for (const auto& [id, omega] : tick_omega_) sum += omega;
-    omega_point_ = {state_->tick, sum / static_cast<double>(tick_omega_.size())};
+  if (source_ == SourceKind::kDds && state.tick > 0 &&
+      (series_.omega.empty() || series_.omega.back().first < state.tick - 1)) {
+    omega_point_ = {state.tick - 1, state.omega};
     series_.omega.push_back(*omega_point_);
   }
-  tick_omega_.clear();
   if (state.phase == protocol::Phase::kEpisodeOver &&
       (series_.capture_times.empty() || series_.capture_times.back().first != state.episode)) {
     capture_time_ = {state.episode, state.tick};

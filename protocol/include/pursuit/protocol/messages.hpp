@@ -116,6 +116,9 @@ struct WorldStateMsg {
   std::vector<std::uint32_t> captured;  // during the previous tick
   std::vector<std::uint32_t> refused;   // during the previous tick
   std::uint32_t epoch_start_tick = 0;
+  // The mean Ω the intents of the previous tick reported (the trace line of that tick's), for the views:
+  // they need not read every intent. 0 at an episode's first tick.
+  double omega = 0;
 };
 
 struct MoveIntentMsg {

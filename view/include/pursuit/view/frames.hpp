@@ -10,8 +10,11 @@
 //   status    {"type":"status","status":"waiting"|"running"|"over"|"refused","text":"..."}
 //   run       {"type":"run", RUN}: a new map (a new run); the page forgets the old one
 //   state     {"type":"state", STATE, "captures":[CAPTURE...] (the episode's so far),
-//              "losses":[LOSS...] (the run's), "omega_point":[tick,mean]|null,
+//              "losses":[LOSS...] (the run's), "trails":[[id,[[x,y],...]],...] (as in the snapshot),
+//              "omega_points":[[tick,mean],...] (the points since the last state frame),
 //              "capture_time":[episode,ticks]|null (an episode just ended)}
+//             A server sends at most one state frame per 1/60 s, of the latest state: a page draws no
+//             faster, and states that come quicker are skipped, their points carried by the next frame.
 //
 //   RUN     = "width":W,"height":H,"obstacles":[runs...] (run lengths over the row-major cells, starting
 //             with free cells: free, obstacle, free, ...), "scenario","seed" (decimal string),"coalition",
@@ -31,7 +34,10 @@
 // any. Pure functions of the model.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "pursuit/view/run_model.hpp"
 
@@ -40,9 +46,16 @@ namespace pursuit::view {
 std::string snapshotFrame(const RunModel& model, bool controls);
 std::string statusFrame(const RunModel& model);
 std::string runFrame(const RunModel& model);  // the model has a run
-// The model has a state. with_points: the points the last state added to the plots (omega_point,
-// capture_time); false when the frame only brings the panel up to date (a commit), so none is sent twice.
-std::string stateFrame(const RunModel& model, bool with_points = true);
+// What the plots gained since the last state frame (the states it stands for).
+struct PlotPoints {
+  std::vector<std::pair<std::uint32_t, double>> omega;
+  std::optional<std::pair<std::uint32_t, std::uint32_t>> capture_time;
+  void add(const RunModel& model);  // the points the model's last state added
+};
+
+// The model has a state: its frame, with the points given (none for a frame that only brings the panel
+// up to date, after a commit).
+std::string stateFrame(const RunModel& model, const PlotPoints& points = {});
 std::string stateJson(const RunModel& model);  // GET /state.json
 
 }  // namespace pursuit::view

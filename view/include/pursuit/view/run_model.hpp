@@ -100,8 +100,7 @@ class RunModel {
   void onState(const protocol::WorldStateMsg& state, Clock::time_point at);
   void onAdvert(const protocol::SkillAdvertMsg& advert, Clock::time_point at);
   void onCommit(const protocol::RoleCommitMsg& commit, Clock::time_point at);
-  void onIntent(const protocol::MoveIntentMsg& intent);
-  // A replay's tick: its state and the mean Ω its trace line records (there are no intents to average).
+  // A replay's tick: its state and the mean Ω its trace line records.
   void onReplayedTick(const protocol::WorldStateMsg& state, double mean_omega);
   // A replay's record of a task epoch's agreement (results.json's epochs[]): what its commits said.
   // latency_ms: none when the world measured none (agreement_us 0: a run in one process).
@@ -117,10 +116,11 @@ class RunModel {
   const std::optional<RunInfo>& run() const { return run_; }
   const std::optional<DrawnState>& state() const { return state_; }
   const std::map<std::uint32_t, std::deque<std::pair<int, int>>>& trails() const { return trails_; }
-  const std::vector<Capture>& captures() const { return captures_; }            // this episode's
-  const std::vector<Loss>& losses() const { return losses_; }                   // the run's
-  EpochView epoch() const;                                                      // the current task epoch's
-  const std::map<std::uint32_t, double>& omegaOf() const { return omega_of_; }  // pursuer → its latest Ω
+  const std::vector<Capture>& captures() const { return captures_; }  // this episode's
+  const std::vector<Loss>& losses() const { return losses_; }         // the run's
+  EpochView epoch() const;                                            // the current task epoch's
+  // pursuer → the Ω of its latest advert (what its coalition was formed with); none in a replay
+  const std::map<std::uint32_t, double>& omegaOf() const { return omega_of_; }
   const Series& series() const { return series_; }
   // What the last state added to the series, for the frame that carries it.
   const std::optional<std::pair<std::uint32_t, double>>& omegaPoint() const { return omega_point_; }
@@ -157,9 +157,6 @@ class RunModel {
   std::map<std::uint32_t, EpochSeen> epochs_;
   std::uint32_t epoch_start_tick_ = 0;
   std::map<std::uint32_t, double> omega_of_;
-  // The intents of the state's tick that report a played tick: pursuer → Ω after the tick before.
-  std::uint32_t intents_tick_ = 0;
-  std::map<std::uint32_t, double> tick_omega_;
   std::optional<std::pair<std::uint32_t, double>> omega_point_;          // the last tick's mean Ω
   std::optional<std::pair<std::uint32_t, std::uint32_t>> capture_time_;  // an episode that just ended
   Series series_;
