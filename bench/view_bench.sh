@@ -4,16 +4,19 @@
 #   bare     the paper scenario's lockstep ticks/s (launch, EPISODES fixed-start episodes), nobody watching;
 #   clients  the same with `view --serve` and 5 WebSocket clients reading every frame (tests/view/ws_clients.js):
 #            the server's own cost;
-#   pages    the same with `view --serve` and 5 pages in one headless Chromium (bench/view_pages.js) on this
-#            same 2-core machine: the server's cost plus five browsers' drawing; their frames per second.
-# Each case's figure is the median over its episodes of ticks / wall time; the ratios are per run (same run,
-# same machine state), the tables give the medians over runs. Also the viewer's peak RSS (VmHWM), and the
+#   pages_nice  the same with `view --serve` and 5 pages in one headless Chromium (bench/view_pages.js),
+#            at nice 19: the browsers take only what the run leaves, as they would on another machine;
+#   pages    the same at the run's priority, on this same 2-core machine: the server's cost plus five
+#            browsers' drawing in software (no GPU); their frames per second.
+# Each case's figure is the median over its episodes of ticks / wall time; the ratios are per run (against
+# that run's bare case, played in the same minute), each run beginning with another case; the tables give
+# the medians over runs. Also the viewer's peak RSS (VmHWM), and the
 # page's frame rate on synthetic frames at 80×80 with 12 agents and 400×400 with 200 agents
 # (tests/browser/frame_server.js, tests/browser/fps.js).
 # usage: bench/view_bench.sh [EPISODES]   (as root, after ./run.sh build and npm ci in tests/browser)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-episodes="${1:-20}"
+episodes="${1:-40}"
 runs="${RUNS:-3}"
 vendors="${VENDORS:-fastdds cyclonedds}"
 node_modules="$root/tests/browser/node_modules"
@@ -51,41 +54,45 @@ stop_view() {  # the viewer's peak RSS in kB into $rss (not in a subshell: the v
   wait "$view" || { echo "view_bench.sh: the view exited $?" >&2; exit 1; }
 }
 
+# One case: the run's ticks/s into $rate, the viewer's peak RSS into $rss (none for bare), the pages'
+# median frame rate into $fps (pages cases).
+play_case() {  # play_case CASE EXE
+  local case="$1" exe="$2" watchers=""
+  rss=0 fps=0
+  if [ "$case" != bare ]; then start_view "$exe"; fi
+  case "$case" in
+    clients)
+      in_ns node "$root/tests/view/ws_clients.js" --url "${url}ws" --clients 5 --seconds 600 > "$work/clients.out" &
+      watchers=$! ;;
+    pages|pages_nice)
+      local nice=()
+      [ "$case" = pages_nice ] && nice=(nice -n 19)
+      "${nice[@]}" ip netns exec "$ns" env NODE_PATH="$node_modules" \
+        node "$root/bench/view_pages.js" --url "$url" --pages 5 --seconds 600 > "$work/pages.json" &
+      watchers=$!
+      for _ in $(seq 1 100); do [ "$(pgrep -c -f 'chromium.*--type=renderer' || true)" -ge 5 ] && break; sleep 0.1; done ;;
+  esac
+  launch "$exe" "$work/$case"
+  rate="$(rate "$work/$case/results.json")"
+  if [ -n "$watchers" ]; then wait "$watchers"; fi
+  if [ "$case" != bare ]; then stop_view; fi
+  case "$case" in pages|pages_nice) fps="$(python3 -c 'import json,statistics,sys; print(statistics.median(json.load(open(sys.argv[1]))["fps"]))' "$work/pages.json")" ;; esac
+  return 0
+}
+
 rows="$work/rows.jsonl"
+cases=(bare clients pages_nice pages)
 for run in $(seq 1 "$runs"); do
   for v in $vendors; do
     exe="$root/build/$v/cli/pursuit"
-    launch "$exe" "$work/bare"
-    bare="$(rate "$work/bare/results.json")"
-    start_view "$exe"
-    in_ns node "$root/tests/view/ws_clients.js" --url "${url}ws" --clients 5 --seconds 600 > "$work/clients.out" &
-    clients=$!
-    launch "$exe" "$work/clients"
-    wait "$clients"
-    clients_rate="$(rate "$work/clients/results.json")"
-    stop_view
-    clients_rss="$rss"
-    start_view "$exe"
-    in_ns node "$root/bench/view_pages.js" --url "$url" --pages 5 --seconds 600 > "$work/pages.json" &
-    pages=$!
-    sleep 3  # let the five pages load before the world starts (they also follow a run already begun)
-    launch "$exe" "$work/pages"
-    wait "$pages"
-    pages_rate="$(rate "$work/pages/results.json")"
-    stop_view
-    pages_rss="$rss"
-    python3 - "$v" "$run" "$bare" "$clients_rate" "$pages_rate" "$clients_rss" "$pages_rss" "$work/pages.json" \
-      >> "$rows" <<'PY'
-import json, statistics, sys
-v, run = sys.argv[1], int(sys.argv[2])
-bare, clients, pages = (float(x) for x in sys.argv[3:6])
-pages_json = json.load(open(sys.argv[8]))
-print(json.dumps({"vendor": v, "run": run, "bare": bare, "clients": clients, "pages": pages,
-                  "clients_ratio": clients / bare, "pages_ratio": pages / bare,
-                  "rss_kb": max(int(sys.argv[6]), int(sys.argv[7])),
-                  "page_fps": statistics.median(pages_json["fps"])}))
-PY
-    tail -n 1 "$rows" >&2
+    # Each run begins with another case, so that no case always follows the same one.
+    shift_by=$(( (run - 1) % ${#cases[@]} ))
+    order=("${cases[@]:shift_by}" "${cases[@]:0:shift_by}")
+    for c in "${order[@]}"; do
+      play_case "$c" "$exe"
+      echo "{\"vendor\": \"$v\", \"run\": $run, \"case\": \"$c\", \"rate\": $rate, \"rss_kb\": $rss, \"fps\": $fps}" >> "$rows"
+      tail -n 1 "$rows" >&2
+    done
   done
 done
 
@@ -108,14 +115,19 @@ python3 - "$rows" <<'PY'
 import json, statistics, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
 m = statistics.median
-print("| vendor | nobody watching, ticks/s | view --serve + 5 WebSocket clients | ratio | view --serve + 5 Chromium pages | ratio | page fps (real run) | viewer peak RSS |")
-print("|---|---|---|---|---|---|---|---|")
+print("| vendor | nobody watching, ticks/s | + view --serve, 5 WebSocket clients | + 5 Chromium pages, nice 19 | + 5 Chromium pages | page fps (run) | viewer peak RSS |")
+print("|---|---|---|---|---|---|---|")
 for v in sorted({r["vendor"] for r in rows if "vendor" in r}):
-    rs = [r for r in rows if r.get("vendor") == v]
-    print(f"| {v} | {m(r['bare'] for r in rs):.0f} | {m(r['clients'] for r in rs):.0f} | "
-          f"{m(r['clients_ratio'] for r in rs):.3f} | {m(r['pages'] for r in rs):.0f} | "
-          f"{m(r['pages_ratio'] for r in rs):.3f} | {m(r['page_fps'] for r in rs):.1f} | "
-          f"{max(r['rss_kb'] for r in rs) / 1024:.1f} MiB |")
+    def of(case, key="rate"):
+        return [r[key] for r in rows if r.get("vendor") == v and r.get("case") == case]
+    def ratio(case):  # per run, against that run's bare
+        return m(r["rate"] / next(b["rate"] for b in rows if b.get("vendor") == v and b.get("case") == "bare"
+                                  and b["run"] == r["run"])
+                 for r in rows if r.get("vendor") == v and r.get("case") == case)
+    print(f"| {v} | {m(of('bare')):.0f} | {m(of('clients')):.0f} (ratio {ratio('clients'):.3f}) | "
+          f"{m(of('pages_nice')):.0f} (ratio {ratio('pages_nice'):.3f}) | {m(of('pages')):.0f} (ratio {ratio('pages'):.3f}) | "
+          f"{m(of('pages', 'fps')):.1f} (nice: {m(of('pages_nice', 'fps')):.1f}) | "
+          f"{max(of('clients', 'rss_kb') + of('pages', 'rss_kb')) / 1024:.1f} MiB |")
 for size in ("80x80", "400x400"):
     fps = [r["fps"] for r in rows if r.get("synthetic") == size]
     print(f"synthetic {size}: page fps median {m(fps):.1f} (runs: {', '.join(f'{x:.1f}' for x in fps)})")
