@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # What watching a run costs the run (issue "watch a run live"), both vendors, in a private network namespace,
-# RUNS times (default 3), the three cases of each run one after the other:
+# RUNS times (default 5), the four cases of each run one after the other:
 #   bare     the paper scenario's lockstep ticks/s (launch, EPISODES fixed-start episodes), nobody watching;
 #   clients  the same with `view --serve` and 5 WebSocket clients reading every frame (tests/view/ws_clients.js):
 #            the server's own cost;
-#   pages_nice  the same with `view --serve` and 5 pages in one headless Chromium (bench/view_pages.js),
-#            at nice 19: the browsers take only what the run leaves, as they would on another machine;
+#   pages_idle  the same with `view --serve` and 5 pages in one headless Chromium (bench/view_pages.js),
+#            under SCHED_IDLE (chrt --idle): the browsers take only what the run leaves, and yield at once
+#            when a run process wakes, as if they were on another machine (nice 19 is not enough: a
+#            lockstep tick of 0.8 ms waits for the scheduler's preemption of a niced browser);
 #   pages    the same at the run's priority, on this same 2-core machine: the server's cost plus five
 #            browsers' drawing in software (no GPU); their frames per second.
 # Each case's figure is the median over its episodes of ticks / wall time; the ratios are per run (against
@@ -17,7 +19,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 episodes="${1:-40}"
-runs="${RUNS:-3}"
+runs="${RUNS:-5}"
 vendors="${VENDORS:-fastdds cyclonedds}"
 node_modules="$root/tests/browser/node_modules"
 [ -d "$node_modules/playwright-core" ] || { echo "view_bench.sh: run npm ci in tests/browser first" >&2; exit 2; }
@@ -64,9 +66,9 @@ play_case() {  # play_case CASE EXE
     clients)
       in_ns node "$root/tests/view/ws_clients.js" --url "${url}ws" --clients 5 --seconds 600 > "$work/clients.out" &
       watchers=$! ;;
-    pages|pages_nice)
+    pages|pages_idle)
       local nice=()
-      [ "$case" = pages_nice ] && nice=(nice -n 19)
+      [ "$case" = pages_idle ] && nice=(chrt --idle 0)
       "${nice[@]}" ip netns exec "$ns" env NODE_PATH="$node_modules" \
         node "$root/bench/view_pages.js" --url "$url" --pages 5 --seconds 600 > "$work/pages.json" &
       watchers=$!
@@ -76,12 +78,12 @@ play_case() {  # play_case CASE EXE
   rate="$(rate "$work/$case/results.json")"
   if [ -n "$watchers" ]; then wait "$watchers"; fi
   if [ "$case" != bare ]; then stop_view; fi
-  case "$case" in pages|pages_nice) fps="$(python3 -c 'import json,statistics,sys; print(statistics.median(json.load(open(sys.argv[1]))["fps"]))' "$work/pages.json")" ;; esac
+  case "$case" in pages|pages_idle) fps="$(python3 -c 'import json,statistics,sys; print(statistics.median(json.load(open(sys.argv[1]))["fps"]))' "$work/pages.json")" ;; esac
   return 0
 }
 
 rows="$work/rows.jsonl"
-cases=(bare clients pages_nice pages)
+cases=(bare clients pages_idle pages)
 for run in $(seq 1 "$runs"); do
   for v in $vendors; do
     exe="$root/build/$v/cli/pursuit"
@@ -115,7 +117,7 @@ python3 - "$rows" <<'PY'
 import json, statistics, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
 m = statistics.median
-print("| vendor | nobody watching, ticks/s | + view --serve, 5 WebSocket clients | + 5 Chromium pages, nice 19 | + 5 Chromium pages | page fps (run) | viewer peak RSS |")
+print("| vendor | nobody watching, ticks/s | + view --serve, 5 WebSocket clients | + 5 Chromium pages, SCHED_IDLE | + 5 Chromium pages | page fps (run) | viewer peak RSS |")
 print("|---|---|---|---|---|---|---|")
 for v in sorted({r["vendor"] for r in rows if "vendor" in r}):
     def of(case, key="rate"):
@@ -125,8 +127,8 @@ for v in sorted({r["vendor"] for r in rows if "vendor" in r}):
                                   and b["run"] == r["run"])
                  for r in rows if r.get("vendor") == v and r.get("case") == case)
     print(f"| {v} | {m(of('bare')):.0f} | {m(of('clients')):.0f} (ratio {ratio('clients'):.3f}) | "
-          f"{m(of('pages_nice')):.0f} (ratio {ratio('pages_nice'):.3f}) | {m(of('pages')):.0f} (ratio {ratio('pages'):.3f}) | "
-          f"{m(of('pages', 'fps')):.1f} (nice: {m(of('pages_nice', 'fps')):.1f}) | "
+          f"{m(of('pages_idle')):.0f} (ratio {ratio('pages_idle'):.3f}) | {m(of('pages')):.0f} (ratio {ratio('pages'):.3f}) | "
+          f"{m(of('pages', 'fps')):.1f} (idle: {m(of('pages_idle', 'fps')):.1f}) | "
           f"{max(of('clients', 'rss_kb') + of('pages', 'rss_kb')) / 1024:.1f} MiB |")
 for size in ("80x80", "400x400"):
     fps = [r["fps"] for r in rows if r.get("synthetic") == size]
