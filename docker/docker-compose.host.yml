@@ -44,4 +44,7 @@ services:
 
   viewer:
     network_mode: host
-    command: ["view", "--domain", "0", "--dds-profile", "/opt/pursuit/config/${PURSUIT_DDS:-fastdds}/udp-only.xml"]
+    # On the host's network the page is at 127.0.0.1:PURSUIT_VIEW_PORT itself (the base file's `ports` do
+    # not apply to host networking).
+    command: ["view", "--domain", "0", "--lines", "--serve", "127.0.0.1:${PURSUIT_VIEW_PORT:-8080}",
+              "--dds-profile", "/opt/pursuit/config/${PURSUIT_DDS:-fastdds}/udp-only.xml"]

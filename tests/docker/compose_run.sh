@@ -114,6 +114,7 @@ for v in "$vendor" $([ "$case_name" = mixed ] && echo "$other"); do
   docker image inspect "pursuit:$v" >/dev/null 2>&1 || fail "no image pursuit:$v: run the case 'image' of $v first (ctest: docker.image)"
 done
 export PURSUIT_DDS="$vendor" PURSUIT_EPISODES="$episodes" PURSUIT_STARTUP_MS=60000 PURSUIT_MIN_TICK_MS=0
+export PURSUIT_VIEW_PORT=18080  # in the engine's namespace: nothing of this machine's own is in the way
 scale=()
 case "$case_name" in
   host) compose_files+=(-f "$root/docker/docker-compose.host.yml") ;;
@@ -195,13 +196,24 @@ docker cp "$world:/data/results" "$work/results" || fail "no /data/results in th
 check "the world exited 0 after $elapsed ms; results.json copied from the volume"
 
 viewer="$(container viewer)"
-wait_until 20 bash -c "[ \"\$(docker inspect -f '{{.State.Status}}' '$viewer')\" = exited ]" || fail "the viewer still runs 20 s after the world ended"
+# The viewer's page, over HTTP from the engine's network namespace (the published port; on the host network
+# the viewer's own): it says the run is over, and it stays up for the page until it is stopped.
+page_says_over() {
+  ip netns exec "$ns" curl -sf "http://127.0.0.1:$PURSUIT_VIEW_PORT/state.json" > "$work/state.json" 2>/dev/null &&
+    grep -q '"status":"over"' "$work/state.json"
+}
+wait_until 20 page_says_over || fail "the viewer's /state.json does not say the run is over: $(cat "$work/state.json" 2>/dev/null)"
+ip netns exec "$ns" curl -sf "http://127.0.0.1:$PURSUIT_VIEW_PORT/" > "$work/page.html" || fail "GET / of the viewer failed"
+grep -q '<canvas' "$work/page.html" || fail "the viewer's / is not the page"
+[ "$(state_of "$viewer")" = running ] || fail "the viewer is $(state_of "$viewer") after the run: its page should stay"
+check "the viewer's page over HTTP from the engine's namespace: /state.json says the run is over, / is the page"
+docker stop -t 10 "$viewer" > /dev/null
 docker logs "$viewer" > "$work/viewer.log" 2>&1 || true
 viewer_rc="$(docker inspect -f '{{.State.ExitCode}}' "$viewer")"
-[ "$viewer_rc" -eq 0 ] || fail "the viewer exited $viewer_rc: $(tail -n 3 "$work/viewer.log")"
+[ "$viewer_rc" -eq 0 ] || fail "the viewer stopped after the run exited $viewer_rc, not 0: $(tail -n 3 "$work/viewer.log")"
 grep -q "^map 80x80 scenario 'paper'" "$work/viewer.log" || fail "the viewer did not show the map: $(head -n 3 "$work/viewer.log")"
 grep -q "^episode $episodes tick " "$work/viewer.log" || fail "the viewer did not follow the run to episode $episodes"
-check "the viewer showed the map and $(grep -c '^episode ' "$work/viewer.log") states, to episode $episodes, then exited 0"
+check "the viewer showed the map and $(grep -c '^episode ' "$work/viewer.log") states, to episode $episodes, and exited 0 when stopped"
 
 if [ "$case_name" = kill ]; then
   rejoined_id="$(id_of "$crashed")"
