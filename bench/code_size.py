@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
 """Lines per production file and per function (Universal Ctags' end lines) of a pursuit tree: production is
-every module folder (core, world, protocol, coordinator, agents, dds, runtime, cli), not tests/, bench/,
+every module folder (core, world, protocol, coordinator, agents, dds, runtime, view, cli), not tests/, bench/,
 examples/ or generated code. Usage: bench/code_size.py [TREE] (default: this checkout)."""
 import json, os, statistics, subprocess, sys
 root = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(os.path.abspath(__file__)), '..')
-mods = ['core', 'world', 'protocol', 'coordinator', 'agents', 'dds', 'runtime', 'cli']
+mods = ['core', 'world', 'protocol', 'coordinator', 'agents', 'dds', 'runtime', 'view', 'cli']
 files = []
 for m in mods:
     d = os.path.join(root, m)
