@@ -81,14 +81,13 @@ services:
     depends_on: [world]
     restart: on-failure:5
 
-  # The live view: its lines in `docker-compose logs viewer`, its page at http://127.0.0.1:8080/ on the
-  # engine's machine (PURSUIT_VIEW_PORT chooses another; "0.0.0.0:..." in `ports` would share it with other
-  # machines). It stays up after the run, for the page, and follows the next run on the domain;
-  # `docker-compose up --exit-code-from world` stops it with the world.
+  # The live view: its lines in `docker-compose logs viewer`, its page on port 8080 of its container,
+  # published on the engine's machine at http://127.0.0.1:8080/ by docker-compose.override.yml (which a
+  # plain `docker-compose up` reads too). It stays up after the run, for the page, and follows the next run
+  # on the domain; `docker-compose up --exit-code-from world` stops it with the world.
   viewer:
     <<: *pursuit
     command: ["view", "--domain", "0", "--lines", "--serve", "0.0.0.0:8080"]
-    ports: ["127.0.0.1:${PURSUIT_VIEW_PORT:-8080}:8080"]
     depends_on: [world]
 
 networks:

@@ -116,6 +116,9 @@ done
 export PURSUIT_DDS="$vendor" PURSUIT_EPISODES="$episodes" PURSUIT_STARTUP_MS=60000 PURSUIT_MIN_TICK_MS=0
 export PURSUIT_VIEW_PORT=18080  # in the engine's namespace: nothing of this machine's own is in the way
 scale=()
+# The viewer's published port (docker-compose.override.yml, which a plain `docker-compose up` reads) in
+# every case but host networking, which takes none.
+[ "$case_name" = host ] || compose_files+=(-f "$root/docker/docker-compose.override.yml")
 case "$case_name" in
   host) compose_files+=(-f "$root/docker/docker-compose.host.yml") ;;
   mixed) compose_files+=(-f "$root/docker/docker-compose.mixed.yml"); export PURSUIT_WORLD_DDS="$other" ;;
