@@ -16,6 +16,8 @@
 # page's frame rate on synthetic frames at 80×80 with 12 agents and 400×400 with 200 agents
 # (tests/browser/frame_server.js, tests/browser/fps.js).
 # usage: bench/view_bench.sh [EPISODES]   (as root, after ./run.sh build and npm ci in tests/browser)
+#   RUNS=5  VENDORS="fastdds cyclonedds"  CASES="bare clients pages_idle pages" (bare first in the list)
+#   SYNTHETIC=1 (0: no synthetic frame rates)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 episodes="${1:-40}"
@@ -83,7 +85,7 @@ play_case() {  # play_case CASE EXE
 }
 
 rows="$work/rows.jsonl"
-cases=(bare clients pages_idle pages)
+read -r -a cases <<< "${CASES:-bare clients pages_idle pages}"
 for run in $(seq 1 "$runs"); do
   for v in $vendors; do
     exe="$root/build/$v/cli/pursuit"
@@ -108,7 +110,7 @@ fps_of() {  # fps_of WIDTH HEIGHT AGENTS RATE
   in_ns node "$root/tests/browser/fps.js" --url "http://127.0.0.1:$port/" | python3 -c 'import json,sys; print(json.load(sys.stdin)["fps"])'
   kill "$server"
 }
-for k in $(seq 1 "$runs"); do
+for k in $(seq 1 "$(( ${SYNTHETIC:-1} ? runs : 0 ))"); do
   echo "{\"synthetic\": \"80x80\", \"fps\": $(fps_of 80 80 12 60)}" >> "$rows"
   echo "{\"synthetic\": \"400x400\", \"fps\": $(fps_of 400 400 200 60)}" >> "$rows"
 done
@@ -116,7 +118,9 @@ done
 python3 - "$rows" <<'PY'
 import json, statistics, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
-m = statistics.median
+def m(xs):  # a case left out (CASES) shows nan
+    xs = list(xs)
+    return statistics.median(xs) if xs else float("nan")
 print("| vendor | nobody watching, ticks/s | + view --serve, 5 WebSocket clients | + 5 Chromium pages, SCHED_IDLE | + 5 Chromium pages | page fps (run) | viewer peak RSS |")
 print("|---|---|---|---|---|---|---|")
 for v in sorted({r["vendor"] for r in rows if "vendor" in r}):
@@ -129,8 +133,10 @@ for v in sorted({r["vendor"] for r in rows if "vendor" in r}):
     print(f"| {v} | {m(of('bare')):.0f} | {m(of('clients')):.0f} (ratio {ratio('clients'):.3f}) | "
           f"{m(of('pages_idle')):.0f} (ratio {ratio('pages_idle'):.3f}) | {m(of('pages')):.0f} (ratio {ratio('pages'):.3f}) | "
           f"{m(of('pages', 'fps')):.1f} (idle: {m(of('pages_idle', 'fps')):.1f}) | "
-          f"{max(of('clients', 'rss_kb') + of('pages', 'rss_kb')) / 1024:.1f} MiB |")
+          f"{max(of('clients', 'rss_kb') + of('pages', 'rss_kb') + [0]) / 1024:.1f} MiB |")
 for size in ("80x80", "400x400"):
     fps = [r["fps"] for r in rows if r.get("synthetic") == size]
+    if not fps:
+        continue
     print(f"synthetic {size}: page fps median {m(fps):.1f} (runs: {', '.join(f'{x:.1f}' for x in fps)})")
 PY
