@@ -106,15 +106,17 @@ fuzz_and_sanitizers() {  # every stage runs; fails when one failed
   # explorations of the agreement (more than half of the tests' time under ASan; the three others and the
   # schedules run the same code).
   clang_tree asan -DPURSUIT_DDS=cyclonedds -DPURSUIT_SANITIZE=address,undefined -- \
-    world_tests coordinator_tests agents_tests runtime_tests bus_tests cli_tests pursuit &&
+    world_tests coordinator_tests agents_tests runtime_tests bus_tests cli_tests view_tests terminal_demo pursuit &&
     ctest --test-dir build/asan --output-on-failure -j "$JOBS" -L unit \
     -E '(_NOT_BUILT$|^coordinator[.]agreement_mutant_|^cli[.]report$|^docker[.]|^AgreementExhaustive[.](ACrashAndAFalseSuspicionAnywhere|AFalseSuspicionAndEarlyTimeouts)$)' ||
     rc=1
   echo "== bus, runtime and DDS tests under ThreadSanitizer (build/tsan)"
-  # The unit tests of the two executables built there (the others' placeholders end in _NOT_BUILT), then two
+  # The unit tests of the executables built there (the bus, the runtime, the view's server and model, the
+  # terminal and replay through pursuit; the others' placeholders end in _NOT_BUILT), then two
   # DDS runs, the world and 12 agent processes each instrumented: a plain one, and one with a hostile
   # participant. Cyclone DDS: its threads' own atomics are invisible to TSan (tests/tsan.supp).
-  clang_tree tsan -DPURSUIT_DDS=cyclonedds -DPURSUIT_SANITIZE=thread -- runtime_tests bus_tests pursuit pursuit_inject &&
+  clang_tree tsan -DPURSUIT_DDS=cyclonedds -DPURSUIT_SANITIZE=thread -- runtime_tests bus_tests view_tests terminal_demo \
+    pursuit pursuit_inject &&
     ctest --test-dir build/tsan --output-on-failure -j "$JOBS" -L unit -E '(_NOT_BUILT$|^(coordinator|cli|docker)[.])' &&
     ctest --test-dir build/tsan --output-on-failure -R '^dds[.](fixed_start|hostile_messages)$' || rc=1
   return $rc
