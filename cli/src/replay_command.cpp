@@ -201,18 +201,9 @@ int runReplay(const ReplayArgs& args) {
     std::cerr << "pursuit replay: " << run.error().message << "\n";
     return kUsageError;
   }
-  std::optional<view::Endpoint> serve;
-  if (!args.serve.empty()) {
-    auto endpoint = view::parseEndpoint(args.serve);
-    if (!endpoint) {
-      std::cerr << "pursuit replay: " << endpoint.error().message << "\n";
-      return kUsageError;
-    }
-    serve = endpoint.value();
-  }
   Controls controls;
   const Face face = defaultFace(args.lines);
-  FaceOptions options{face, serve, true, [&controls](const std::string& text) { controls.push(text); }};
+  FaceOptions options{face, args.serve, true, [&controls](const std::string& text) { controls.push(text); }};
   auto faces = ViewFaces::open(view::SourceKind::kReplay, "run " + args.run, options);
   if (!faces) {
     std::cerr << "pursuit replay: " << faces.error().message << "\n";

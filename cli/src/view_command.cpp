@@ -157,17 +157,8 @@ int runView(const ViewArgs& args) {
   if (!network) return kUsageError;
   auto security = securityOrSay(args.secure, "view", "view");
   if (!security) return kUsageError;
-  std::optional<view::Endpoint> serve;
-  if (!args.serve.empty()) {
-    auto endpoint = view::parseEndpoint(args.serve);
-    if (!endpoint) {
-      std::cerr << "pursuit view: " << endpoint.error().message << "\n";
-      return kUsageError;
-    }
-    serve = endpoint.value();
-  }
   const Face face = defaultFace(args.lines);
-  FaceOptions face_options{face, serve, false, {}};
+  FaceOptions face_options{face, args.serve, false, {}};
   auto faces = ViewFaces::open(view::SourceKind::kDds, "domain " + std::to_string(args.domain), face_options);
   if (!faces) {
     std::cerr << "pursuit view: " << faces.error().message << "\n";

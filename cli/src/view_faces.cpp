@@ -62,7 +62,9 @@ ViewFaces::~ViewFaces() {
 Result<std::unique_ptr<ViewFaces>> ViewFaces::open(view::SourceKind source, std::string where,
                                                    const FaceOptions& options) {
   std::unique_ptr<ViewFaces> faces(new ViewFaces(source, std::move(where), options.face, options.controls));
-  if (options.serve) {
+  if (!options.serve.empty()) {
+    auto at = view::parseEndpoint(options.serve);
+    if (!at) return at.error();
     ViewFaces* self = faces.get();
     view::WebServer::Hooks hooks{
         [self] {
@@ -71,7 +73,7 @@ Result<std::unique_ptr<ViewFaces>> ViewFaces::open(view::SourceKind source, std:
         },
         [self] { return self->model_.with([](const view::RunModel& m) { return view::stateJson(m); }); },
         options.on_control};
-    auto server = view::WebServer::start(*options.serve, view::pageHtml(), std::move(hooks));
+    auto server = view::WebServer::start(at.value(), view::pageHtml(), std::move(hooks));
     if (!server) return server.error();
     faces->server_ = std::move(server).value();
   }
@@ -124,11 +126,14 @@ void ViewFaces::map(const protocol::GridMapMsg& map) {
   server_->publish(std::move(status));
 }
 
-void ViewFaces::state(const protocol::WorldStateMsg& state, view::Clock::time_point at) {
+// A state into the model (`update` feeds it), then to the faces: the line, a status frame when the status
+// text changed, and the state frame (at once at an episode's end, the run's, or a new status).
+template <typename Update>
+void ViewFaces::takeState(const protocol::WorldStateMsg& state, Update update) {
   if (face_ == Face::kLines) printState(state);
   const auto [before, after] = model_.with([&](view::RunModel& m) {
     std::string was = m.statusText();
-    m.onState(state, at);
+    update(m);
     return std::pair{std::move(was), m.statusText()};
   });
   if (server_ && before != after)
@@ -136,16 +141,12 @@ void ViewFaces::state(const protocol::WorldStateMsg& state, view::Clock::time_po
   publishState(true, before != after || state.phase != protocol::Phase::kRunning);
 }
 
+void ViewFaces::state(const protocol::WorldStateMsg& state, view::Clock::time_point at) {
+  takeState(state, [&](view::RunModel& m) { m.onState(state, at); });
+}
+
 void ViewFaces::replayedTick(const protocol::WorldStateMsg& state, double mean_omega) {
-  if (face_ == Face::kLines) printState(state);
-  const auto [before, after] = model_.with([&](view::RunModel& m) {
-    std::string was = m.statusText();
-    m.onReplayedTick(state, mean_omega);
-    return std::pair{std::move(was), m.statusText()};
-  });
-  if (server_ && before != after)
-    server_->publish(model_.with([](const view::RunModel& m) { return view::statusFrame(m); }));
-  publishState(true, before != after || state.phase != protocol::Phase::kRunning);
+  takeState(state, [&](view::RunModel& m) { m.onReplayedTick(state, mean_omega); });
 }
 
 void ViewFaces::playback(const std::string& text) {

@@ -23,8 +23,8 @@ enum class Face { kLines, kTerminal, kNone };
 
 struct FaceOptions {
   Face face = Face::kLines;
-  std::optional<view::Endpoint> serve;  // --serve
-  bool controls = false;                // a replay: pause, step and speed from the page and the keys
+  std::string serve;      // --serve [HOST:]PORT, as given; empty: no server
+  bool controls = false;  // a replay: pause, step and speed from the page and the keys
   // A page's control message ({"op":...}), on the server's thread.
   std::function<void(const std::string&)> on_control;
 };
@@ -34,7 +34,8 @@ Face defaultFace(bool lines);
 
 class ViewFaces {
  public:
-  // Opens the terminal and starts the server; the error says which could not be (bad TERM, port in use).
+  // Opens the terminal and starts the server; the error says which could not be (a bad --serve, bad TERM,
+  // port in use).
   static Result<std::unique_ptr<ViewFaces>> open(view::SourceKind source, std::string where,
                                                  const FaceOptions& options);
   ~ViewFaces();
@@ -61,6 +62,8 @@ class ViewFaces {
 
  private:
   ViewFaces(view::SourceKind source, std::string where, Face face, bool controls);
+  template <typename Update>
+  void takeState(const protocol::WorldStateMsg& state, Update update);
   void publishState(bool with_points, bool now);
   void flushState(bool now);
 

@@ -8,14 +8,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "pursuit/core/hex.hpp"
+
 namespace pursuit::runtime {
 namespace {
-
-std::string hex16(std::uint64_t v) {
-  char buffer[17];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(v));
-  return buffer;
-}
 
 std::vector<double> captureTimes(const RunResult& run) {
   std::vector<double> times;

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "pursuit/core/hex.hpp"
 #include "pursuit/runtime/results.hpp"
 
 namespace pursuit::view {
@@ -11,12 +12,6 @@ namespace pursuit::view {
 namespace {
 
 using nlohmann::json;
-
-std::string hex16(std::uint64_t v) {
-  char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(v));
-  return text;
-}
 
 const char* phaseName(protocol::Phase p) {
   switch (p) {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "pursuit/core/fnv1a.hpp"
+#include "pursuit/core/hex.hpp"
 
 namespace pursuit::world {
 namespace {
@@ -16,12 +17,6 @@ std::string exact(double v) {  // the shortest text that reads back as the same 
   char buf[64];
   auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
   return ec == std::errc() ? std::string(buf, end) : std::string("nan");
-}
-
-std::string hex(std::uint64_t v) {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
-  return buf;
 }
 
 // "key: value" → key (the part before the first ": ").
@@ -52,7 +47,7 @@ std::vector<std::string> describeScenario(const Scenario& s) {
   for (auto c : s.grid.cells()) obstacles += c != 0;
   out.push_back("grid: " + std::to_string(s.grid.width()) + "x" + std::to_string(s.grid.height()));
   out.push_back("grid.obstacles: " + std::to_string(obstacles));
-  out.push_back("grid.cells: " + hex(fnv1a(std::string(s.grid.cells().begin(), s.grid.cells().end()))));
+  out.push_back("grid.cells: " + hex16(fnv1a(std::string(s.grid.cells().begin(), s.grid.cells().end()))));
   for (const auto& p : s.pursuers)
     out.push_back("pursuer " + std::to_string(p.id) + ": " + std::to_string(p.start.x) + "," +
                   std::to_string(p.start.y));
