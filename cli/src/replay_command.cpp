@@ -28,6 +28,29 @@ struct ReplayedRun {
   std::vector<runtime::TraceTick> ticks;
 };
 
+// The trace is of the run results.json describes: every agent on a free cell of its grid, no episode past
+// its last. A trace beside another run's results.json would be shown on the wrong map: refused.
+Status traceFitsRun(const ReplayedRun& r) {
+  const runtime::RunGrid& g = r.run.grid;
+  for (std::size_t k = 0; k < r.ticks.size(); ++k) {
+    const std::string where = "trace.jsonl line " + std::to_string(k + 1) + ": ";
+    const std::string apart = " (trace.jsonl and results.json are not of one run)";
+    if (r.ticks[k].episode > r.run.episodes.size())
+      return Error{where + "episode " + std::to_string(r.ticks[k].episode) + ", but results.json has " +
+                   std::to_string(r.run.episodes.size()) + apart};
+    for (const auto& a : r.ticks[k].agents) {
+      const std::string at =
+          "agent " + std::to_string(a.id) + " at (" + std::to_string(a.x) + ", " + std::to_string(a.y) + ")";
+      if (a.x < 0 || a.y < 0 || a.x >= g.width || a.y >= g.height)
+        return Error{where + at + " is outside results.json's " + std::to_string(g.width) + "x" +
+                     std::to_string(g.height) + " grid" + apart};
+      if (g.cells[static_cast<std::size_t>(a.y * g.width + a.x)] != 0)
+        return Error{where + at + " stands on an obstacle of results.json's grid" + apart};
+    }
+  }
+  return {};
+}
+
 Result<ReplayedRun> readRunFolder(const std::filesystem::path& dir) {
   std::vector<std::string> missing;
   for (const char* name : {"trace.jsonl", "results.json"})
@@ -56,6 +79,7 @@ Result<ReplayedRun> readRunFolder(const std::filesystem::path& dir) {
     out.ticks.push_back(std::move(tick).value());
   }
   if (out.ticks.empty()) return Error{(dir / "trace.jsonl").string() + " is empty"};
+  if (Status fits = traceFitsRun(out); !fits) return Error{dir.string() + ": " + fits.error().message};
   return out;
 }
 

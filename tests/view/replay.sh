@@ -68,6 +68,11 @@ mkdir -p "$work/empty" "$work/half"
 cp "$work/run/results.json" "$work/half/"
 expect2 "has no trace.jsonl and no results.json" --run "$work/empty" --lines
 expect2 "has no trace.jsonl" --run "$work/half" --lines
+mkdir -p "$work/mixed"  # the run's trace beside a results.json whose grid is all obstacle
+cp "$work/run/trace.jsonl" "$work/mixed/"
+python3 -c 'import json,sys; r=json.load(open(sys.argv[1])); r["grid"]["rows"]=["#"*r["grid"]["width"]]*r["grid"]["height"]; json.dump(r,open(sys.argv[2],"w"))' \
+  "$work/run/results.json" "$work/mixed/results.json"
+expect2 "stands on an obstacle of results.json's grid (trace.jsonl and results.json are not of one run)" --run "$work/mixed" --lines
 expect2 "port" --run "$work/run" --serve 127.0.0.1:99999 --lines
 expect2 "not an IPv4 or IPv6 address" --run "$work/run" --serve 1.2.3:80 --lines
 expect2 "in use" --run "$work/run" --serve "127.0.0.1:$port" --lines
