@@ -19,9 +19,15 @@ add_library(pursuit_view
   src/terminal_grid.cpp
   src/terminal_panel.cpp
   src/terminal_probe.cpp
+  src/channels.cpp
+  src/viz_schemas.cpp
+  src/viz.cpp
+  src/cdr.cpp
+  src/mcap_writer.cpp
 )
 add_library(pursuit::view ALIAS pursuit_view)
 pursuit_embed_file(pursuit_view ${CMAKE_CURRENT_SOURCE_DIR}/web/index.html pursuit::view pageHtml)
+pursuit_embed_file(pursuit_view ${PROJECT_SOURCE_DIR}/idl/pursuit.idl pursuit::view idlText)
 target_include_directories(pursuit_view PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(pursuit_view SYSTEM PRIVATE ${Boost_INCLUDE_DIRS} ${CURSES_INCLUDE_DIRS})
 target_link_libraries(pursuit_view PUBLIC pursuit::core pursuit::protocol pursuit::runtime

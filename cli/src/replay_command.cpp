@@ -227,7 +227,8 @@ int runReplay(const ReplayArgs& args) {
   }
   Controls controls;
   const Face face = defaultFace(args.lines);
-  FaceOptions options{face, args.serve, true, [&controls](const std::string& text) { controls.push(text); }};
+  FaceOptions options{
+      face, args.serve, true, [&controls](const std::string& text) { controls.push(text); }, {}};
   auto faces = ViewFaces::open(view::SourceKind::kReplay, "run " + args.run, options);
   if (!faces) {
     std::cerr << "pursuit replay: " << faces.error().message << "\n";

@@ -60,8 +60,12 @@ class ViewFollower {
   }
   std::optional<int> takeAgentSample(const dds::Delivery& d, view::Clock::time_point at) {
     if (!have_map_ || agents_.count(protocol::keyOf(d.message)) == 0) return std::nullopt;
-    if (auto* a = std::get_if<protocol::SkillAdvertMsg>(&d.message)) faces_.advert(*a, at);
-    if (auto* c = std::get_if<protocol::RoleCommitMsg>(&d.message)) faces_.commit(*c, at);
+    if (auto* a = std::get_if<protocol::SkillAdvertMsg>(&d.message))
+      faces_.advert(*a, at);
+    else if (auto* c = std::get_if<protocol::RoleCommitMsg>(&d.message))
+      faces_.commit(*c, at);
+    else
+      faces_.other(d.message);
     return std::nullopt;
   }
   std::optional<int> stranger(const dds::Delivery& d) {
@@ -117,13 +121,19 @@ void sayNothingCame(const ViewArgs& args, bool have_map) {
             << "\n";
 }
 
+// The map, the states, the adverts and the commits; every topic when the channels are wanted (a Foxglove
+// client, a recording).
 Result<std::unique_ptr<dds::Bus>> openObserver(const ViewArgs& args, const dds::NetworkConfig& network,
-                                               const dds::SecurityFiles& security) {
+                                               const dds::SecurityFiles& security, bool every_topic) {
   dds::DdsOptions options{args.domain, "pursuit view", {}, network, security};
   options.topics.add(protocol::Topic::kMap)
       .add(protocol::Topic::kState)
       .add(protocol::Topic::kAdvert)
       .add(protocol::Topic::kCommit);
+  if (every_topic)
+    options.topics.add(protocol::Topic::kIntent)
+        .add(protocol::Topic::kProposal)
+        .add(protocol::Topic::kStatus);
   options.writes = {};  // an observer writes nothing
   return dds::makeDdsBus(options);
 }
@@ -141,6 +151,10 @@ int follow(const ViewArgs& args, Face face, dds::Bus& bus, ViewFaces& faces) {
     auto d = bus.receive(std::min(deadline, dds::Clock::now() + wait));
     if (!d) continue;
     if (auto code = view.take(*d)) return *code;
+    if (auto error = faces.recordError()) {
+      std::cerr << "pursuit view: " << error->message << "\n";
+      return 1;
+    }
   }
   // A long-lived face stopped after the run it showed was over: it did what it was asked.
   const bool shown = long_lived && faces.status() == view::RunStatus::kOver;
@@ -158,7 +172,7 @@ int runView(const ViewArgs& args) {
   auto security = securityOrSay(args.secure, "view", "view");
   if (!security) return kUsageError;
   const Face face = defaultFace(args.lines);
-  FaceOptions face_options{face, args.serve, false, {}};
+  FaceOptions face_options{face, args.serve, false, {}, {}};
   auto faces = ViewFaces::open(view::SourceKind::kDds, "domain " + std::to_string(args.domain), face_options);
   if (!faces) {
     std::cerr << "pursuit view: " << faces.error().message << "\n";
@@ -167,7 +181,7 @@ int runView(const ViewArgs& args) {
   if (auto url = faces.value()->url())
     std::cerr << "pursuit view: the page is at " << *url << " (following domain " << args.domain << ")"
               << std::endl;
-  auto bus = openObserver(args, *network, *security);
+  auto bus = openObserver(args, *network, *security, faces.value()->wantsChannels());
   if (!bus) {
     faces.value().reset();
     std::cerr << "pursuit view: " << bus.error().message << "\n";

@@ -54,6 +54,9 @@ ViewFaces::ViewFaces(view::SourceKind source, std::string where, Face face, bool
     : model_(source, std::move(where)), face_(face), controls_(controls) {}
 
 ViewFaces::~ViewFaces() {
+  if (recorder_)
+    if (Status closed = recorder_->close(); !closed)
+      std::cerr << "pursuit: " << closed.error().message << "\n";
   server_.reset();  // its threads read the model: stopped first
   terminal_.reset();
   held_log_.reset();  // after the terminal is given back
@@ -76,6 +79,11 @@ Result<std::unique_ptr<ViewFaces>> ViewFaces::open(view::SourceKind source, std:
     auto server = view::WebServer::start(at.value(), view::pageHtml(), std::move(hooks));
     if (!server) return server.error();
     faces->server_ = std::move(server).value();
+  }
+  if (!options.record.empty()) {
+    auto recorder = view::McapWriter::create(options.record);
+    if (!recorder) return recorder.error();
+    faces->recorder_ = std::move(recorder).value();
   }
   if (options.face == Face::kTerminal) {
     auto terminal = view::TerminalView::open(options.controls);
@@ -117,13 +125,17 @@ void ViewFaces::flushState(bool now) {
 
 void ViewFaces::map(const protocol::GridMapMsg& map) {
   if (face_ == Face::kLines) printMap(map);
-  if (!server_) return model_.with([&](view::RunModel& m) { m.onMap(map); });
+  if (!server_) {
+    model_.with([&](view::RunModel& m) { m.onMap(map); });
+    return emit(map);
+  }
   auto [run, status] = model_.with([&](view::RunModel& m) {
     m.onMap(map);
     return std::pair{view::runFrame(m), view::statusFrame(m)};
   });
   server_->publish(std::move(run));
   server_->publish(std::move(status));
+  emit(map);
 }
 
 // A state into the model (`update` feeds it), then to the faces: the line, a status frame when the status
@@ -139,6 +151,7 @@ void ViewFaces::takeState(const protocol::WorldStateMsg& state, Update update) {
   if (server_ && before != after)
     server_->publish(model_.with([](const view::RunModel& m) { return view::statusFrame(m); }));
   publishState(true, before != after || state.phase != protocol::Phase::kRunning);
+  emit(state);
 }
 
 void ViewFaces::state(const protocol::WorldStateMsg& state, view::Clock::time_point at) {
@@ -160,15 +173,36 @@ void ViewFaces::epochRecord(std::uint32_t number, double tsd, std::uint32_t roun
 
 void ViewFaces::advert(const protocol::SkillAdvertMsg& advert, view::Clock::time_point at) {
   model_.with([&](view::RunModel& m) { m.onAdvert(advert, at); });
+  emit(advert);
 }
 
 void ViewFaces::commit(const protocol::RoleCommitMsg& commit, view::Clock::time_point at) {
   model_.with([&](view::RunModel& m) { m.onCommit(commit, at); });
   publishState(false, false);  // the panel's epoch changed
+  emit(commit);
+}
+
+void ViewFaces::other(const protocol::Message& sample) { emit(sample); }
+
+// The sample on its channel and the derived channels' messages it causes, to the Foxglove clients and the
+// recording. A recording that cannot be written stops: recordError() says why.
+void ViewFaces::emit(const protocol::Message& sample) {
+  if (!wantsChannels()) return;
+  emitted_.clear();
+  model_.with([&](const view::RunModel& m) { feed_.take(m, sample, view::nowNs(), emitted_); });
+  for (const view::ChannelMessage& message : emitted_) {
+    if (server_) server_->publishMessage(message);
+    if (!recorder_) continue;
+    if (Status written = recorder_->write(message); !written) {
+      record_error_ = written.error();
+      recorder_.reset();
+    }
+  }
 }
 
 void ViewFaces::reset() {
   model_.with([](view::RunModel& m) { m.reset(); });
+  feed_.reset();
   if (server_)
     server_->publish(model_.with([&](const view::RunModel& m) { return snapshotFrame(m, controls_); }));
 }

@@ -12,7 +12,9 @@
 
 #include "pursuit/core/result.hpp"
 #include "pursuit/protocol/messages.hpp"
+#include "pursuit/view/channels.hpp"
 #include "pursuit/view/frames.hpp"
+#include "pursuit/view/mcap.hpp"
 #include "pursuit/view/run_model.hpp"
 #include "pursuit/view/terminal.hpp"
 #include "pursuit/view/web_server.hpp"
@@ -27,6 +29,7 @@ struct FaceOptions {
   bool controls = false;  // a replay: pause, step and speed from the page and the keys
   // A page's control message ({"op":...}), on the server's thread.
   std::function<void(const std::string&)> on_control;
+  std::string record;  // --record FILE.mcap: every channel (channels.hpp) recorded; empty: none
 };
 
 // Which face stdout gets: --lines forces lines; otherwise the terminal when stdout is one.
@@ -48,7 +51,15 @@ class ViewFaces {
   void playback(const std::string& text);  // a replay's pace, beside the terminal's keys
   void advert(const protocol::SkillAdvertMsg& advert, view::Clock::time_point at);
   void commit(const protocol::RoleCommitMsg& commit, view::Clock::time_point at);
+  // A sample of the run on a topic the model does not draw (intents, proposals, heartbeats): for the
+  // channels of the Foxglove clients and the recording only.
+  void other(const protocol::Message& sample);
   void reset();  // a new run follows: the faces forget this one
+  // Why the recording stopped (its file could not be written), once; the view then ends non-zero.
+  std::optional<Error> recordError() const { return record_error_; }
+  // Whether the channels are wanted (a Foxglove client may subscribe, or a recording): the view reads
+  // every topic then.
+  bool wantsChannels() const { return server_ != nullptr || recorder_ != nullptr; }
 
   // Sends the page's pending state frame when due, draws the terminal and reads its keys (kNone without
   // one). Never waits.
@@ -66,6 +77,7 @@ class ViewFaces {
   void takeState(const protocol::WorldStateMsg& state, Update update);
   void publishState(bool with_points, bool now);
   void flushState(bool now);
+  void emit(const protocol::Message& sample);  // to the channels
 
   view::LockedModel model_;
   Face face_;
@@ -77,6 +89,10 @@ class ViewFaces {
   bool state_pending_ = false;
   view::Clock::time_point last_frame_{};  // while the terminal is drawn, the log waits for it to close
   std::unique_ptr<view::WebServer> server_;
+  std::unique_ptr<view::McapWriter> recorder_;
+  std::optional<Error> record_error_;
+  view::ChannelFeed feed_;
+  std::vector<view::ChannelMessage> emitted_;  // reused by emit()
 };
 
 }  // namespace pursuit::cli

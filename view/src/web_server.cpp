@@ -44,6 +44,8 @@ class Server final : public WebServer {
   void publish(std::string frame) override;
   std::size_t connections() const override { return core_.connections.load(); }
   std::uint64_t resyncs() const override { return core_.resyncs.load(); }
+  void publishMessage(const ChannelMessage&) override {}  // placeholder: the Foxglove protocol follows
+  std::size_t foxgloveClients() const override { return 0; }
 
  private:
   void accept();

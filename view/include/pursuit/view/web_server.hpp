@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "pursuit/core/result.hpp"
+#include "pursuit/view/channels.hpp"
 
 namespace pursuit::view {
 
@@ -46,6 +47,10 @@ class WebServer {
   virtual void publish(std::string frame) = 0;  // to every open WebSocket
   virtual std::size_t connections() const = 0;  // open WebSockets
   virtual std::uint64_t resyncs() const = 0;    // snapshots sent to connections that fell behind
+  // The Foxglove WebSocket protocol (a client that offers foxglove.websocket.v1 or foxglove.sdk.v1): the
+  // message to every such client subscribed to its channel. Never blocks.
+  virtual void publishMessage(const ChannelMessage& message) = 0;
+  virtual std::size_t foxgloveClients() const = 0;  // open Foxglove connections
 };
 
 }  // namespace pursuit::view
