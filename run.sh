@@ -12,7 +12,8 @@ PACKAGES=(cmake g++ make python3 iproute2 nftables util-linux docker.io docker-c
           dpkg-dev file  # package: dpkg-shlibdeps computes the Depends, CPack finds the ELF files with file
           ccache clang-format clang-tidy  # build: the second vendor tree reuses the first's objects; the habits
           libboost-dev libncurses-dev  # the view: its web server (Boost.Beast) and its terminal (ncurses)
-          chromium tmux curl)  # the view's tests: a headless browser (npm's playwright-core), a terminal, HTTP
+          chromium tmux curl  # the view's tests: a headless browser (npm's playwright-core), a terminal, HTTP
+          tshark)  # the test that reads the discovery traffic as Wireshark users do
 VENDORS=(fastdds cyclonedds)
 JOBS=$(nproc 2>/dev/null || echo 2)
 

@@ -185,9 +185,10 @@ agent_topics="pursuit/agent/intent pursuit/agent/status pursuit/coalition/advert
 # The world alone publishes the map and the states; it reads what the agents write, and the map topic (a map
 # it reads is another world's: reported, docs/reliability.md).
 permissions world "pursuit/world/map pursuit/world/state" "$agent_topics pursuit/world/map"
-# A viewer publishes nothing; it reads the world's topics, and the adverts and commits its panel shows (each
-# pursuer's Ω, the agreement's TSD, rounds and latency).
-permissions view "" "pursuit/world/map pursuit/world/state pursuit/coalition/advert pursuit/coalition/commit"
+# A viewer (`view`, `record`) publishes nothing and reads every topic: its panel shows the world's topics and
+# the adverts and commits (each pursuer's Ω, the agreement's TSD, rounds and latency), and its Foxglove
+# channels and recordings carry all seven.
+permissions view "" "pursuit/world/map pursuit/world/state $agent_topics"
 # Agents publish the agent and coalition topics (never the world's) and read the others' (not the intents).
 for i in "${ids[@]}"; do
   permissions "agent-$i" "$agent_topics" \
