@@ -24,7 +24,10 @@ add_library(pursuit_view
   src/viz.cpp
   src/cdr.cpp
   src/mcap_writer.cpp
+  src/mcap_reader.cpp
 )
+# The recordings' Header names the writer: "pursuit <version>".
+set_source_files_properties(src/mcap_writer.cpp PROPERTIES COMPILE_DEFINITIONS PURSUIT_VERSION="${PROJECT_VERSION}")
 add_library(pursuit::view ALIAS pursuit_view)
 pursuit_embed_file(pursuit_view ${CMAKE_CURRENT_SOURCE_DIR}/web/index.html pursuit::view pageHtml)
 pursuit_embed_file(pursuit_view ${PROJECT_SOURCE_DIR}/idl/pursuit.idl pursuit::view idlText)

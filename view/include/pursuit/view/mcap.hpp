@@ -5,6 +5,7 @@
 // by McapReader for `pursuit replay FILE.mcap`.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -15,13 +16,19 @@
 
 namespace pursuit::view {
 
+// The writer is used by one thread (the view's feeding thread); it hands the bytes to a thread of its own,
+// which writes them with one write(2) of whole records at a time.
 class McapWriter {
  public:
+  static constexpr std::chrono::milliseconds kFlushPeriod{100};
+  static constexpr std::size_t kFlushBytes = 64 * 1024;
   // Creates `path` (replacing a file there), writes the header and every channel with its schema; the
   // error names the file and why.
   static Result<std::unique_ptr<McapWriter>> create(const std::string& path);
   virtual ~McapWriter() = default;  // close() if not yet closed
   // Buffered: complete records reach the file within kFlushPeriod or kFlushBytes, whichever comes first.
+  // An error (the disk full) is the file's name and why; the recording is over then, and close() only
+  // closes the file.
   virtual Status write(const ChannelMessage& message) = 0;
   virtual Status close() = 0;  // DataEnd, the summary and the footer
   virtual std::uint64_t messages() const = 0;
@@ -37,6 +44,9 @@ class McapReader {
   // of a cut file); an error for a record that breaks the format.
   virtual Result<std::optional<ChannelMessage>> next() = 0;
   virtual bool truncated() const = 0;  // the file ended without its footer
+  // Whether a Channel record read so far names `channel` (a channels.hpp id, matched by topic): open()
+  // reads the records before the first message, where a recording of ours has all of them.
+  virtual bool hasChannel(std::uint16_t channel) const = 0;
 };
 
 }  // namespace pursuit::view
