@@ -10,6 +10,8 @@ add_library(pursuit_app
   src/view_command.cpp
   src/view_faces.cpp
   src/replay_command.cpp
+  src/replay_pacing.cpp
+  src/replay_recording.cpp
   src/progress.cpp
   src/report_command.cpp
   src/report_runs.cpp

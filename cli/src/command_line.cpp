@@ -334,20 +334,48 @@ CLI::App* addViewCommand(CLI::App& app, ViewArgs& view) {
                      "Print the map, then one line per world state (the default when stdout is no terminal)");
   view_cmd->add_flag("--once", view.once, "Exit as soon as the map has arrived");
   view_cmd->add_option("--timeout", view.timeout_s, "Give up (exit 1) after this many seconds (0: never)");
+  view_cmd->add_option("--record", view.record,
+                       "Also record every topic and the derived channels to this MCAP file (as `pursuit "
+                       "record`), closed when the view ends");
   addNetworkOptions(view_cmd, view.network);
   addSecureOption(view_cmd, view.secure);
   view_cmd->footer(
       "The lines end with the run (exit 0; 1 when the world refused it). The terminal and --serve stay "
       "until q or Ctrl-C and follow the next run on the domain: exit 0 when the run they showed was over, "
-      "130 when stopped before. q quits the terminal view.");
+      "130 when stopped before. q quits the terminal view. With --record, a file that cannot be written "
+      "makes the exit 1.");
   return view_cmd;
+}
+
+// `record`: a running domain recorded to MCAP, without a face.
+CLI::App* addRecordCommand(CLI::App& app, ViewArgs& record) {
+  CLI::App* cmd = app.add_subcommand(
+      "record",
+      "Record a running domain to an MCAP file: every topic of the run (CDR, with the IDL as its omgidl "
+      "schema) and the derived channels /viz/grid, /viz/scene, /viz/events, /viz/metrics");
+  addDomainOption(cmd, record.domain);
+  cmd->add_option("--out", record.record, "The MCAP file to write (replaced if it exists)")->required();
+  cmd->add_option("--timeout", record.timeout_s, "Give up (exit 1) after this many seconds (0: never)");
+  addNetworkOptions(cmd, record.network);
+  addSecureOption(cmd, record.secure);
+  cmd->footer(
+      "Start it before the run: it follows the first run's world and ends when that run is over (exit 0; 1 "
+      "when the world refused it). SIGINT/SIGTERM end the file properly too (exit 0 if the run was over, "
+      "130 before). A file cut short (SIGKILL, a full disk) reads to its last complete record. Exit 1: the "
+      "file could not be written (the message names it and why), or --timeout; 2: bad arguments or a file "
+      "that cannot be created. Play it with `pursuit replay FILE.mcap`, or open it in Foxglove or "
+      "Lichtblick.");
+  return cmd;
 }
 
 // `replay`: a finished run shown again.
 CLI::App* addReplayCommand(CLI::App& app, ReplayArgs& replay) {
   CLI::App* cmd = app.add_subcommand(
-      "replay", "Show a finished run (its trace.jsonl and results.json) as `view` shows a live one");
-  cmd->add_option("--run", replay.run, "The run folder (pursuit sim, world or launch --out)")->required();
+      "replay",
+      "Show a finished run (its trace.jsonl and results.json) or a recording (pursuit record's MCAP file) "
+      "as `view` shows a live one");
+  cmd->add_option("recording", replay.recording, "An MCAP file of `pursuit record` or `view --record`");
+  cmd->add_option("--run", replay.run, "The run folder (pursuit sim, world or launch --out)");
   addServeOption(cmd, replay.serve);
   cmd->add_option("--speed", replay.speed, "Ticks a second, in tens (1: 10 ticks/s)")
       ->check(CLI::Range(0.01, 1000.0));
@@ -356,8 +384,10 @@ CLI::App* addReplayCommand(CLI::App& app, ReplayArgs& replay) {
   cmd->add_flag("--paused", replay.paused, "Start paused: step with the page's controls or the n key");
   cmd->footer(
       "Keys in the terminal, buttons on the page: space pause/play, n step, + and - speed, q quit. Lines "
-      "end with the run (exit 0); the terminal and --serve stay until q or Ctrl-C. Exit 2: the folder has "
-      "no trace.jsonl or results.json, or they are not pursuit's.");
+      "end with the run (exit 0); the terminal and --serve stay until q or Ctrl-C. A recording plays a "
+      "tick per world state; a cut one plays to its last complete record, with a warning. Exit 2: neither "
+      "or both of --run and FILE.mcap, the folder has no trace.jsonl or results.json, or they are not "
+      "pursuit's, or the file is not MCAP or has no pursuit/world/map channel.");
   return cmd;
 }
 

@@ -36,5 +36,6 @@ CLI::App* addAgentCommand(CLI::App& app, AgentArgs& agent);
 CLI::App* addLaunchCommand(CLI::App& app, LaunchArgs& launch, std::string& restart);  // restart: --restart
 CLI::App* addViewCommand(CLI::App& app, ViewArgs& view);
 CLI::App* addReplayCommand(CLI::App& app, ReplayArgs& replay);
+CLI::App* addRecordCommand(CLI::App& app, ViewArgs& record);  // a faceless view with --record
 
 }  // namespace pursuit::cli

@@ -84,6 +84,9 @@ int main(int argc, char** argv) {
   pursuit::cli::LaunchArgs launch;
   pursuit::cli::ViewArgs view;
   pursuit::cli::ReplayArgs replay;
+  pursuit::cli::ViewArgs record;
+  record.faceless = true;
+  record.command = "record";
   CLI::App* sim_cmd = pursuit::cli::addSimCommand(app, sim);
   CLI::App* report_cmd = pursuit::cli::addReportCommand(app, report);
   CLI::App* solve_cmd = pursuit::cli::addSolveCommand(app, solve);
@@ -92,6 +95,7 @@ int main(int argc, char** argv) {
   CLI::App* launch_cmd = pursuit::cli::addLaunchCommand(app, launch, restart);
   CLI::App* view_cmd = pursuit::cli::addViewCommand(app, view);
   CLI::App* replay_cmd = pursuit::cli::addReplayCommand(app, replay);
+  CLI::App* record_cmd = pursuit::cli::addRecordCommand(app, record);
 
   try {
     app.parse(argc, argv);
@@ -111,6 +115,7 @@ int main(int argc, char** argv) {
   if (*agent_cmd) return pursuit::cli::runAgent(agent);
   if (*view_cmd) return pursuit::cli::runView(view);
   if (*replay_cmd) return pursuit::cli::runReplay(replay);
+  if (*record_cmd) return pursuit::cli::runView(record);
   if (*launch_cmd) return runLaunchCommand(launch, restart, log_level);
   return kUsageError;
 }

@@ -2,25 +2,21 @@
 // (view_faces.hpp), at a pace the page's controls and the terminal's keys set.
 #include <algorithm>
 #include <cstdio>
-#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <thread>
 
 #include "pursuit/cli/process_commands.hpp"
 #include "pursuit/runtime/results.hpp"
 #include "pursuit/runtime/trace.hpp"
+#include "replay_pacing.hpp"
 #include "view_faces.hpp"
 
 namespace pursuit::cli {
 
 namespace {
-
-constexpr double kTicksPerSecond = 10;  // at --speed 1
 
 // The run folder read back: its settings and grid, epochs and losses, and every tick of its trace.
 struct ReplayedRun {
@@ -123,55 +119,6 @@ protocol::WorldStateMsg stateOf(const ReplayedRun& r, std::size_t k) {
   return st;
 }
 
-// The page's controls, from the server's thread to the replay's.
-class Controls {
- public:
-  void push(const std::string& text) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (pending_.size() < 64) pending_.push_back(text);
-  }
-  std::deque<std::string> take() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return std::exchange(pending_, {});
-  }
-
- private:
-  std::mutex mutex_;
-  std::deque<std::string> pending_;
-};
-
-// The replay's pace: playing or paused, the speed, and the steps asked for.
-struct Pace {
-  bool playing = true;
-  double speed = 1;
-  int steps = 0;
-
-  void apply(view::Key key) {
-    if (key == view::Key::kPause) playing = !playing;
-    if (key == view::Key::kStep) ++steps, playing = false;
-    if (key == view::Key::kFaster) speed = std::min(speed * 2, 1000.0);
-    if (key == view::Key::kSlower) speed = std::max(speed / 2, 0.01);
-  }
-  void apply(const std::string& text) {  // {"op":"pause"|"play"|"step"|"speed","value":X}
-    const auto j = nlohmann::json::parse(text, nullptr, false);
-    if (!j.is_object() || !j.contains("op") || !j["op"].is_string()) return;
-    const std::string op = j["op"];
-    if (op == "pause") playing = false;
-    if (op == "play") playing = true;
-    if (op == "step") ++steps, playing = false;
-    if (op == "speed" && j.contains("value") && j["value"].is_number())
-      speed = std::clamp(j["value"].get<double>(), 0.01, 1000.0);
-  }
-  std::string text() const {
-    char rate[32];
-    std::snprintf(rate, sizeof rate, "%g", kTicksPerSecond * speed);
-    return (playing ? "playing, " : "paused, ") + std::string(rate) + " ticks/s";
-  }
-  std::chrono::nanoseconds period() const {
-    return std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / (kTicksPerSecond * speed)));
-  }
-};
-
 void feedEpoch(const ReplayedRun& r, std::size_t k, ViewFaces& faces) {
   const runtime::TraceTick& t = r.ticks[k];
   if (k > 0 && r.ticks[k - 1].task_epoch == t.task_epoch) return;
@@ -183,43 +130,38 @@ void feedEpoch(const ReplayedRun& r, std::size_t k, ViewFaces& faces) {
                             : std::optional<double>(static_cast<double>(e.agreement_us) / 1e3));
 }
 
-// Plays every tick, then the run's end; then, for a long-lived face, waits for q or a signal.
-int play(const ReplayedRun& r, ViewFaces& faces, Pace pace, Controls& controls, bool long_lived) {
-  faces.map(mapOf(r.run));
-  std::size_t k = 0;
-  auto next = view::Clock::now();
-  while (!stopRequested()) {
-    const view::Key key = faces.poll();
-    if (key == view::Key::kQuit) return 0;
-    pace.apply(key);
-    for (const auto& text : controls.take()) pace.apply(text);
-    faces.playback(pace.text());
-    const auto now = view::Clock::now();
-    const bool due = k <= r.ticks.size() && ((pace.playing && now >= next) || pace.steps > 0);
-    if (due && k < r.ticks.size()) {
-      feedEpoch(r, k, faces);
-      faces.replayedTick(stateOf(r, k), r.ticks[k].omega);
-      ++k;
-    } else if (due) {
-      protocol::WorldStateMsg end = stateOf(r, r.ticks.size() - 1);
-      end.phase = protocol::Phase::kRunOver;
-      end.captured.clear();
-      faces.state(end, now);
-      ++k;
-      if (!long_lived) return 0;
-    }
-    if (due) {
-      pace.steps = std::max(0, pace.steps - 1);
-      next = std::max(next + pace.period(), now - pace.period());
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(pace.playing && pace.speed > 50 ? 0 : 5));
+// The ticks of a run folder's trace, then the run's end (the trace has no line for it).
+class TraceSource final : public ReplaySource {
+ public:
+  explicit TraceSource(const ReplayedRun& r) : r_(r) {}
+  void begin(ViewFaces& faces) override { faces.map(mapOf(r_.run)); }
+  bool tick(ViewFaces& faces) override {
+    if (k_ == r_.ticks.size()) return false;
+    feedEpoch(r_, k_, faces);
+    faces.replayedTick(stateOf(r_, k_), r_.ticks[k_].omega);
+    ++k_;
+    return true;
   }
-  return faces.status() == view::RunStatus::kOver ? 0 : 130;
-}
+  void end(ViewFaces& faces) override {
+    protocol::WorldStateMsg last = stateOf(r_, r_.ticks.size() - 1);
+    last.phase = protocol::Phase::kRunOver;
+    last.captured.clear();
+    faces.state(last, view::Clock::now());
+  }
+
+ private:
+  const ReplayedRun& r_;
+  std::size_t k_ = 0;
+};
 
 }  // namespace
 
 int runReplay(const ReplayArgs& args) {
+  if (args.run.empty() == args.recording.empty()) {
+    std::cerr << "pursuit replay: give either --run DIR (a run folder) or FILE.mcap (a recording)\n";
+    return kUsageError;
+  }
+  if (!args.recording.empty()) return runReplayRecording(args);
   auto run = readRunFolder(args.run);
   if (!run) {
     std::cerr << "pursuit replay: " << run.error().message << "\n";
@@ -238,8 +180,9 @@ int runReplay(const ReplayArgs& args) {
   Pace pace;
   pace.playing = !args.paused;
   pace.speed = args.speed;
+  TraceSource source(run.value());
   const int code =
-      play(run.value(), *faces.value(), pace, controls, faces.value()->serving() || face == Face::kTerminal);
+      play(source, *faces.value(), pace, controls, faces.value()->serving() || face == Face::kTerminal);
   faces.value().reset();
   return code;
 }

@@ -111,7 +111,7 @@ class ViewFollower {
 
 // Why the view ends with nothing more to show, on stderr.
 void sayNothingCame(const ViewArgs& args, bool have_map) {
-  std::cerr << "pursuit view: "
+  std::cerr << "pursuit " << args.command << ": "
             << (have_map ? "timeout" : "no map received on domain " + std::to_string(args.domain))
             << " after " << args.timeout_s << " s"
             << (have_map              ? ""
@@ -152,7 +152,7 @@ int follow(const ViewArgs& args, Face face, dds::Bus& bus, ViewFaces& faces) {
     if (!d) continue;
     if (auto code = view.take(*d)) return *code;
     if (auto error = faces.recordError()) {
-      std::cerr << "pursuit view: " << error->message << "\n";
+      std::cerr << "pursuit " << args.command << ": " << error->message << "\n";
       return 1;
     }
   }
@@ -164,18 +164,30 @@ int follow(const ViewArgs& args, Face face, dds::Bus& bus, ViewFaces& faces) {
   return 1;
 }
 
+// The recording closed (its summary and footer); a file that could not be finished makes the exit 1.
+int closeRecording(const ViewArgs& args, ViewFaces& faces, int code) {
+  if (args.record.empty() || faces.recordError()) return code;
+  if (Status closed = faces.closeRecording(); !closed) {
+    std::cerr << "pursuit " << args.command << ": " << closed.error().message << "\n";
+    return 1;
+  }
+  std::cerr << "pursuit " << args.command << ": recorded to " << args.record << "\n";
+  return code;
+}
+
 }  // namespace
 
 int runView(const ViewArgs& args) {
-  auto network = resolveNetworkOrSay(args.network, "view");
+  const char* command = args.command.c_str();
+  auto network = resolveNetworkOrSay(args.network, command);
   if (!network) return kUsageError;
-  auto security = securityOrSay(args.secure, "view", "view");
+  auto security = securityOrSay(args.secure, "view", command);
   if (!security) return kUsageError;
-  const Face face = defaultFace(args.lines);
-  FaceOptions face_options{face, args.serve, false, {}, {}};
+  const Face face = args.faceless ? Face::kNone : defaultFace(args.lines);
+  FaceOptions face_options{face, args.serve, false, {}, args.record};
   auto faces = ViewFaces::open(view::SourceKind::kDds, "domain " + std::to_string(args.domain), face_options);
   if (!faces) {
-    std::cerr << "pursuit view: " << faces.error().message << "\n";
+    std::cerr << "pursuit " << command << ": " << faces.error().message << "\n";
     return kUsageError;
   }
   if (auto url = faces.value()->url())
@@ -184,10 +196,11 @@ int runView(const ViewArgs& args) {
   auto bus = openObserver(args, *network, *security, faces.value()->wantsChannels());
   if (!bus) {
     faces.value().reset();
-    std::cerr << "pursuit view: " << bus.error().message << "\n";
+    std::cerr << "pursuit " << command << ": " << bus.error().message << "\n";
     return 1;
   }
-  const int code = follow(args, face, *bus.value(), *faces.value());
+  int code = follow(args, face, *bus.value(), *faces.value());
+  code = closeRecording(args, *faces.value(), code);
   faces.value().reset();  // the terminal back before the last words
   return code;
 }

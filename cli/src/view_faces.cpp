@@ -200,6 +200,13 @@ void ViewFaces::emit(const protocol::Message& sample) {
   }
 }
 
+Status ViewFaces::closeRecording() {
+  if (!recorder_) return {};
+  Status closed = recorder_->close();
+  recorder_.reset();
+  return closed;
+}
+
 void ViewFaces::reset() {
   model_.with([](view::RunModel& m) { m.reset(); });
   feed_.reset();

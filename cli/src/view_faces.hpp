@@ -57,6 +57,8 @@ class ViewFaces {
   void reset();  // a new run follows: the faces forget this one
   // Why the recording stopped (its file could not be written), once; the view then ends non-zero.
   std::optional<Error> recordError() const { return record_error_; }
+  // Ends the recording (its summary and footer); the error names the file. Nothing without one.
+  Status closeRecording();
   // Whether the channels are wanted (a Foxglove client may subscribe, or a recording): the view reads
   // every topic then.
   bool wantsChannels() const { return server_ != nullptr || recorder_ != nullptr; }

@@ -190,13 +190,13 @@ class FileWriter final : public McapWriter {
                                           groups[g].second));
       endRecord(out, at);
     }
-    const std::size_t footer = beginRecord(out, kFooter);
+    out.push_back(static_cast<char>(kFooter));  // its length first: the CRC covers it
+    put(out, std::uint64_t{8 + 8 + 4});
     put(out, summary_start);
     put(out, static_cast<std::uint64_t>(offset_ + summary_end));  // summary_offset_start
     // From the summary's start through summary_offset_start: everything but the crc field itself.
     const std::size_t summary_in_out = summary_start - offset_;
     put(out, crc32(0, std::string_view(out).substr(summary_in_out)));
-    endRecord(out, footer);
     out.append(kMagic);
     return out;
   }

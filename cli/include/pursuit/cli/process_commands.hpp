@@ -120,7 +120,10 @@ struct ViewArgs {
   std::string
       secure;         // --secure DIR (scripts/make-certs.sh): DDS Security with its certificates; empty: none
   std::string serve;  // --serve [HOST:]PORT: the page over HTTP; empty: none
-  bool lines = false;  // --lines: one line per state even on a terminal
+  bool lines = false;            // --lines: one line per state even on a terminal
+  std::string record;            // --record FILE.mcap (`record --out`): every channel recorded; empty: none
+  bool faceless = false;         // `pursuit record`: no face, only the recording
+  std::string command = "view";  // the name its messages begin with: view or record
 };
 
 // The DDS Security files of `identity` in `--secure dir` (none when `dir` is empty), or nullopt after
@@ -133,17 +136,20 @@ std::optional<dds::NetworkConfig> resolveNetworkOrSay(const dds::NetworkOptions&
                                                       const char* command);
 
 int runWorld(const WorldArgs& args);
-// `pursuit replay --run DIR`: a finished run through the faces of `view`.
+// `pursuit replay --run DIR` or `pursuit replay FILE.mcap`: a finished run or a recording through the faces
+// of `view`.
 struct ReplayArgs {
-  std::string run;      // the run folder: trace.jsonl and results.json
-  std::string serve;    // --serve [HOST:]PORT
-  double speed = 1;     // × 10 ticks a second
-  bool lines = false;   // --lines
-  bool paused = false;  // --paused: start paused (step with the page's controls or the keys)
+  std::string run;        // the run folder: trace.jsonl and results.json
+  std::string recording;  // or an MCAP recording of `pursuit record`
+  std::string serve;      // --serve [HOST:]PORT
+  double speed = 1;       // × 10 ticks a second
+  bool lines = false;     // --lines
+  bool paused = false;    // --paused: start paused (step with the page's controls or the keys)
 };
 
 int runView(const ViewArgs& args);
 int runReplay(const ReplayArgs& args);
+int runReplayRecording(const ReplayArgs& args);  // args.recording
 int runAgent(const AgentArgs& args);
 int runLaunch(const LaunchArgs& args);
 
