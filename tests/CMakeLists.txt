@@ -216,6 +216,17 @@ if(PURSUIT_OTHER_EXE)
   set_tests_properties(dds.view_serve_other_vendor PROPERTIES LABELS integration TIMEOUT 330 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 endif()
 
+# `record` on a launch run (view/record.sh): the file read by Foxglove's MCAP and omgidl libraries
+# (browser/mcap_check.js), every tick against the trace, `replay FILE.mcap`, and a recording killed -9
+# mid-run read to its last complete record. The other vendor's run recorded by this vendor's recorder.
+add_test(NAME dds.record COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view/record.sh --exe $<TARGET_FILE:pursuit>)
+set_tests_properties(dds.record PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+if(PURSUIT_OTHER_EXE)
+  add_test(NAME dds.record_other_vendor COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view/record.sh
+           --exe $<TARGET_FILE:pursuit> --other ${PURSUIT_OTHER_EXE})
+  set_tests_properties(dds.record_other_vendor PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endif()
+
 # A hostile participant on the run's domain: every kind of bad message, refused, the digests unchanged.
 add_executable(pursuit_inject integration/inject_main.cpp)
 target_link_libraries(pursuit_inject PRIVATE pursuit::dds)

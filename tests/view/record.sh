@@ -1,0 +1,94 @@
+#!/usr/bin/env bash
+# `pursuit record` on a 2-episode `launch` run in a private network namespace (tests/integration/harness.sh),
+# started before the run: it ends with the run (exit 0) and its file, read by Foxglove's own libraries
+# (tests/browser/mcap_check.js: McapIndexedReader and McapStreamReader, the omgidl schema it carries), has
+# the 11 channels with their schemas, and a world state for every tick of trace.jsonl, each equal to the
+# trace's line (tests/view/state_poll.py); `replay FILE.mcap --lines` shows every tick. Then a recording
+# killed with SIGKILL mid-run (a paced run, so that it is mid-run) is read to its last complete record,
+# every state in it equal to the trace, and replays to its end with a warning.
+# usage: record.sh --exe PURSUIT [--other OTHER_PURSUIT (the world and agents from it)]
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+exe="" other=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --exe) exe="$2"; shift 2 ;;
+    --other) other="$2"; shift 2 ;;
+    *) echo "record.sh: unknown argument $1" >&2; exit 2 ;;
+  esac
+done
+runner="${other:-$exe}"
+script=record.sh case_name=${other:+record_other_vendor} limit=240
+case_name=${case_name:-record}
+work="$(mktemp -d /tmp/pursuit-record.XXXXXX)" ns="pursuit-record-$$-$RANDOM" fail_log="$work/record.err"
+# shellcheck source=../integration/harness.sh
+source "$root/tests/integration/harness.sh"
+node_modules="$root/tests/browser/node_modules"
+[ -d "$node_modules/@mcap/core" ] || fail "tests/browser has no node_modules (run.sh test runs npm ci there)"
+mcap_check() { NODE_PATH="$node_modules" node "$root/tests/browser/mcap_check.js" "$@"; }
+
+# The recorder is up once its file has the header, the schemas and the channels (the flusher's first write).
+recording_started() { [ -s "$1" ]; }
+
+# record_run NAME [launch options...]: `record` started, then the run; the recorder's pid in $recorder.
+start_recorder() {
+  ( on "$exe" record --domain 14 --out "$work/$1.mcap" --timeout 200 > "$work/$1.rec.out" 2> "$work/$1.rec.err" ) &
+  recorder=$!
+  wait_until 10 recording_started "$work/$1.mcap" || fail "record wrote nothing to $1.mcap within 10 s"
+}
+launch_run() {
+  local name="$1"; shift
+  local status=0
+  ( on "$runner" --log-level warn launch --scenario "$root/scenarios/paper.yaml" --episodes 2 --domain 14 \
+      --out "$work/$name" --timeout 200 "$@" > "$work/$name.launch.out" 2> "$work/$name.launch.err" ) || status=$?
+  [ "$status" -eq 0 ] || { fail_log="$work/$name.launch.err"; fail "launch exited $status"; }
+}
+
+# 1. A whole run, unpaced: the recorder reads every state (the world waits for every agent's intent each
+# tick, so the recorder's reliable reader keeps up), and the file is complete.
+start_recorder full
+launch_run full
+rec_status=0
+wait "$recorder" || rec_status=$?
+fail_log="$work/full.rec.err"
+[ "$rec_status" -eq 0 ] || fail "record exited $rec_status after the run, not 0"
+check "record ended with the run: $(tail -n 1 "$work/full.rec.err")"
+mcap_check --file "$work/full.mcap" --states "$work/full.states.jsonl" || fail "the recording (mcap_check.js)"
+ticks=$(wc -l < "$work/full/trace.jsonl")
+python3 "$here/state_poll.py" compare "$work/full.states.jsonl" "$work/full/trace.jsonl" --min "$ticks" \
+  --groups previous || fail "the recorded states are not the trace's"
+check "every one of the trace's $ticks ticks recorded, each equal to its line"
+"$exe" replay "$work/full.mcap" --lines --speed 1000 > "$work/replay.out" 2> "$work/replay.err" ||
+  fail "replay of the recording exited $?"
+python3 - "$work/replay.out" "$work/full/trace.jsonl" <<'PY' || fail "replay FILE.mcap --lines"
+import json, re, sys
+shown = {tuple(map(int, m.groups())) for m in re.finditer(r"^episode (\d+) tick (\d+) ", open(sys.argv[1]).read(), re.M)}
+trace = {(t["episode"], t["tick"]) for t in map(json.loads, open(sys.argv[2]))}
+if not trace <= shown:
+    sys.exit(f"replay did not show {len(trace - shown)} of the trace's ticks, e.g. {sorted(trace - shown)[:3]}")
+print(f"  ok: replay FILE.mcap --lines showed all {len(trace)} ticks of the trace")
+PY
+
+# 2. Killed mid-run: a run paced at 25 ms a tick (about 6 s), the recorder killed -9 once its file holds a
+# few flushes of states; the run goes on to its end, for its trace.
+start_recorder cut
+( on "$runner" --log-level warn launch --scenario "$root/scenarios/paper.yaml" --episodes 2 --domain 14 \
+    --out "$work/cut" --timeout 200 --min-tick-ms 25 > "$work/cut.launch.out" 2> "$work/cut.launch.err" ) &
+run=$!
+grown() { [ "$(stat -c %s "$work/cut.mcap")" -gt 150000 ]; }
+wait_until 60 grown || fail "the recording never grew past 150 kB"
+kill -9 "$recorder"
+wait "$recorder" 2>/dev/null || true
+run_status=0
+wait "$run" || run_status=$?
+[ "$run_status" -eq 0 ] || { fail_log="$work/cut.launch.err"; fail "the paced launch exited $run_status"; }
+check "record killed -9 mid-run at $(stat -c %s "$work/cut.mcap") bytes"
+mcap_check --cut --file "$work/cut.mcap" --states "$work/cut.states.jsonl" || fail "the cut recording (mcap_check.js --cut)"
+python3 "$here/state_poll.py" compare "$work/cut.states.jsonl" "$work/cut/trace.jsonl" --min 10 \
+  --groups previous || fail "the cut recording's states are not the trace's"
+"$exe" replay "$work/cut.mcap" --lines --speed 1000 > "$work/cut.replay.out" 2> "$work/cut.replay.err" ||
+  fail "replay of the cut recording exited $?"
+grep -q "cut short" "$work/cut.replay.err" || fail "replay of the cut recording gave no warning"
+check "the cut recording replays to its end: $(grep -c '^episode' "$work/cut.replay.out") states, $(cat "$work/cut.replay.err")"
+echo "record.sh: passed"
