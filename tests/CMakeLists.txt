@@ -120,7 +120,14 @@ pursuit_unit_test(cli_tests
   cli/progress_test.cpp
 )
 # The view: its model of the run, the frames of the page, and its HTTP/WebSocket server on real sockets.
-pursuit_unit_test(view_tests view/run_model_test.cpp view/web_server_test.cpp)
+pursuit_unit_test(view_tests view/run_model_test.cpp view/web_server_test.cpp view/cdr_test.cpp
+                  view/cdr_vendor_test.cpp view/mcap_test.cpp ${PROJECT_SOURCE_DIR}/dds/${PURSUIT_DDS}/convert.cpp)
+# cdr_vendor_test: our CDR against the vendor's generated type support, through the backend's converters.
+target_include_directories(view_tests PRIVATE ${PROJECT_SOURCE_DIR}/dds/${PURSUIT_DDS})
+target_link_libraries(view_tests PRIVATE pursuit_idl)
+if(PURSUIT_DDS STREQUAL "fastdds")
+  target_compile_definitions(view_tests PRIVATE PURSUIT_CDR_VENDOR_FASTDDS)
+endif()
 # The terminal face (view/src/terminal*.cpp) under tmux (view/terminal.sh): terminal_demo draws a synthetic
 # run; the panel, the grid, resizes down to a tiny terminal, letters without colours, the keys, exit 0 on q;
 # `pursuit replay` on the terminal and its lines on a pipe.
@@ -207,6 +214,17 @@ if(PURSUIT_OTHER_EXE)
   add_test(NAME dds.view_serve_other_vendor COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view/serve.sh
            --exe $<TARGET_FILE:pursuit> --other ${PURSUIT_OTHER_EXE} --artifacts ${CMAKE_CURRENT_BINARY_DIR}/view_serve_other_vendor)
   set_tests_properties(dds.view_serve_other_vendor PROPERTIES LABELS integration TIMEOUT 330 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endif()
+
+# `record` on a launch run (view/record.sh): the file read by Foxglove's MCAP and omgidl libraries
+# (browser/mcap_check.js), every tick against the trace, `replay FILE.mcap`, and a recording killed -9
+# mid-run read to its last complete record. The other vendor's run recorded by this vendor's recorder.
+add_test(NAME dds.record COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view/record.sh --exe $<TARGET_FILE:pursuit>)
+set_tests_properties(dds.record PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+if(PURSUIT_OTHER_EXE)
+  add_test(NAME dds.record_other_vendor COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view/record.sh
+           --exe $<TARGET_FILE:pursuit> --other ${PURSUIT_OTHER_EXE})
+  set_tests_properties(dds.record_other_vendor PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 endif()
 
 # A hostile participant on the run's domain: every kind of bad message, refused, the digests unchanged.
