@@ -4,6 +4,8 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <thread>
+#include <vector>
 
 #include "pursuit/cli/process_commands.hpp"
 #include "pursuit/dds/dds_bus.hpp"
@@ -138,6 +140,12 @@ Result<std::unique_ptr<dds::Bus>> openObserver(const ViewArgs& args, const dds::
   return dds::makeDdsBus(options);
 }
 
+// The samples are taken in batches, the loop woken at most once per kBatchPeriod: an observer woken for
+// every sample (11 intents a tick at 1,200 ticks/s, with a recording) costs the run it watches more than
+// the samples do. The vendors' listeners queue them meanwhile (dds/src/inbox.hpp), so nothing is lost; 10 ms
+// is less than any face shows (a page's frame is 16 ms apart, the terminal redraws every 40 ms).
+constexpr auto kBatchPeriod = std::chrono::milliseconds(10);
+
 // Until the view ends: the exit code.
 int follow(const ViewArgs& args, Face face, dds::Bus& bus, ViewFaces& faces) {
   const auto deadline =
@@ -145,16 +153,21 @@ int follow(const ViewArgs& args, Face face, dds::Bus& bus, ViewFaces& faces) {
   const bool long_lived = faces.serving() || face == Face::kTerminal;
   ViewFollower view(args, faces, long_lived);
   const auto step = std::chrono::milliseconds(face == Face::kTerminal ? 40 : 100);
+  std::vector<dds::Delivery> batch;
   while (!stopRequested() && dds::Clock::now() < deadline) {
     if (faces.poll() == view::Key::kQuit) return 0;
     const auto wait = faces.statePending() ? ViewFaces::kFramePeriod : step;
-    auto d = bus.receive(std::min(deadline, dds::Clock::now() + wait));
-    if (!d) continue;
-    if (auto code = view.take(*d)) return *code;
-    if (auto error = faces.recordError()) {
-      std::cerr << "pursuit " << args.command << ": " << error->message << "\n";
-      return 1;
+    batch.clear();
+    bus.receiveAll(std::min(deadline, dds::Clock::now() + wait), batch);
+    const auto woke = dds::Clock::now();
+    for (const dds::Delivery& d : batch) {
+      if (auto code = view.take(d)) return *code;
+      if (auto error = faces.recordError()) {
+        std::cerr << "pursuit " << args.command << ": " << error->message << "\n";
+        return 1;
+      }
     }
+    if (!batch.empty()) std::this_thread::sleep_until(std::min(deadline, woke + kBatchPeriod));
   }
   // A long-lived face stopped after the run it showed was over: it did what it was asked.
   const bool shown = long_lived && faces.status() == view::RunStatus::kOver;
