@@ -14,6 +14,8 @@ add_library(pursuit_view
   src/web_endpoint.cpp
   src/web_http.cpp
   src/web_socket.cpp
+  src/web_foxglove.cpp
+  src/web_foxglove_protocol.cpp
   src/terminal.cpp
   src/terminal_layout.cpp
   src/terminal_grid.cpp
@@ -22,12 +24,16 @@ add_library(pursuit_view
   src/channels.cpp
   src/viz_schemas.cpp
   src/viz.cpp
+  src/viz_json.cpp
   src/cdr.cpp
   src/mcap_writer.cpp
 )
 add_library(pursuit::view ALIAS pursuit_view)
 pursuit_embed_file(pursuit_view ${CMAKE_CURRENT_SOURCE_DIR}/web/index.html pursuit::view pageHtml)
 pursuit_embed_file(pursuit_view ${PROJECT_SOURCE_DIR}/idl/pursuit.idl pursuit::view idlText)
+# The DDS vendor built in, for the Foxglove serverInfo's metadata (only that file differs between trees).
+set_source_files_properties(src/web_foxglove_protocol.cpp PROPERTIES
+                            COMPILE_DEFINITIONS PURSUIT_VENDOR="${PURSUIT_DDS}")
 target_include_directories(pursuit_view PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(pursuit_view SYSTEM PRIVATE ${Boost_INCLUDE_DIRS} ${CURSES_INCLUDE_DIRS})
 target_link_libraries(pursuit_view PUBLIC pursuit::core pursuit::protocol pursuit::runtime

@@ -3,9 +3,13 @@
 // frame per turn of the io loop, so the writes a frame starts finish before the next frame is queued behind
 // them: only a connection that really falls behind fills its queue. The inbox is bounded too (kInboxFrames):
 // if the io thread itself falls that far behind, what it holds is dropped and every connection is resynced.
+// The Foxglove messages take the same way through an inbox of their own (kInboxMessages, whose overflow is
+// told to every Foxglove connection as messages lost); each channel's latest is latched on the feeding
+// thread, so that a subscription begins with it even when nobody was connected to be sent it.
 #include "pursuit/view/web_server.hpp"
 
 #include <sys/socket.h>
+#include <unistd.h>
 
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/post.hpp>
@@ -28,12 +32,16 @@ namespace {
 using namespace std::chrono_literals;
 
 constexpr std::size_t kInboxFrames = 4 * WebServer::kQueueFrames;
+constexpr std::size_t kInboxMessages = 64 * WebServer::kQueueFrames;
 constexpr auto kAcceptRetry = 100ms;  // after a failed accept (out of descriptors, say)
 constexpr auto kStopGrace = 1s;       // for the sessions to end once closed; then the io loop is stopped
 
 class Server final : public WebServer {
  public:
-  Server(std::string page, Hooks hooks) : core_(std::move(page), std::move(hooks)) {}
+  Server(std::string page, Hooks hooks) : core_(std::move(page), std::move(hooks)) {
+    core_.session_id = std::to_string(nowNs()) + "-" + std::to_string(::getpid());
+    core_.latched.resize(channels().size() + 1);
+  }
   ~Server() override;
 
   Status listen(const Endpoint& at);
@@ -44,13 +52,14 @@ class Server final : public WebServer {
   void publish(std::string frame) override;
   std::size_t connections() const override { return core_.connections.load(); }
   std::uint64_t resyncs() const override { return core_.resyncs.load(); }
-  void publishMessage(const ChannelMessage&) override {}  // placeholder: the Foxglove protocol follows
-  std::size_t foxgloveClients() const override { return 0; }
+  void publishMessage(const ChannelMessage& message) override;
+  std::size_t foxgloveClients() const override { return core_.foxglove_clients.load(); }
 
  private:
   void accept();
   void onAccept(beast::error_code error, tcp::socket socket);
   void drainOne();
+  void drainMessage();
   void shutdown();
 
   Core core_;  // outlives the io context, whose destruction may end sessions
@@ -64,6 +73,12 @@ class Server final : public WebServer {
   std::deque<Frame> inbox_;        // guarded by inbox_mutex_
   bool drain_posted_ = false;      // guarded by inbox_mutex_: a drainOne() is queued on the io thread
   bool inbox_overflowed_ = false;  // guarded by inbox_mutex_: frames were dropped; resync everyone
+
+  // The Foxglove inbox, guarded by core_.latched_mutex (with the latched messages it numbers).
+  std::deque<Message> messages_;
+  std::uint64_t next_seq_ = 0;
+  bool message_drain_posted_ = false;
+  std::uint64_t messages_lost_ = 0;  // dropped since the last drain: told to every Foxglove connection
 
   std::thread thread_;
   std::future<void> stopped_;  // ready when the io loop has returned
@@ -194,6 +209,50 @@ void Server::drainOne() {
   if (frame)
     for (auto* subscriber : core_.subscribers) subscriber->send(frame);
   if (more) net::post(io_, [this] { drainOne(); });
+}
+
+// On the feeding thread: latched, and queued for the io thread only when a Foxglove client is open (one
+// that connects later begins with the latched message).
+void Server::publishMessage(const ChannelMessage& message) {
+  if (message.channel >= core_.latched.size()) return;
+  auto stamped = std::make_shared<Stamped>();
+  stamped->channel = message.channel;
+  stamped->log_time_ns = message.log_time_ns;
+  stamped->data = message.data;
+  bool post = false;
+  {
+    std::lock_guard lock(core_.latched_mutex);
+    stamped->seq = ++next_seq_;
+    core_.latched[message.channel] = stamped;
+    if (core_.foxglove_clients.load() == 0) return;
+    if (messages_.size() >= kInboxMessages) {
+      messages_lost_ += messages_.size();
+      messages_.clear();
+    }
+    messages_.push_back(std::move(stamped));
+    post = !std::exchange(message_drain_posted_, true);
+  }
+  if (post) net::post(io_, [this] { drainMessage(); });
+}
+
+void Server::drainMessage() {
+  Message message;
+  std::uint64_t lost = 0;
+  bool more = false;
+  {
+    std::lock_guard lock(core_.latched_mutex);
+    lost = std::exchange(messages_lost_, 0);
+    if (!messages_.empty()) {
+      message = std::move(messages_.front());
+      messages_.pop_front();
+    }
+    more = message_drain_posted_ = !messages_.empty();
+  }
+  if (lost > 0)
+    for (auto* sink : core_.foxglove) sink->lost(lost);
+  if (message)
+    for (auto* sink : core_.foxglove) sink->deliver(message);
+  if (more) net::post(io_, [this] { drainMessage(); });
 }
 
 }  // namespace

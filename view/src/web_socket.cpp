@@ -3,7 +3,8 @@
 // and the connection is sent a fresh snapshot instead (counted in Core::resyncs); frames that arrive while
 // that snapshot is still to be taken are covered by it and dropped. A text message of at most
 // kControlBytes goes to hooks.control; a longer one, or a binary one, closes the connection as a policy
-// violation.
+// violation. The handshake's answer is decided here: a request that offers a Foxglove subprotocol is
+// answered with it and served by web_foxglove.cpp instead.
 #include <boost/asio/steady_timer.hpp>
 #include <boost/beast/core/bind_handler.hpp>
 #include <boost/beast/core/buffers_to_string.hpp>
@@ -11,6 +12,8 @@
 #include <boost/beast/websocket.hpp>
 #include <chrono>
 #include <deque>
+#include <optional>
+#include <string_view>
 
 #include "web_core.hpp"
 
@@ -34,10 +37,36 @@ websocket::stream_base::timeout timeouts() {
   return timeout;
 }
 
+// The Foxglove subprotocols this server speaks: the SDK's name, and the one Lichtblick and older Foxglove
+// releases know. The same protocol under both names.
+constexpr std::string_view kFoxgloveSubprotocols[] = {"foxglove.sdk.v1", "foxglove.websocket.v1"};
+
+// The first subprotocol the request offers (every Sec-WebSocket-Protocol field, comma-separated lists)
+// that is one of kFoxgloveSubprotocols; nullopt when it offers none of them.
+std::optional<std::string> foxgloveSubprotocol(const Request& request) {
+  const auto trim = [](std::string_view text) {
+    const auto first = text.find_first_not_of(" \t");
+    if (first == std::string_view::npos) return std::string_view{};
+    return text.substr(first, text.find_last_not_of(" \t") - first + 1);
+  };
+  for (auto it = request.find(http::field::sec_websocket_protocol);
+       it != request.end() && it->name() == http::field::sec_websocket_protocol; ++it) {
+    std::string_view list(it->value().data(), it->value().size());
+    while (!list.empty()) {
+      const auto comma = list.find(',');
+      const std::string_view offered = trim(list.substr(0, comma));
+      for (std::string_view known : kFoxgloveSubprotocols)
+        if (offered == known) return std::string(known);
+      list = comma == std::string_view::npos ? std::string_view{} : list.substr(comma + 1);
+    }
+  }
+  return std::nullopt;
+}
+
 class WebSocketSession final : public Session, public Subscriber {
  public:
-  WebSocketSession(Core& core, beast::tcp_stream stream)
-      : Session(core), ws_(std::move(stream)), refuse_deadline_(ws_.get_executor()) {}
+  WebSocketSession(Core& core, websocket::stream<beast::tcp_stream> ws)
+      : Session(core), ws_(std::move(ws)), refuse_deadline_(ws_.get_executor()) {}
   ~WebSocketSession() override { unsubscribe(); }
 
   void accept(Request request);
@@ -65,13 +94,9 @@ class WebSocketSession final : public Session, public Subscriber {
   bool closing_ = false;     // no more writes or reads
 };
 
-// The handshake's answer. A later change chooses a subprotocol here, from those the request offers
-// (Sec-WebSocket-Protocol), by setting that field in the response; for now none is chosen.
+// The handshake's answer for the page: no subprotocol (acceptWebSocket chose none).
 void WebSocketSession::accept(Request request) {
   track();
-  ws_.set_option(timeouts());
-  ws_.set_option(websocket::stream_base::decorator(
-      [](websocket::response_type& response) { response.set(http::field::server, "pursuit"); }));
   ws_.read_message_max(0);  // no limit of Beast's own: read() closes past kControlBytes itself
   ws_.auto_fragment(false);
   ws_.text(true);
@@ -177,8 +202,23 @@ void WebSocketSession::unsubscribe() {
 
 }  // namespace
 
+void configureWebSocket(websocket::stream<beast::tcp_stream>& ws, std::string subprotocol) {
+  ws.set_option(timeouts());
+  ws.set_option(websocket::stream_base::decorator(
+      [subprotocol = std::move(subprotocol)](websocket::response_type& response) {
+        response.set(http::field::server, "pursuit");
+        if (!subprotocol.empty()) response.set(http::field::sec_websocket_protocol, subprotocol);
+      }));
+}
+
 void acceptWebSocket(Core& core, beast::tcp_stream stream, Request request) {
-  std::make_shared<WebSocketSession>(core, std::move(stream))->accept(std::move(request));
+  websocket::stream<beast::tcp_stream> ws(std::move(stream));
+  if (auto subprotocol = foxgloveSubprotocol(request)) {
+    configureWebSocket(ws, std::move(*subprotocol));
+    return acceptFoxglove(core, std::move(ws), std::move(request));
+  }
+  configureWebSocket(ws, {});
+  std::make_shared<WebSocketSession>(core, std::move(ws))->accept(std::move(request));
 }
 
 }  // namespace pursuit::view::web
