@@ -120,7 +120,14 @@ pursuit_unit_test(cli_tests
   cli/progress_test.cpp
 )
 # The view: its model of the run, the frames of the page, and its HTTP/WebSocket server on real sockets.
-pursuit_unit_test(view_tests view/run_model_test.cpp view/web_server_test.cpp)
+pursuit_unit_test(view_tests view/run_model_test.cpp view/web_server_test.cpp view/cdr_test.cpp
+                  view/cdr_vendor_test.cpp ${PROJECT_SOURCE_DIR}/dds/${PURSUIT_DDS}/convert.cpp)
+# cdr_vendor_test: our CDR against the vendor's generated type support, through the backend's converters.
+target_include_directories(view_tests PRIVATE ${PROJECT_SOURCE_DIR}/dds/${PURSUIT_DDS})
+target_link_libraries(view_tests PRIVATE pursuit_idl)
+if(PURSUIT_DDS STREQUAL "fastdds")
+  target_compile_definitions(view_tests PRIVATE PURSUIT_CDR_VENDOR_FASTDDS)
+endif()
 # The terminal face (view/src/terminal*.cpp) under tmux (view/terminal.sh): terminal_demo draws a synthetic
 # run; the panel, the grid, resizes down to a tiny terminal, letters without colours, the keys, exit 0 on q;
 # `pursuit replay` on the terminal and its lines on a pipe.
