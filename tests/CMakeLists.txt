@@ -121,7 +121,10 @@ pursuit_unit_test(cli_tests
 )
 # The view: its model of the run, the frames of the page, and its HTTP/WebSocket server on real sockets.
 pursuit_unit_test(view_tests view/run_model_test.cpp view/web_server_test.cpp view/cdr_test.cpp
-                  view/cdr_vendor_test.cpp ${PROJECT_SOURCE_DIR}/dds/${PURSUIT_DDS}/convert.cpp)
+                  view/cdr_vendor_test.cpp ${PROJECT_SOURCE_DIR}/dds/${PURSUIT_DDS}/convert.cpp
+                  view/web_foxglove_test.cpp view/viz_test.cpp)
+# web_foxglove_test, viz_test: the Foxglove protocol's and the derived channels' JSON, read back.
+target_link_libraries(view_tests PRIVATE nlohmann_json::nlohmann_json)
 # cdr_vendor_test: our CDR against the vendor's generated type support, through the backend's converters.
 target_include_directories(view_tests PRIVATE ${PROJECT_SOURCE_DIR}/dds/${PURSUIT_DDS})
 target_link_libraries(view_tests PRIVATE pursuit_idl)

@@ -2,12 +2,13 @@
 // foxglove.websocket.v1): serverInfo and advertise first, then the client's subscriptions, each begun with
 // its channel's latest message (latched: a client that comes late still gets the map) and continued with
 // every newer one as a binary Message Data frame. One write at a time, from a queue bounded in messages and
-// bytes: a client that does not read loses messages (counted; told once in a status warning), never the
-// server's memory. Wrong speech is answered with a status error naming what was wrong, and the session
-// goes on; a binary message (this server has no clientPublish capability) or an oversize one is answered
-// so, then the connection is closed as a policy violation.
+// bytes: a client that does not read loses its oldest messages (counted; told once in a status warning),
+// never the server's memory. Wrong speech is answered with a status error naming what was wrong, and the
+// session goes on; a binary message (this server has no clientPublish capability) or an oversize one is
+// answered so, then the connection is closed as a policy violation.
 #include "web_foxglove.hpp"
 
+#include <algorithm>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/beast/core/bind_handler.hpp>
 #include <boost/beast/core/buffers_to_string.hpp>
@@ -168,10 +169,18 @@ void FoxgloveSession::deliver(const Message& message) {
 
 void FoxgloveSession::lost(std::uint64_t count) { dropped(count); }
 
+// A full queue drops its oldest data frame for the new one: a client that falls behind still gets the
+// latest of every channel it reads, the run's end included.
 void FoxgloveSession::queueData(std::uint32_t subscription, const Message& message) {
   const std::size_t bytes = message->data.size();
-  if (queued_data_ >= kQueueMessages || (queued_data_ > 0 && queued_bytes_ + bytes > kQueueBytes))
-    return dropped(1);
+  while (queued_data_ > 0 && (queued_data_ >= kQueueMessages || queued_bytes_ + bytes > kQueueBytes)) {
+    const auto oldest =
+        std::find_if(queue_.begin(), queue_.end(), [](const Outgoing& o) { return o.message; });
+    queued_bytes_ -= oldest->message->data.size();
+    --queued_data_;
+    queue_.erase(oldest);
+    dropped(1);
+  }
   queue_.push_back({message, foxglove::dataHeader(subscription, message->log_time_ns), {}});
   ++queued_data_;
   queued_bytes_ += bytes;

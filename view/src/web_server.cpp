@@ -33,8 +33,9 @@ using namespace std::chrono_literals;
 
 constexpr std::size_t kInboxFrames = 4 * WebServer::kQueueFrames;
 constexpr std::size_t kInboxMessages = 64 * WebServer::kQueueFrames;
-constexpr auto kAcceptRetry = 100ms;  // after a failed accept (out of descriptors, say)
-constexpr auto kStopGrace = 1s;       // for the sessions to end once closed; then the io loop is stopped
+constexpr std::size_t kInboxBytes = 64 * 1024 * 1024;  // of the messages' data
+constexpr auto kAcceptRetry = 100ms;                   // after a failed accept (out of descriptors, say)
+constexpr auto kStopGrace = 1s;  // for the sessions to end once closed; then the io loop is stopped
 
 class Server final : public WebServer {
  public:
@@ -76,6 +77,7 @@ class Server final : public WebServer {
 
   // The Foxglove inbox, guarded by core_.latched_mutex (with the latched messages it numbers).
   std::deque<Message> messages_;
+  std::size_t messages_bytes_ = 0;
   std::uint64_t next_seq_ = 0;
   bool message_drain_posted_ = false;
   std::uint64_t messages_lost_ = 0;  // dropped since the last drain: told to every Foxglove connection
@@ -225,10 +227,12 @@ void Server::publishMessage(const ChannelMessage& message) {
     stamped->seq = ++next_seq_;
     core_.latched[message.channel] = stamped;
     if (core_.foxglove_clients.load() == 0) return;
-    if (messages_.size() >= kInboxMessages) {
+    if (messages_.size() >= kInboxMessages || messages_bytes_ + stamped->data.size() > kInboxBytes) {
       messages_lost_ += messages_.size();
       messages_.clear();
+      messages_bytes_ = 0;
     }
+    messages_bytes_ += stamped->data.size();
     messages_.push_back(std::move(stamped));
     post = !std::exchange(message_drain_posted_, true);
   }
@@ -245,6 +249,7 @@ void Server::drainMessage() {
     if (!messages_.empty()) {
       message = std::move(messages_.front());
       messages_.pop_front();
+      messages_bytes_ -= message->data.size();
     }
     more = message_drain_posted_ = !messages_.empty();
   }
