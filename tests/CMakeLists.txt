@@ -218,6 +218,16 @@ if(PURSUIT_OTHER_EXE)
            --exe $<TARGET_FILE:pursuit> --other ${PURSUIT_OTHER_EXE} --artifacts ${CMAKE_CURRENT_BINARY_DIR}/view_serve_other_vendor)
   set_tests_properties(dds.view_serve_other_vendor PROPERTIES LABELS integration TIMEOUT 330 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 endif()
+# `view --serve` to Foxglove clients (view/foxglove.sh, browser/foxglove_check.js): both subprotocols, the
+# schemas, the world states and grids against the trace, wrong speech answered, the latched channels of a late
+# client. The other vendor's run watched by this vendor's view.
+add_test(NAME dds.view_foxglove COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view/foxglove.sh --exe $<TARGET_FILE:pursuit>)
+set_tests_properties(dds.view_foxglove PROPERTIES LABELS integration TIMEOUT 330 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+if(PURSUIT_OTHER_EXE)
+  add_test(NAME dds.view_foxglove_other_vendor COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view/foxglove.sh
+           --exe $<TARGET_FILE:pursuit> --other ${PURSUIT_OTHER_EXE})
+  set_tests_properties(dds.view_foxglove_other_vendor PROPERTIES LABELS integration TIMEOUT 330 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endif()
 
 # A hostile participant on the run's domain: every kind of bad message, refused, the digests unchanged.
 add_executable(pursuit_inject integration/inject_main.cpp)
