@@ -31,27 +31,25 @@ std::string_view colorOf(const Pose& a) {
 // Which of two agents on one cell the grid shows: an evader over a pursuer in a group over a spare one.
 int rankOf(std::uint8_t cell) { return cell == kEvader ? 3 : cell == kGrouped ? 2 : cell == kSpare ? 1 : 0; }
 
-// {"pose":{...} of a primitive centred at (x, y, z), unrotated; the caller closes the object.
-void appendCentre(std::string& out, double x, double y, double z) {
+// {"pose":{...} of a primitive centred at (x, y) (multiples of 0.5: written as such, not by to_chars) at
+// height `z` (written), unrotated; the caller closes the object.
+void appendCentre(std::string& out, double x, double y, std::string_view z) {
   out += R"({"pose":{"position":{"x":)";
   appendNumber(out, x);
   out += R"(,"y":)";
   appendNumber(out, y);
   out += R"(,"z":)";
-  appendNumber(out, z);
+  out += z;
   out += "},";
   out += kIdentity;
 }
 
-void appendCube(std::string& out, double x, double y, double z, double sx, double sy, double sz,
+// A cube at (x, y, z) of `size` (written: "x":..,"y":..,"z":..) in `rgb` with `alpha`.
+void appendCube(std::string& out, double x, double y, std::string_view z, std::string_view size,
                 std::string_view rgb, std::string_view alpha) {
   appendCentre(out, x, y, z);
-  out += R"(,"size":{"x":)";
-  appendNumber(out, sx);
-  out += R"(,"y":)";
-  appendNumber(out, sy);
-  out += R"(,"z":)";
-  appendNumber(out, sz);
+  out += R"(,"size":{)";
+  out += size;
   out += R"(},"color":{"r":)";
   out += rgb;
   out += R"(,"a":)";
@@ -72,14 +70,16 @@ void appendAgents(std::string& out, const DrawnState& state, std::uint64_t ns) {
   bool first = true;
   for (const Pose& a : state.agents) {
     if (!std::exchange(first, false)) out += ',';
-    const double size = a.role == 1 ? 0.8 : 0.6;
-    appendCube(out, a.x + 0.5, a.y + 0.5, size / 2, size, size, size, colorOf(a), "1");
+    if (a.role == 1)
+      appendCube(out, a.x + 0.5, a.y + 0.5, "0.4", R"("x":0.8,"y":0.8,"z":0.8)", colorOf(a), "1");
+    else
+      appendCube(out, a.x + 0.5, a.y + 0.5, "0.3", R"("x":0.6,"y":0.6,"z":0.6)", colorOf(a), "1");
   }
   out += R"(],"texts":[)";
   first = true;
   for (const Pose& a : state.agents) {
     if (!std::exchange(first, false)) out += ',';
-    appendCentre(out, a.x + 0.5, a.y + 0.5, 1.2);
+    appendCentre(out, a.x + 0.5, a.y + 0.5, "1.2");
     out +=
         R"(,"billboard":true,"font_size":14,"scale_invariant":true,"color":{"r":1,"g":1,"b":1,"a":1},"text":")";
     out += a.role == 1 ? 'E' : 'P';
@@ -101,7 +101,7 @@ void appendSlots(std::string& out, const RunInfo& run, const DrawnState& state, 
       if (x < 0 || y < 0 || x >= run.width || y >= run.height) continue;
       if (run.cells[static_cast<std::size_t>(y) * run.width + x] != 0) continue;
       if (!std::exchange(first, false)) out += ',';
-      appendCube(out, x + 0.5, y + 0.5, 0.025, 0.9, 0.9, 0.05, colorOf(e), "0.35");
+      appendCube(out, x + 0.5, y + 0.5, "0.025", R"("x":0.9,"y":0.9,"z":0.05)", colorOf(e), "0.35");
     }
   }
   out += R"(],"texts":[])";
@@ -119,6 +119,14 @@ void appendInt(std::string& out, std::int64_t value) {
 void appendNumber(std::string& out, double value) {
   if (!std::isfinite(value)) {
     out += "null";
+    return;
+  }
+  const double twice = value * 2;
+  if (std::abs(twice) < 1e9 && twice == std::floor(twice)) {  // a cell's corner or centre: fast
+    const auto halves = static_cast<std::int64_t>(twice);
+    if (halves < 0 && halves % 2 != 0 && halves / 2 == 0) out += '-';  // -0.5
+    appendInt(out, halves / 2);
+    if (halves % 2 != 0) out += ".5";
     return;
   }
   char buffer[32];
@@ -213,7 +221,8 @@ std::string obstaclesEntity(const RunInfo& run, std::uint64_t ns) {
       int end = x;
       while (end < run.width && run.cells[row + end] != 0) ++end;
       if (!std::exchange(first, false)) out += ',';
-      appendCube(out, (x + end) / 2.0, y + 0.5, 0.5, end - x, 1, 1, kObstacleColor, "1");
+      const std::string size = R"("x":)" + std::to_string(end - x) + R"(,"y":1,"z":1)";
+      appendCube(out, (x + end) / 2.0, y + 0.5, "0.5", size, kObstacleColor, "1");
       x = end;
     }
   out += R"(],"texts":[])";
