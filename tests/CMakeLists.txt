@@ -121,7 +121,10 @@ pursuit_unit_test(cli_tests
 )
 # The view: its model of the run, the frames of the page, and its HTTP/WebSocket server on real sockets.
 pursuit_unit_test(view_tests view/run_model_test.cpp view/web_server_test.cpp view/cdr_test.cpp
-                  view/cdr_vendor_test.cpp view/mcap_test.cpp ${PROJECT_SOURCE_DIR}/dds/${PURSUIT_DDS}/convert.cpp)
+                  view/cdr_vendor_test.cpp view/mcap_test.cpp ${PROJECT_SOURCE_DIR}/dds/${PURSUIT_DDS}/convert.cpp
+                  view/web_foxglove_test.cpp view/viz_test.cpp)
+# web_foxglove_test, viz_test: the Foxglove protocol's and the derived channels' JSON, read back.
+target_link_libraries(view_tests PRIVATE nlohmann_json::nlohmann_json)
 # cdr_vendor_test: our CDR against the vendor's generated type support, through the backend's converters.
 target_include_directories(view_tests PRIVATE ${PROJECT_SOURCE_DIR}/dds/${PURSUIT_DDS})
 target_link_libraries(view_tests PRIVATE pursuit_idl)
@@ -214,6 +217,16 @@ if(PURSUIT_OTHER_EXE)
   add_test(NAME dds.view_serve_other_vendor COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view/serve.sh
            --exe $<TARGET_FILE:pursuit> --other ${PURSUIT_OTHER_EXE} --artifacts ${CMAKE_CURRENT_BINARY_DIR}/view_serve_other_vendor)
   set_tests_properties(dds.view_serve_other_vendor PROPERTIES LABELS integration TIMEOUT 330 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endif()
+# `view --serve` to Foxglove clients (view/foxglove.sh, browser/foxglove_check.js): both subprotocols, the
+# schemas, the world states and grids against the trace, wrong speech answered, the latched channels of a late
+# client. The other vendor's run watched by this vendor's view.
+add_test(NAME dds.view_foxglove COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view/foxglove.sh --exe $<TARGET_FILE:pursuit>)
+set_tests_properties(dds.view_foxglove PROPERTIES LABELS integration TIMEOUT 330 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+if(PURSUIT_OTHER_EXE)
+  add_test(NAME dds.view_foxglove_other_vendor COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view/foxglove.sh
+           --exe $<TARGET_FILE:pursuit> --other ${PURSUIT_OTHER_EXE})
+  set_tests_properties(dds.view_foxglove_other_vendor PROPERTIES LABELS integration TIMEOUT 330 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 endif()
 
 # `record` on a launch run (view/record.sh): the file read by Foxglove's MCAP and omgidl libraries
