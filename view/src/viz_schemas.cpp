@@ -28,9 +28,10 @@ std::string time(std::string_view title, std::string_view description) {
 std::string numbers(std::string_view title, std::string_view description, std::string_view names) {
   std::string properties, required;
   for (char name : names) {
-    const std::string key = std::string(1, name);
-    properties += (properties.empty() ? "" : ",") + ("\"" + key + R"(":{"type":"number"})");
-    required += (required.empty() ? "" : ",") + ("\"" + key + "\"");
+    if (!properties.empty()) properties += ',';
+    if (!required.empty()) required += ',';
+    properties.append("\"").append(1, name).append(R"(":{"type":"number"})");
+    required.append("\"").append(1, name).append("\"");
   }
   return R"({"title":")" + str(title) + R"(","description":")" + str(description) +
          R"(","type":"object","properties":{)" + properties + R"(},"required":[)" + required + "]}";
