@@ -70,14 +70,30 @@ if not trace <= shown:
 print(f"  ok: replay FILE.mcap --lines showed all {len(trace)} ticks of the trace")
 PY
 
-# 2. Killed mid-run: a run paced at 25 ms a tick (about 6 s), the recorder killed -9 once its file holds a
-# few flushes of states; the run goes on to its end, for its trace.
+# 2. Killed mid-run: a run paced at 25 ms a tick (about 6 s), the recorder killed -9 once its file holds 40
+# world states; the run goes on to its end, for its trace.
 start_recorder cut
 ( on "$runner" --log-level warn launch --scenario "$root/scenarios/paper.yaml" --episodes 2 --domain 14 \
     --out "$work/cut" --timeout 200 --min-tick-ms 25 > "$work/cut.launch.out" 2> "$work/cut.launch.err" ) &
 run=$!
-grown() { [ "$(stat -c %s "$work/cut.mcap")" -gt 150000 ]; }
-wait_until 60 grown || fail "the recording never grew past 150 kB"
+# The world states in the file so far: its Message records (opcode 5) of channel 2, up to a cut record.
+states_in() {
+  python3 - "$1" <<'PY'
+import struct, sys
+data = open(sys.argv[1], "rb").read()
+at, states = 8, 0
+while at + 9 <= len(data):
+    op, length = data[at], struct.unpack_from("<Q", data, at + 1)[0]
+    if at + 9 + length > len(data):
+        break
+    if op == 5 and struct.unpack_from("<H", data, at + 9)[0] == 2:
+        states += 1
+    at += 9 + length
+print(states)
+PY
+}
+grown() { [ "$(states_in "$work/cut.mcap")" -ge 40 ]; }
+wait_until 60 grown || fail "the recording never held 40 world states"
 kill -9 "$recorder"
 wait "$recorder" 2>/dev/null || true
 run_status=0
