@@ -319,7 +319,9 @@ CLI::App* addLaunchCommand(CLI::App& app, LaunchArgs& launch, std::string& resta
 void addServeOption(CLI::App* cmd, std::string& serve) {
   cmd->add_option("--serve", serve,
                   "Serve the page that follows the run at http://[HOST:]PORT/ (HOST 127.0.0.1 unless given: "
-                  "0.0.0.0 shares it with other machines; PORT 0: any free port), and /state.json");
+                  "0.0.0.0 shares it with other machines; PORT 0: any free port), /state.json, and the "
+                  "Foxglove WebSocket protocol at ws://[HOST:]PORT/ for Foxglove and Lichtblick (every topic "
+                  "and the derived channels /viz/grid, /viz/scene, /viz/events, /viz/metrics)");
 }
 
 // `view`: a running domain watched.
