@@ -12,6 +12,7 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <mutex>
 
 #include "../src/dds_backend.hpp"
 #include "checked_type.hpp"
@@ -21,6 +22,11 @@
 #include "tid_cache.hpp"
 #endif
 #include "pursuit/dds/qos.hpp"
+
+// fastddsgen -typeobject's registration of every type of idl/pursuit.idl with Fast DDS's TypeObjectFactory
+// (pursuitTypeObject.cxx). Declared here, not included: its header brings fastrtps/types at file scope,
+// which C++20 code of ours cannot include (cmake/PursuitIdl.cmake).
+void registerpursuitTypes();
 
 namespace pursuit::dds {
 using namespace protocol;  // NOLINT(google-build-using-namespace): the messages this backend carries
@@ -104,6 +110,15 @@ Status applyNetwork(const NetworkConfig& net, f::DomainParticipantQos& qos) {
     }
   if (!udp) return Error{"the Fast DDS profile has no UDPv4 transport, which --peers and --interface need"};
   return {};
+}
+
+// XTypes for tools that do not link our generated code (docs/inspect-dds.md): the type objects of every wire
+// type, registered once per process before the first endpoint (whose discovery data then carries them), and
+// the participant's type lookup service, which answers for them.
+void serveTypes(f::DomainParticipantQos& qos) {
+  static std::once_flag registered;
+  std::call_once(registered, [] { registerpursuitTypes(); });
+  qos.wire_protocol().builtin.typelookup_config.use_server = true;
 }
 
 // DDS Security (security.hpp) as Fast DDS names it: the builtin PKI-DH authentication, Access-Permissions
@@ -195,6 +210,7 @@ class FastDdsBus final : public detail::DdsBackend {
     }
     f::DomainParticipantQos qos = factory->get_default_participant_qos();
     qos.name(options.name.empty() ? "pursuit" : options.name);
+    serveTypes(qos);
     if (Status applied = applyNetwork(net, qos); !applied) return applied;
     applySecurity(options.security, qos);
     auto participant = fastdds::own(
@@ -255,6 +271,12 @@ class FastDdsBus final : public detail::DdsBackend {
     if (!options.writes.has(t) && !options.topics.has(t)) return {};
     const auto i = static_cast<std::size_t>(t);
     f::TypeSupport type(new fastdds::CheckedType<PubSub>());  // a malformed sample is dropped, not thrown
+    // The type object (PID_TYPE_OBJECTV1) in the endpoint's discovery data, not the XTypes 1.3 type
+    // information (PID_TYPE_INFORMATION): Cyclone DDS 0.10.2 cannot parse Fast DDS 2.9's and drops the whole
+    // endpoint, and Fast DDS would refuse Cyclone's writers whose type hashes are not its own
+    // (docs/decisions-types.md).
+    type->auto_fill_type_object(true);
+    type->auto_fill_type_information(false);
     if (Status registered = fastdds::check(type.register_type(participant_.get()),
                                            "Fast DDS refused to register type " + type.get_type_name());
         !registered)
