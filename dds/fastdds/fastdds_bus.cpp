@@ -4,6 +4,7 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/config.h>
+#include <fastrtps/types/TypeObjectFactory.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <spdlog/spdlog.h>
 
@@ -119,6 +120,22 @@ void serveTypes(f::DomainParticipantQos& qos) {
   static std::once_flag registered;
   std::call_once(registered, [] { registerpursuitTypes(); });
   qos.wire_protocol().builtin.typelookup_config.use_server = true;
+}
+
+// What the endpoints of `type` announce of it: its complete type identifier (PID_TYPE_IDV1), by which a tool
+// asks the type lookup service for the type objects. Neither the type object itself (PID_TYPE_OBJECTV1): a
+// Fast DDS 2.9 participant that does not know AgentPose crashes building WorldState's from it; nor XTypes 1.3
+// type information (PID_TYPE_INFORMATION): Cyclone DDS 0.10.2 cannot parse Fast DDS 2.9's and ignores the
+// endpoint (docs/decisions-types.md).
+void announceTypeIdentifier(f::TopicDataType& type) {
+  type.auto_fill_type_object(false);
+  type.auto_fill_type_information(false);
+  const auto* id =
+      eprosima::fastrtps::types::TypeObjectFactory::get_instance()->get_type_identifier(type.getName(), true);
+  if (id == nullptr) return;  // not one of idl/pursuit.idl's types: announced by name only
+  eprosima::fastdds::dds::TypeIdV1 announced;
+  announced.m_type_identifier = *id;
+  type.type_identifier(announced);
 }
 
 // DDS Security (security.hpp) as Fast DDS names it: the builtin PKI-DH authentication, Access-Permissions
@@ -271,12 +288,7 @@ class FastDdsBus final : public detail::DdsBackend {
     if (!options.writes.has(t) && !options.topics.has(t)) return {};
     const auto i = static_cast<std::size_t>(t);
     f::TypeSupport type(new fastdds::CheckedType<PubSub>());  // a malformed sample is dropped, not thrown
-    // The type object (PID_TYPE_OBJECTV1) in the endpoint's discovery data, not the XTypes 1.3 type
-    // information (PID_TYPE_INFORMATION): Cyclone DDS 0.10.2 cannot parse Fast DDS 2.9's and drops the whole
-    // endpoint, and Fast DDS would refuse Cyclone's writers whose type hashes are not its own
-    // (docs/decisions-types.md).
-    type->auto_fill_type_object(true);
-    type->auto_fill_type_information(false);
+    announceTypeIdentifier(*type);
     if (Status registered = fastdds::check(type.register_type(participant_.get()),
                                            "Fast DDS refused to register type " + type.get_type_name());
         !registered)
