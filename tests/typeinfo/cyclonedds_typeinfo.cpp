@@ -74,7 +74,10 @@ bool createReader(dds_entity_t participant, Topic& t) {
 // The end of the value that begins at `at` in Cyclone's print of a sample: a {sequence or struct}, a "string"
 // (printed as is: no quote inside) or a scalar.
 std::size_t valueEnd(const std::string& s, std::size_t at) {
-  if (at < s.size() && s[at] == '"') return s.find('"', at + 1) + 1;
+  if (at < s.size() && s[at] == '"') {
+    const std::size_t close = s.find('"', at + 1);
+    return close == std::string::npos ? s.size() : close + 1;  // a print cut short ends the value
+  }
   if (at < s.size() && s[at] == '{') {
     std::size_t i = at + 1;
     while (i < s.size() && s[i] != '}') {
@@ -106,10 +109,21 @@ std::string describe(const std::string& printed, const std::vector<std::string>&
   std::size_t field = 0;
   for (std::size_t i = 1; i < printed.size() && printed[i] != '}'; field++) {
     const std::size_t end = valueEnd(printed, i);
-    const std::string value =
-        printed[i] == '{' ? "[" + std::to_string(items(printed, i, end)) + "]" : printed.substr(i, end - i);
-    out += (field ? " " : "") + (field < members.size() ? members[field] : "?" + std::to_string(field)) +
-           "=" + value;
+    if (field > 0) out += ' ';
+    if (field < members.size()) {
+      out += members[field];
+    } else {  // more fields than the type object's members: numbered
+      out += '?';
+      out += std::to_string(field);
+    }
+    out += '=';
+    if (printed[i] == '{') {
+      out += '[';
+      out += std::to_string(items(printed, i, end));
+      out += ']';
+    } else {
+      out.append(printed, i, end - i);
+    }
     i = end < printed.size() && printed[end] == ',' ? end + 1 : end;
   }
   return out;
