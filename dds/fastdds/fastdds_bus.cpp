@@ -114,8 +114,8 @@ Status applyNetwork(const NetworkConfig& net, f::DomainParticipantQos& qos) {
 }
 
 // XTypes for tools that do not link our generated code (docs/inspect-dds.md): the type objects of every wire
-// type, registered once per process before the first endpoint (whose discovery data then carries them), and
-// the participant's type lookup service, which answers for them.
+// type, registered once per process before the first endpoint (announceTypeIdentifier reads them), and the
+// participant's type lookup service, which gives them to whoever asks by type identifier.
 void serveTypes(f::DomainParticipantQos& qos) {
   static std::once_flag registered;
   std::call_once(registered, [] { registerpursuitTypes(); });
@@ -125,7 +125,7 @@ void serveTypes(f::DomainParticipantQos& qos) {
 // What the endpoints of `type` announce of it: its complete type identifier (PID_TYPE_IDV1), by which a tool
 // asks the type lookup service for the type objects. Neither the type object itself (PID_TYPE_OBJECTV1): a
 // Fast DDS 2.9 participant that does not know AgentPose crashes building WorldState's from it; nor XTypes 1.3
-// type information (PID_TYPE_INFORMATION): Cyclone DDS 0.10.2 cannot parse Fast DDS 2.9's and ignores the
+// type information (PID_TYPE_INFORMATION): Cyclone DDS 0.10.2 cannot parse Fast DDS 2.9's and drops the
 // endpoint (docs/decisions-types.md).
 void announceTypeIdentifier(f::TopicDataType& type) {
   type.auto_fill_type_object(false);
