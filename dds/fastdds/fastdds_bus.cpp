@@ -4,6 +4,7 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/config.h>
+#include <fastrtps/types/TypeObjectFactory.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <spdlog/spdlog.h>
 
@@ -12,6 +13,7 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <mutex>
 
 #include "../src/dds_backend.hpp"
 #include "checked_type.hpp"
@@ -21,6 +23,11 @@
 #include "tid_cache.hpp"
 #endif
 #include "pursuit/dds/qos.hpp"
+
+// fastddsgen -typeobject's registration of every type of idl/pursuit.idl with Fast DDS's TypeObjectFactory
+// (pursuitTypeObject.cxx). Declared here, not included: its header brings fastrtps/types at file scope,
+// which C++20 code of ours cannot include (cmake/PursuitIdl.cmake).
+void registerpursuitTypes();
 
 namespace pursuit::dds {
 using namespace protocol;  // NOLINT(google-build-using-namespace): the messages this backend carries
@@ -104,6 +111,31 @@ Status applyNetwork(const NetworkConfig& net, f::DomainParticipantQos& qos) {
     }
   if (!udp) return Error{"the Fast DDS profile has no UDPv4 transport, which --peers and --interface need"};
   return {};
+}
+
+// XTypes for tools that do not link our generated code (docs/inspect-dds.md): the type objects of every wire
+// type, registered once per process before the first endpoint (announceTypeIdentifier reads them), and the
+// participant's type lookup service, which gives them to whoever asks by type identifier.
+void serveTypes(f::DomainParticipantQos& qos) {
+  static std::once_flag registered;
+  std::call_once(registered, [] { registerpursuitTypes(); });
+  qos.wire_protocol().builtin.typelookup_config.use_server = true;
+}
+
+// What the endpoints of `type` announce of it: its complete type identifier (PID_TYPE_IDV1), by which a tool
+// asks the type lookup service for the type objects. Neither the type object itself (PID_TYPE_OBJECTV1): a
+// Fast DDS 2.9 participant that does not know AgentPose crashes building WorldState's from it; nor XTypes 1.3
+// type information (PID_TYPE_INFORMATION): Cyclone DDS 0.10.2 cannot parse Fast DDS 2.9's and drops the
+// endpoint (docs/decisions-types.md).
+void announceTypeIdentifier(f::TopicDataType& type) {
+  type.auto_fill_type_object(false);
+  type.auto_fill_type_information(false);
+  const auto* id =
+      eprosima::fastrtps::types::TypeObjectFactory::get_instance()->get_type_identifier(type.getName(), true);
+  if (id == nullptr) return;  // not one of idl/pursuit.idl's types: announced by name only
+  eprosima::fastdds::dds::TypeIdV1 announced;
+  announced.m_type_identifier = *id;
+  type.type_identifier(announced);
 }
 
 // DDS Security (security.hpp) as Fast DDS names it: the builtin PKI-DH authentication, Access-Permissions
@@ -195,6 +227,7 @@ class FastDdsBus final : public detail::DdsBackend {
     }
     f::DomainParticipantQos qos = factory->get_default_participant_qos();
     qos.name(options.name.empty() ? "pursuit" : options.name);
+    serveTypes(qos);
     if (Status applied = applyNetwork(net, qos); !applied) return applied;
     applySecurity(options.security, qos);
     auto participant = fastdds::own(
@@ -255,6 +288,7 @@ class FastDdsBus final : public detail::DdsBackend {
     if (!options.writes.has(t) && !options.topics.has(t)) return {};
     const auto i = static_cast<std::size_t>(t);
     f::TypeSupport type(new fastdds::CheckedType<PubSub>());  // a malformed sample is dropped, not thrown
+    announceTypeIdentifier(*type);
     if (Status registered = fastdds::check(type.register_type(participant_.get()),
                                            "Fast DDS refused to register type " + type.get_type_name());
         !registered)
