@@ -354,7 +354,7 @@ set_tests_properties(docker.package_install PROPERTIES LABELS docker TIMEOUT 120
 add_test(NAME docs.readme_figures COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/readme_figures.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(docs.readme_figures PROPERTIES LABELS unit TIMEOUT 30)
 
-# Inspecting a run with the DDS tools users already have (docs/inspect-dds.md): type discovery from the wire
+# Inspecting a run with the DDS tools users already have (docs/inspect.md): type discovery from the wire
 # with each vendor's API (typeinfo/), the discovery data in a tshark capture (wireshark/).
 add_subdirectory(typeinfo)
 add_subdirectory(wireshark)

@@ -113,7 +113,7 @@ Status applyNetwork(const NetworkConfig& net, f::DomainParticipantQos& qos) {
   return {};
 }
 
-// XTypes for tools that do not link our generated code (docs/inspect-dds.md): the type objects of every wire
+// XTypes for tools that do not link our generated code (docs/inspect.md): the type objects of every wire
 // type, registered once per process before the first endpoint (announceTypeIdentifier reads them), and the
 // participant's type lookup service, which gives them to whoever asks by type identifier.
 void serveTypes(f::DomainParticipantQos& qos) {
@@ -126,7 +126,7 @@ void serveTypes(f::DomainParticipantQos& qos) {
 // asks the type lookup service for the type objects. Neither the type object itself (PID_TYPE_OBJECTV1): a
 // Fast DDS 2.9 participant that does not know AgentPose crashes building WorldState's from it; nor XTypes 1.3
 // type information (PID_TYPE_INFORMATION): Cyclone DDS 0.10.2 cannot parse Fast DDS 2.9's and drops the
-// endpoint (docs/decisions-types.md).
+// endpoint (docs/decisions.md, "Type information on the wire").
 void announceTypeIdentifier(f::TopicDataType& type) {
   type.auto_fill_type_object(false);
   type.auto_fill_type_information(false);

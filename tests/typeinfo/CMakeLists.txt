@@ -1,4 +1,4 @@
-# Type discovery from the wire (docs/inspect-dds.md): pursuit_typeinfo, built on this tree's vendor API and
+# Type discovery from the wire (docs/inspect.md): pursuit_typeinfo, built on this tree's vendor API and
 # linking none of our generated code, finds each of the 7 topics of a running `pursuit launch`, resolves its
 # type and decodes samples (run_typeinfo.sh checks them). The same-vendor case reads this tree's run with this
 # tree's program; the other-vendor case reads it with the other tree's program (Cyclone reading Fast DDS

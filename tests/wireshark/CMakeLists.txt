@@ -1,4 +1,4 @@
-# The run's discovery data in a tshark capture (capture_discovery.sh; docs/inspect-dds.md): every topic of
+# The run's discovery data in a tshark capture (capture_discovery.sh; docs/inspect.md): every topic of
 # idl/pursuit.idl with its type name, QoS and this vendor's type description, in a private network namespace.
 add_test(NAME dds.wireshark_discovery COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/capture_discovery.sh
          --exe $<TARGET_FILE:pursuit> --vendor ${PURSUIT_DDS})

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The run's discovery data as Wireshark sees it (docs/inspect-dds.md): tshark captures lo of a private network
+# The run's discovery data as Wireshark sees it (docs/inspect.md): tshark captures lo of a private network
 # namespace while `pursuit launch` plays two episodes over UDP only (Fast DDS: tests/integration/fastdds-udp.xml,
 # Cyclone DDS: config/cyclonedds/localhost.xml, through harness.sh's `on`), then the RTPS dissector's fields of
 # the SEDP publications must name every topic of idl/pursuit.idl with its type, with the topic's QoS, and the
