@@ -1,7 +1,7 @@
 """Asserts what pursuit_typeinfo (tests/typeinfo/*_typeinfo.cpp) reported of a `pursuit launch` on
 scenarios/paper.yaml: for a reader of the run's own vendor, every topic of idl/pursuit.idl seen with its type
 name, its members those of the IDL in their order and a sample with the scenario's values; across vendors,
-exactly what Fast DDS 2.9.1 and Cyclone DDS 0.10.2 give each other (docs/decisions.md, "Type information on the wire"): the type names
+exactly what Fast DDS 2.9.1 and Cyclone DDS 0.10.2 give each other (docs/decisions.md, 'Type information on the wire'): the type names
 and nothing more, with the reader's exit 1 naming each topic."""
 import argparse
 import re
@@ -97,7 +97,7 @@ def check_other_vendor(a, lines, err):
     """Fast DDS 2.9.1 and Cyclone DDS 0.10.2 read no type description of each other's: the type names only."""
     errors = []
     if a.status != 1:
-        errors.append(f"the reader exited {a.status}, not 1: what crosses vendors changed (docs/decisions.md, "Type information on the wire")")
+        errors.append(f"the reader exited {a.status}, not 1: what crosses vendors changed (docs/decisions.md, 'Type information on the wire')")
     for topic, struct in TOPICS.items():
         want_seen = f"type=pursuit::{struct} carried=nothing"
         if lines["seen"].get(topic) != want_seen:

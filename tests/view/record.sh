@@ -45,10 +45,12 @@ launch_run() {
   [ "$status" -eq 0 ] || { fail_log="$work/$name.launch.err"; fail "launch exited $status"; }
 }
 
-# 1. A whole run, unpaced: the recorder reads every state (the world waits for every agent's intent each
-# tick, so the recorder's reliable reader keeps up), and the file is complete.
+# 1. A whole run, paced at 10 ms a tick: the recorder reads every state, and the file is complete. The
+# world's state writer keeps the last sample only (DESIGN §7) and waits for no observer, so a recorder kept
+# off the CPU for longer than a tick of an unpaced run (0.8 ms) skips states, which this shared machine can
+# do; the pace leaves it 10 ms.
 start_recorder full
-launch_run full
+launch_run full --min-tick-ms 10
 rec_status=0
 wait "$recorder" || rec_status=$?
 fail_log="$work/full.rec.err"
