@@ -167,23 +167,8 @@ int runReplay(const ReplayArgs& args) {
     std::cerr << "pursuit replay: " << run.error().message << "\n";
     return kUsageError;
   }
-  Controls controls;
-  const Face face = defaultFace(args.lines);
-  FaceOptions options{
-      face, args.serve, true, [&controls](const std::string& text) { controls.push(text); }, {}};
-  auto faces = ViewFaces::open(view::SourceKind::kReplay, "run " + args.run, options);
-  if (!faces) {
-    std::cerr << "pursuit replay: " << faces.error().message << "\n";
-    return kUsageError;
-  }
-  if (auto url = faces.value()->url()) std::cerr << "pursuit replay: the page is at " << *url << std::endl;
-  Pace pace;
-  pace.playing = !args.paused;
-  pace.speed = args.speed;
   TraceSource source(run.value());
-  const int code =
-      play(source, *faces.value(), pace, controls, faces.value()->serving() || face == Face::kTerminal);
-  faces.value().reset();
+  const int code = replayThroughFaces(args, "run " + args.run, source);
   return code;
 }
 

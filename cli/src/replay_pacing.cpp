@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -72,6 +73,26 @@ int play(ReplaySource& source, ViewFaces& faces, Pace pace, Controls& controls, 
     std::this_thread::sleep_for(std::chrono::milliseconds(pace.playing && pace.speed > 50 ? 0 : 5));
   }
   return faces.status() == view::RunStatus::kOver ? 0 : 130;
+}
+
+int replayThroughFaces(const ReplayArgs& args, const std::string& where, ReplaySource& source) {
+  Controls controls;
+  const Face face = defaultFace(args.lines);
+  FaceOptions options{
+      face, args.serve, true, [&controls](const std::string& text) { controls.push(text); }, {}};
+  auto faces = ViewFaces::open(view::SourceKind::kReplay, where, options);
+  if (!faces) {
+    std::cerr << "pursuit replay: " << faces.error().message << "\n";
+    return kUsageError;
+  }
+  if (auto url = faces.value()->url()) std::cerr << "pursuit replay: the page is at " << *url << std::endl;
+  Pace pace;
+  pace.playing = !args.paused;
+  pace.speed = args.speed;
+  const int code =
+      play(source, *faces.value(), pace, controls, faces.value()->serving() || face == Face::kTerminal);
+  faces.value().reset();
+  return code;
 }
 
 }  // namespace pursuit::cli

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <string>
 
+#include "pursuit/cli/process_commands.hpp"
 #include "view_faces.hpp"
 
 namespace pursuit::cli {
@@ -51,5 +52,10 @@ class ReplaySource {
 
 // Plays every tick, then the run's end; then, for a long-lived face, waits for q or a signal. The exit code.
 int play(ReplaySource& source, ViewFaces& faces, Pace pace, Controls& controls, bool long_lived);
+
+// `replay` of either source: opens the faces of `args` (their controls, --serve, --paused, --speed), plays
+// `source` through them and closes them. `where` names the source on the faces ("run out/demo"). The exit
+// code; 2 when the faces cannot be opened (the message says why).
+int replayThroughFaces(const ReplayArgs& args, const std::string& where, ReplaySource& source);
 
 }  // namespace pursuit::cli

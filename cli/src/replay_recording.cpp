@@ -88,23 +88,8 @@ int runReplayRecording(const ReplayArgs& args) {
               << " channel (not a recording of pursuit record)\n";
     return kUsageError;
   }
-  Controls controls;
-  const Face face = defaultFace(args.lines);
-  FaceOptions options{
-      face, args.serve, true, [&controls](const std::string& text) { controls.push(text); }, {}};
-  auto faces = ViewFaces::open(view::SourceKind::kReplay, "recording " + args.recording, options);
-  if (!faces) {
-    std::cerr << "pursuit replay: " << faces.error().message << "\n";
-    return kUsageError;
-  }
-  if (auto url = faces.value()->url()) std::cerr << "pursuit replay: the page is at " << *url << std::endl;
-  Pace pace;
-  pace.playing = !args.paused;
-  pace.speed = args.speed;
   RecordingSource source(args.recording, *reader.value());
-  const int code =
-      play(source, *faces.value(), pace, controls, faces.value()->serving() || face == Face::kTerminal);
-  faces.value().reset();
+  const int code = replayThroughFaces(args, "recording " + args.recording, source);
   if (source.error()) {
     std::cerr << "pursuit replay: " << source.error()->message << "\n";
     return kUsageError;
