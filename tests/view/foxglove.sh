@@ -10,16 +10,8 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
-exe="" other=""
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --exe) exe="$2"; shift 2 ;;
-    --other) other="$2"; shift 2 ;;
-    *) echo "foxglove.sh: unknown argument $1" >&2; exit 2 ;;
-  esac
-done
-[ -n "$exe" ] || { echo "foxglove.sh: --exe PURSUIT is required" >&2; exit 2; }
-runner="${other:-$exe}"
+source "$here/script_args.sh"
+script_args foxglove.sh "exe other" "$@"
 script=foxglove.sh case_name=view_foxglove limit=300
 work="$(mktemp -d /tmp/pursuit-foxglove.XXXXXX)" ns="pursuit-fox-$$-$RANDOM" fail_log="$work/launch.err"
 # shellcheck source=../integration/harness.sh

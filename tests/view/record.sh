@@ -10,15 +10,8 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
-exe="" other=""
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --exe) exe="$2"; shift 2 ;;
-    --other) other="$2"; shift 2 ;;
-    *) echo "record.sh: unknown argument $1" >&2; exit 2 ;;
-  esac
-done
-runner="${other:-$exe}"
+source "$here/script_args.sh"
+script_args record.sh "exe other" "$@"
 script=record.sh case_name=${other:+record_other_vendor} limit=240
 case_name=${case_name:-record}
 work="$(mktemp -d /tmp/pursuit-record.XXXXXX)" ns="pursuit-record-$$-$RANDOM" fail_log="$work/record.err"

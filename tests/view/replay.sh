@@ -5,13 +5,8 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
-exe=""
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --exe) exe="$2"; shift 2 ;;
-    *) echo "replay.sh: unknown argument $1" >&2; exit 2 ;;
-  esac
-done
+source "$here/script_args.sh"
+script_args replay.sh "exe" "$@"
 work="$(mktemp -d /tmp/pursuit-replay.XXXXXX)"
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; rm -rf "$work"; }

@@ -9,17 +9,9 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
-exe="" other="" artifacts=""
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --exe) exe="$2"; shift 2 ;;
-    --other) other="$2"; shift 2 ;;
-    --artifacts) artifacts="$2"; shift 2 ;;
-    *) echo "serve.sh: unknown argument $1" >&2; exit 2 ;;
-  esac
-done
+source "$here/script_args.sh"
+script_args serve.sh "exe other artifacts" "$@"
 [ -n "$artifacts" ] || { echo "serve.sh: --artifacts DIR is required" >&2; exit 2; }
-runner="${other:-$exe}"
 script=serve.sh case_name=view_serve limit=300
 work="$(mktemp -d /tmp/pursuit-serve.XXXXXX)" ns="pursuit-serve-$$-$RANDOM" fail_log="$work/launch.err"
 # shellcheck source=../integration/harness.sh
