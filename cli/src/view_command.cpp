@@ -27,6 +27,8 @@ class ViewFollower {
   ViewFollower(const ViewArgs& args, ViewFaces& faces, bool long_lived)
       : args_(args), faces_(faces), long_lived_(long_lived) {}
   bool haveMap() const { return have_map_; }
+  // World states of the run never received: ticks missing between two states of one episode.
+  std::uint64_t skipped() const { return skipped_; }
 
   // One delivery; an exit code when it ends the view.
   std::optional<int> take(const dds::Delivery& d) {
@@ -59,6 +61,7 @@ class ViewFollower {
     world_ = world;
     have_map_ = over_ = false;
     agents_.clear();
+    last_.reset();
   }
   std::optional<int> takeAgentSample(const dds::Delivery& d, view::Clock::time_point at) {
     if (!have_map_ || agents_.count(protocol::keyOf(d.message)) == 0) return std::nullopt;
@@ -90,6 +93,9 @@ class ViewFollower {
     return code;
   }
   std::optional<int> onState(const protocol::WorldStateMsg& st, view::Clock::time_point at) {
+    if (last_ && last_->first == st.episode && st.tick > last_->second + 1)
+      skipped_ += st.tick - last_->second - 1;
+    last_ = std::pair{st.episode, st.tick};
     faces_.state(st, at);
     agents_.clear();
     for (const auto& a : st.agents) agents_.insert(a.agent_id);
@@ -106,8 +112,10 @@ class ViewFollower {
   const bool long_lived_;
   std::optional<dds::Sender> world_;
   bool have_map_ = false, over_ = false;
-  std::set<std::uint32_t> agents_;                             // on the grid in the world's latest state
-  std::map<dds::Sender, protocol::WorldStateMsg> before_map_;  // each writer's latest state before the map
+  std::set<std::uint32_t> agents_;                               // on the grid in the world's latest state
+  std::map<dds::Sender, protocol::WorldStateMsg> before_map_;    // each writer's latest state before the map
+  std::optional<std::pair<std::uint32_t, std::uint32_t>> last_;  // (episode, tick) of the latest state
+  std::uint64_t skipped_ = 0;
   runtime::RefusalLog refusals_{"view"};
 };
 
@@ -147,11 +155,10 @@ Result<std::unique_ptr<dds::Bus>> openObserver(const ViewArgs& args, const dds::
 constexpr auto kBatchPeriod = std::chrono::milliseconds(10);
 
 // Until the view ends: the exit code.
-int follow(const ViewArgs& args, Face face, dds::Bus& bus, ViewFaces& faces) {
+int followWith(const ViewArgs& args, Face face, dds::Bus& bus, ViewFaces& faces, ViewFollower& view) {
   const auto deadline =
       dds::Clock::now() + std::chrono::seconds(args.timeout_s == 0 ? 1u << 30 : args.timeout_s);
   const bool long_lived = faces.serving() || face == Face::kTerminal;
-  ViewFollower view(args, faces, long_lived);
   const auto step = std::chrono::milliseconds(face == Face::kTerminal ? 40 : 100);
   std::vector<dds::Delivery> batch;
   while (!stopRequested() && dds::Clock::now() < deadline) {
@@ -175,6 +182,19 @@ int follow(const ViewArgs& args, Face face, dds::Bus& bus, ViewFaces& faces) {
   if (shown) return 0;
   sayNothingCame(args, view.haveMap());
   return 1;
+}
+
+// followWith, and a recording told which states it lacks: the world's state writer keeps one sample and
+// waits for no observer, so an observer kept off the CPU longer than a tick skips states.
+int follow(const ViewArgs& args, Face face, dds::Bus& bus, ViewFaces& faces) {
+  ViewFollower view(args, faces, faces.serving() || face == Face::kTerminal);
+  const int code = followWith(args, face, bus, faces, view);
+  if (!args.record.empty() && view.skipped() > 0)
+    std::cerr << "pursuit " << args.command << ": " << view.skipped()
+              << " world states of the run never reached this process and are not in " << args.record
+              << " (the world keeps only its latest state for readers; a run paced with --min-tick-ms is "
+                 "recorded whole)\n";
+  return code;
 }
 
 // The recording closed (its summary and footer); a file that could not be finished makes the exit 1.

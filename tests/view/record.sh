@@ -102,4 +102,42 @@ python3 "$here/state_poll.py" compare "$work/cut.states.jsonl" "$work/cut/trace.
   fail "replay of the cut recording exited $?"
 grep -q "cut short" "$work/cut.replay.err" || fail "replay of the cut recording gave no warning"
 check "the cut recording replays to its end: $(grep -c '^episode' "$work/cut.replay.out") states, $(cat "$work/cut.replay.err")"
+# 3. A recorder stopped (SIGSTOP) while ticks of a paced run go by misses their states: when the run is over it
+# says how many states are not in its file, and the file is still whole.
+start_recorder gap
+( on "$runner" --log-level warn launch --scenario "$root/scenarios/paper.yaml" --episodes 2 --domain 14 \
+    --out "$work/gap" --timeout 200 --min-tick-ms 10 > "$work/gap.launch.out" 2> "$work/gap.launch.err" ) &
+run=$!
+some_states() { [ "$(states_in "$work/gap.mcap")" -ge 10 ]; }
+wait_until 60 some_states || fail "the recording never held 10 world states"
+kill -STOP "$recorder"
+traced() { cat "$work/gap/trace.jsonl.tmp" "$work/gap/trace.jsonl" 2> /dev/null | wc -l; }
+ticks_passed() { [ "$(traced)" -ge 60 ]; }
+wait_until 60 ticks_passed || { kill -CONT "$recorder"; fail "the paced run never passed 60 ticks"; }
+kill -CONT "$recorder"
+rec_status=0
+wait "$recorder" || rec_status=$?
+fail_log="$work/gap.rec.err"
+[ "$rec_status" -eq 0 ] || fail "record exited $rec_status after a stop, not 0"
+run_status=0
+wait "$run" || run_status=$?
+[ "$run_status" -eq 0 ] || { fail_log="$work/gap.launch.err"; fail "the paced launch exited $run_status"; }
+mcap_check --file "$work/gap.mcap" --states "$work/gap.states.jsonl" > /dev/null || fail "the gapped recording (mcap_check.js)"
+# Whether the stop costs states is the vendor's (Fast DDS drops what its one-sample history replaced; Cyclone
+# keeps a sample until every reliable reader has it): the states missing from the file and what the
+# recorder said must agree.
+said="$(python3 - "$work/gap.states.jsonl" "$work/gap/trace.jsonl" "$work/gap.rec.err" <<'PY'
+import json, re, sys
+got = {(s["episode"], s["tick"]) for s in map(json.loads, open(sys.argv[1]))}
+trace = {(t["episode"], t["tick"]) for t in map(json.loads, open(sys.argv[2]))}
+said = re.search(r"(\d+) world states of the run never reached", open(sys.argv[3]).read())
+missing = len(trace - got)
+if (missing > 0) != (said is not None):
+    sys.exit(f"{missing} states are missing from the file, but the recorder said: {said.group(0) if said else 'nothing'}")
+if said and int(said.group(1)) > missing:
+    sys.exit(f"the recorder said {said.group(1)} states were missed, the file lacks {missing}")
+print(f"{missing} of {len(trace)} states missed" + (f", and it said {said.group(1)}" if said else ""))
+PY
+)" || fail "what a stopped recorder said: $said"
+check "a recorder stopped mid-run: $said"
 echo "record.sh: passed"
