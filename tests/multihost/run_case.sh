@@ -117,7 +117,10 @@ case "$case" in
     sed 's/max_ticks: 1000/max_ticks: 150/' "$scenario" > "$work/paper150.yaml"
     grep -q "max_ticks: 150" "$work/paper150.yaml" || { echo "run_case.sh: cannot shorten $scenario" >&2; exit 1; }
     scenario="$work/paper150.yaml" episodes=1
-    net=(--interface eth0) ;;
+    # The case asks that no sample is lost for good; the world's 2 s intent deadline is a liveness policy,
+    # and at 30 % loss on a loaded 2-core machine a repair that is itself lost twice can outlast it (the
+    # intent then counts as stay, the world says so, and the digest leaves sim's): 10 s here.
+    net=(--interface eth0) world_net_extra=(--intent-timeout-ms 10000) ;;
   partition)  # the world (and the evaders) on host 1 reach both sides; a paced world (12.5 ticks/s, 60-tick
     # episodes) keeps the partition short (DDS's own participant leases stay whole) and leaves time to look
     sed 's/max_ticks: 1000/max_ticks: 60/' "$scenario" > "$work/paper60.yaml"
