@@ -248,8 +248,10 @@ target_link_libraries(pursuit_inject PRIVATE pursuit::dds)
 pursuit_dds_test(dds.hostile_messages --episodes 8 --inject $<TARGET_FILE:pursuit_inject> --flood 100000)
 if(PURSUIT_OTHER_EXE)  # a stranger of the other vendor: its type support writes what this one's refuses to
   get_filename_component(other_build "${PURSUIT_OTHER_EXE}" DIRECTORY)
+  # Paced (at least 8 s): a participant of the other vendor may be discovered only at the world's next
+  # announcement, after a 1 s run is over.
   pursuit_dds_test(dds.hostile_messages_other_vendor --episodes 8 --inject ${other_build}/../tests/pursuit_inject
-                   --flood 100000)
+                   --flood 100000 --min-tick-ms 10)
 endif()
 
 # DDS Security (docs/security.md; integration/secure.sh, certificates made at test time by

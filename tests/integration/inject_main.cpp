@@ -125,6 +125,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   auto& b = *bus.value();
+  std::cerr << "pursuit_inject: on domain " << domain << std::endl;  // run_dds.sh starts the run after this
   const auto end = d::Clock::now() + std::chrono::seconds(seconds);
   Counts c;
   std::uint64_t states = 0;

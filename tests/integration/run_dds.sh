@@ -3,7 +3,7 @@
 # network namespace (only its own loopback: nothing leaves it, and both vendors discover each other there),
 # compared digest by digest with `pursuit sim` on the same scenario, seed and episodes.
 #
-# usage: run_dds.sh --exe PURSUIT [--other OTHER_PURSUIT] [--episodes N] [--spawn random] [--name NAME]
+# usage: run_dds.sh --exe PURSUIT [--other OTHER_PURSUIT] [--episodes N] [--spawn random] [--name NAME] [--min-tick-ms MS]
 #   --other: run the odd pursuers and the evaders from OTHER (a build against the other DDS vendor).
 #   --inject INJECT [--flood N]: a hostile participant (pursuit_inject) on the run's domain, which also
 #     writes N bad world states at once; the run must refuse everything, log a line a second at most per
@@ -12,7 +12,7 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
-exe="" other="" inject="" flood=0 episodes=2 spawn=scenario name=run
+exe="" other="" inject="" flood=0 episodes=2 spawn=scenario name=run min_tick_ms=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --exe) exe="$2"; shift 2 ;;
@@ -22,6 +22,7 @@ while [ $# -gt 0 ]; do
     --name) name="$2"; shift 2 ;;
     --inject) inject="$2"; shift 2 ;;
     --flood) flood="$2"; shift 2 ;;
+    --min-tick-ms) min_tick_ms="$2"; shift 2 ;;
     *) echo "run_dds.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -48,10 +49,16 @@ ip netns exec "$ns" ip link set lo up
 
 args=(launch --scenario "$scenario" --episodes "$episodes" --spawn "$spawn" --domain 7 --out "$work/dds" --timeout 240)
 [ -n "$other" ] && args+=(--agent-exe "odd=$other" --agent-exe "100,101=$other")
+[ "$min_tick_ms" -gt 0 ] && args+=(--min-tick-ms "$min_tick_ms")
 env_ns=(ip netns exec "$ns" env FASTRTPS_DEFAULT_PROFILES_FILE="$root/config/fastdds/localhost.xml"
         CYCLONEDDS_URI="file://$root/config/cyclonedds/localhost.xml")
 if [ -n "$inject" ]; then  # the hostile participant joins the domain before the run and stays to its end
   timeout -k 5 250 "${env_ns[@]}" "$inject" --domain 7 --seconds 240 --flood "$flood" > "$work/inject.txt" 2>&1 &
+  # The run starts once the injector's participant is up (its start, with the vendor's type registration,
+  # can outlast a world's 1 s run), so that it is discovered with the run's first participants.
+  for _ in $(seq 1 200); do grep -q "pursuit_inject: on domain" "$work/inject.txt" && break; sleep 0.05; done
+  grep -q "pursuit_inject: on domain" "$work/inject.txt" ||
+    { echo "run_dds.sh: the injector did not start within 10 s" >&2; cat "$work/inject.txt" >&2; exit 1; }
 fi
 # The watchdog: launch stops every child and fails after --timeout; `timeout` stops launch itself.
 status=0
