@@ -1,5 +1,6 @@
 #include "pursuit/cli/simulation.hpp"
 
+#include <chrono>
 #include <limits>
 #include <string>
 #include <vector>
@@ -57,12 +58,21 @@ struct Simulator::State {
       progress = false;
       for (std::size_t k = 0; k < nodes.size(); ++k)
         while (auto m = buses[k]->receive(kNow)) {
-          nodes[k]->handle(*m, kNow);
+          const protocol::Topic topic = protocol::topicOf(m->message);
+          if (topic == protocol::Topic::kAdvert || topic == protocol::Topic::kProposal ||
+              topic == protocol::Topic::kCommit) {
+            const auto start = std::chrono::steady_clock::now();
+            nodes[k]->handle(*m, kNow);
+            agreement += std::chrono::steady_clock::now() - start;
+          } else {
+            nodes[k]->handle(*m, kNow);
+          }
           progress = true;
         }
       while (world->result().episodes.size() < episodes) {
         auto m = world_bus->receive(kNow);
         if (!m) break;
+        if (protocol::topicOf(m->message) == protocol::Topic::kIntent) ++timing.agent_steps;
         world->handle(*m, kNow);
         progress = true;
       }
@@ -79,6 +89,8 @@ struct Simulator::State {
   std::vector<std::unique_ptr<runtime::AgentNode>> nodes;
   std::unique_ptr<dds::Bus> world_bus;
   std::unique_ptr<runtime::WorldServer> world;
+  SimTiming timing;
+  std::chrono::steady_clock::duration agreement{};
 };
 
 Simulator::Simulator(const world::Scenario& scenario, const SimOptions& options, std::ostream* trace)
@@ -87,7 +99,12 @@ Simulator::~Simulator() = default;
 
 Status Simulator::playEpisode() {
   const std::size_t before = state_->world->result().episodes.size();
+  const auto start = std::chrono::steady_clock::now();
   state_->pump(before + 1);
+  SimTiming& t = state_->timing;
+  t.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  t.agreement_seconds = std::chrono::duration<double>(state_->agreement).count();
+  if (state_->world->result().episodes.size() > before) t.ticks += state_->world->result().episodes.back().ticks;
   if (state_->world->result().episodes.size() == before)
     return Error{
         "scenario '" + state_->scenario.name + "': episode " + std::to_string(before + 1) +
@@ -99,6 +116,7 @@ Status Simulator::playEpisode() {
 }
 
 const RunResult& Simulator::result() const { return state_->world->result(); }
+const SimTiming& Simulator::timing() const { return state_->timing; }
 
 Result<RunResult> runSimulation(const world::Scenario& scenario, const SimOptions& options,
                                 std::ostream* trace) {

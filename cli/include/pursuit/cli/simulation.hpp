@@ -27,6 +27,16 @@ struct SimOptions {
   bool random_spawn = false;  // seeded random free start cells per episode instead of the scenario's
 };
 
+// Where the time of a run went (`pursuit sim --timing`, bench/scale.sh): wall seconds of the episodes played,
+// of them the seconds spent handling the agreement's messages (adverts, proposals, commits, the solves
+// included), the ticks played and the agent-steps (intents the world applied).
+struct SimTiming {
+  double seconds = 0;
+  double agreement_seconds = 0;
+  std::uint64_t ticks = 0;
+  std::uint64_t agent_steps = 0;
+};
+
 // The world and its agents, kept across episodes (skills, Q-tables, Tying persist). Not thread-safe.
 class Simulator {
  public:
@@ -41,6 +51,7 @@ class Simulator {
   // wire bound (an evader needing more than 64 pursuers: the proposal is refused, the agreement never ends).
   Status playEpisode();
   const RunResult& result() const;
+  const SimTiming& timing() const;
 
  private:
   struct State;
