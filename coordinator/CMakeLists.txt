@@ -13,6 +13,7 @@ add_library(pursuit_coordinator
   ${agreement_rule_sources}
   src/agreement_state_digest.cpp
   src/agreement_inputs.cpp
+  src/epoch_cache.cpp
 )
 add_library(pursuit::coordinator ALIAS pursuit_coordinator)
 list(TRANSFORM agreement_rule_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)

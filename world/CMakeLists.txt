@@ -1,6 +1,7 @@
 add_library(pursuit_world
   src/grid.cpp
   src/geodesic.cpp
+  src/target_search.cpp
   src/rng.cpp
   src/game.cpp
   src/evader_policy.cpp

@@ -53,13 +53,9 @@ std::vector<int> assignCaptureSlots(std::span<const Cell> members, std::span<con
                 std::vector<int>(members.size(), -1),
                 std::vector<char>(slots.size(), 0)};
   search.cost.assign(members.size(), std::vector<int>(slots.size()));
-  for (std::size_t s = 0; s < slots.size(); ++s) {
-    const auto& field = distances.fieldTo(slots[s]);
-    for (std::size_t m = 0; m < members.size(); ++m) {
-      const int d = field[distances.grid().index(members[m])];
-      search.cost[m][s] = d == 0xFFFF ? world::GeodesicDistances::kUnreachable : d;
-    }
-  }
+  for (std::size_t s = 0; s < slots.size(); ++s)
+    for (std::size_t m = 0; m < members.size(); ++m)
+      search.cost[m][s] = distances.distance(members[m], slots[s]);
   search.run(0, 0, slots.size());
   return search.best;
 }

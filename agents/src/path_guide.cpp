@@ -65,11 +65,10 @@ Guidance guideTowards(const world::Game& game, Cell self, Cell target, world::Ge
     }
   }
   // Static field: a neighbour one step closer, a free one first.
-  const auto& field = distances.fieldTo(target);
   std::optional<Action> any;
   for (std::size_t k = 0; k < around.size(); ++k) {
     if (game.grid().isObstacle(around[k])) continue;
-    if (field[game.grid().index(around[k])] + 1 != g.distance) continue;
+    if (distances.distance(around[k], target) + 1 != g.distance) continue;
     if (!(g.blocked_mask & (1u << k))) {
       g.first_step = world::kMoves[k];
       return g;

@@ -132,7 +132,7 @@ class AgentProcess {
     for (;;) {
       if (Exit exit = takeId()) return *exit;
       if (Exit exit = awaitMap()) return *exit;
-      const auto& world_map = std::get<protocol::GridMapMsg>(map_->message);
+      const auto& world_map = std::get<protocol::GridMapMsg>(*map_->message);
       auto settings =
           runtime::settingsFromWorld(scenario_, world_map, args_.seed, args_.coalition, args_.planner);
       if (!settings) return refuseToJoin(settings.error());
@@ -147,12 +147,12 @@ class AgentProcess {
   // second world's, and so does a malformed one), then the coalition topics and the states, not the
   // heartbeats (the next one comes soon), and at most a bounded number.
   void keep(dds::Delivery d) {
-    const bool is_map = std::holds_alternative<protocol::GridMapMsg>(d.message);
+    const bool is_map = std::holds_alternative<protocol::GridMapMsg>(*d.message);
     if (is_map && dds::wellFormed(d.message).ok() && (!map_ || map_->sender == d.sender)) {
       map_ = std::move(d);
       return;
     }
-    if (std::holds_alternative<protocol::AgentStatusMsg>(d.message)) return;
+    if (std::holds_alternative<protocol::AgentStatusMsg>(*d.message)) return;
     if (early_.size() >= 4096) early_.pop_front();
     early_.push_back(std::move(d));
   }
@@ -175,10 +175,10 @@ class AgentProcess {
       bus_.receiveAll(dds::Clock::now() + kPoll, batch);
       const auto now = dds::Clock::now();
       for (dds::Delivery& d : batch) {
-        if (auto* st = std::get_if<protocol::AgentStatusMsg>(&d.message);
+        if (auto* st = std::get_if<protocol::AgentStatusMsg>(&*d.message);
             st && dds::wellFormed(d.message).ok())
           claim.handle(*st, now);
-        if (auto* ws = std::get_if<protocol::WorldStateMsg>(&d.message);
+        if (auto* ws = std::get_if<protocol::WorldStateMsg>(&*d.message);
             ws && dds::wellFormed(d.message).ok())
           claim.handle(*ws);
         keep(std::move(d));

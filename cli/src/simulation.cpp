@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "pursuit/coordinator/epoch_cache.hpp"
 #include "pursuit/dds/memory_bus.hpp"
 #include "pursuit/protocol/messages.hpp"
 #include "pursuit/runtime/agent_node.hpp"
@@ -32,6 +33,7 @@ struct Simulator::State {
     agent_options.heartbeats = false;
     agent_options.shared = &distances;
     agent_options.games = &games;
+    agent_options.epochs = &epochs;
     for (const auto& p : scenario.pursuers) addAgent(p.id, agent_topics, agent_options);
     for (const auto& e : scenario.evaders) addAgent(e.id, agent_topics, agent_options);
     runtime::WorldOptions world_options;
@@ -84,6 +86,7 @@ struct Simulator::State {
   world::Scenario scenario;
   world::GeodesicDistances distances;
   runtime::GameCache games;
+  coordinator::EpochCache epochs;
   dds::MemoryBusHub hub;
   std::vector<std::unique_ptr<dds::Bus>> buses;
   std::vector<std::unique_ptr<runtime::AgentNode>> nodes;
@@ -104,7 +107,8 @@ Status Simulator::playEpisode() {
   SimTiming& t = state_->timing;
   t.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   t.agreement_seconds = std::chrono::duration<double>(state_->agreement).count();
-  if (state_->world->result().episodes.size() > before) t.ticks += state_->world->result().episodes.back().ticks;
+  if (state_->world->result().episodes.size() > before)
+    t.ticks += state_->world->result().episodes.back().ticks;
   if (state_->world->result().episodes.size() == before)
     return Error{
         "scenario '" + state_->scenario.name + "': episode " + std::to_string(before + 1) +

@@ -65,19 +65,19 @@ class ViewFollower {
   }
   std::optional<int> takeAgentSample(const dds::Delivery& d, view::Clock::time_point at) {
     if (!have_map_ || agents_.count(protocol::keyOf(d.message)) == 0) return std::nullopt;
-    if (auto* a = std::get_if<protocol::SkillAdvertMsg>(&d.message))
+    if (auto* a = std::get_if<protocol::SkillAdvertMsg>(&*d.message))
       faces_.advert(*a, at);
-    else if (auto* c = std::get_if<protocol::RoleCommitMsg>(&d.message))
+    else if (auto* c = std::get_if<protocol::RoleCommitMsg>(&*d.message))
       faces_.commit(*c, at);
     else
       faces_.other(d.message);
     return std::nullopt;
   }
   std::optional<int> stranger(const dds::Delivery& d) {
-    if (have_map_ || std::holds_alternative<protocol::GridMapMsg>(d.message))
+    if (have_map_ || std::holds_alternative<protocol::GridMapMsg>(*d.message))
       refusals_.refuse(d.sender, "a sample of a participant that is not the run's world",
                        "the view follows participant " + world_->text(), dds::Clock::now());
-    else if (auto* early = std::get_if<protocol::WorldStateMsg>(&d.message))
+    else if (auto* early = std::get_if<protocol::WorldStateMsg>(&*d.message))
       before_map_[d.sender] = *early;
     return std::nullopt;
   }

@@ -33,6 +33,10 @@ namespace {
 using detail::mutated;
 using detail::Mutation;
 
+std::uint32_t epochOf(const std::shared_ptr<const SkillAdvertMsg>& m) { return m->epoch; }
+std::uint32_t epochOf(const RoleProposalMsg& m) { return m.epoch; }
+std::uint32_t epochOf(const RoleCommitMsg& m) { return m.epoch; }
+
 void merge(AgreementOutput& into, AgreementOutput&& from) {
   if (from.advert) into.advert = std::move(from.advert);
   if (from.proposal) into.proposal = std::move(from.proposal);
@@ -66,6 +70,11 @@ AgreementOutput Agreement::start(const EpochInputs& inputs, const OwnSkills& own
                                  const std::set<std::uint32_t>& live, std::uint64_t now) {
   AgreementOutput out;
   inputs_ = inputs;
+  inputs_digest_ = inputsDigest(inputs_);
+  pursuer_ids_.clear();
+  for (const auto& [id, at] : inputs_.pursuers) pursuer_ids_.push_back(id);
+  expected_dist_ = options_.shared ? options_.shared->distances(inputs_, inputs_digest_)
+                                   : std::make_shared<const std::vector<double>>(distanceTable(inputs_));
   own_ = own;
   // Tying of groups that cannot form in this epoch (a member is not among its pursuers: lost, or left the
   // grid) is not advertised: the peers would refuse the advert as naming an unknown pursuer.
@@ -95,16 +104,17 @@ void Agreement::replay(std::uint64_t now, AgreementOutput& out) {
   auto take = [&](auto& early, auto handle) {
     auto current = std::move(early);
     early.clear();
-    for (const auto& m : current) {
-      if (m.epoch > inputs_.epoch)
-        early.push_back(m);
-      else if (m.epoch == inputs_.epoch)
-        merge(out, (this->*handle)(m, now));
+    for (auto& m : current) {
+      const std::uint32_t epoch = epochOf(m);
+      if (epoch > inputs_.epoch)
+        early.push_back(std::move(m));
+      else if (epoch == inputs_.epoch)
+        merge(out, handle(std::move(m)));
     }
   };
-  take(early_adverts_, &Agreement::onAdvert);
-  take(early_proposals_, &Agreement::onProposal);
-  take(early_commits_, &Agreement::onCommit);
+  take(early_adverts_, [&](std::shared_ptr<const SkillAdvertMsg> m) { return onAdvert(std::move(m), now); });
+  take(early_proposals_, [&](const RoleProposalMsg& m) { return onProposal(m, now); });
+  take(early_commits_, [&](const RoleCommitMsg& m) { return onCommit(m, now); });
 }
 
 // R1: a new round of this epoch (from any phase); a decision of an earlier round is reopened.
@@ -131,7 +141,7 @@ void Agreement::enterRound(std::uint32_t round, std::uint64_t now, AgreementOutp
     a.vote_coalition_digest = vote_->coalition_digest;
     a.vote_view = vote_->view;
   }
-  rounds_[round].adverts[self_] = a;
+  rounds_[round].adverts[self_] = std::make_shared<const SkillAdvertMsg>(a);
   if (round == 0 || !mutated(Mutation::kR1)) out.advert = std::move(a);
   countAwaitedAdverts();
   commits_dirty_ = !commits_.empty();
@@ -199,16 +209,16 @@ void Agreement::countAwaitedAdverts() {
 void Agreement::propose(AgreementOutput& out) {
   Round& r = rounds_[round_];
   std::vector<std::uint32_t> round_view(live_.begin(), live_.end());
-  std::vector<SkillAdvertMsg> round_adverts;
-  for (std::uint32_t id : round_view) round_adverts.push_back(r.adverts.at(id));
+  AdvertRefs round_adverts;
+  for (std::uint32_t id : round_view) round_adverts.push_back(r.adverts.at(id).get());
   Proposed p;
   p.round_view = round_view;
   p.view = round_view;
   std::uint64_t view_digest = viewDigest(inputs_.epoch, round_adverts);
   bool from_vote = false;
   if (auto vote = chosenVote(round_adverts, round_view); vote && !mutated(Mutation::kR2Votes)) {
-    std::vector<SkillAdvertMsg> vote_adverts;
-    for (std::uint32_t id : vote->view) vote_adverts.push_back(r.adverts.at(id));
+    AdvertRefs vote_adverts;
+    for (std::uint32_t id : vote->view) vote_adverts.push_back(r.adverts.at(id).get());
     if (viewDigest(inputs_.epoch, vote_adverts) == vote->view_digest) {
       const Coalition& c = optimumOf(vote->view_digest, vote_adverts);
       if (coalitionDigest(c) == vote->coalition_digest) {
@@ -258,10 +268,11 @@ bool Agreement::sameProposal(const RoleProposalMsg& m) const {
 
 // The vote of the highest round among the adverts (then the larger view, then the lower coalition digest),
 // when its view lies inside `view`.
-std::optional<Agreement::Vote> Agreement::chosenVote(const std::vector<SkillAdvertMsg>& adverts,
+std::optional<Agreement::Vote> Agreement::chosenVote(const AdvertRefs& adverts,
                                                      const std::vector<std::uint32_t>& view) const {
   const SkillAdvertMsg* best = nullptr;
-  for (const auto& a : adverts) {
+  for (const SkillAdvertMsg* p : adverts) {
+    const SkillAdvertMsg& a = *p;
     if (a.vote_round < 0) continue;
     if (!best || a.vote_round > best->vote_round ||
         (a.vote_round == best->vote_round && (a.vote_view.size() > best->vote_view.size() ||
@@ -295,13 +306,15 @@ void Agreement::decide(AgreementOutput& out) {
 }
 
 // The optimum of a view's adverts, computed once per view (its digest names its inputs).
-const Coalition& Agreement::optimumOf(std::uint64_t view_digest,
-                                      const std::vector<SkillAdvertMsg>& view_adverts) {
+const Coalition& Agreement::optimumOf(std::uint64_t view_digest, const AdvertRefs& view_adverts) {
   auto it = optima_.find(view_digest);
-  if (it == optima_.end()) {
-    ++solves_;
-    it = optima_.emplace(view_digest, solver_->solve(problemOf(inputs_, view_adverts)).coalition).first;
-  }
+  if (it != optima_.end()) return it->second;
+  if (options_.shared)
+    if (const Coalition* known = options_.shared->optimum(inputs_digest_, view_digest, options_.solver))
+      return optima_.emplace(view_digest, *known).first->second;
+  ++solves_;
+  it = optima_.emplace(view_digest, solver_->solve(problemOf(inputs_, view_adverts)).coalition).first;
+  if (options_.shared) options_.shared->keepOptimum(inputs_digest_, view_digest, options_.solver, it->second);
   return it->second;
 }
 

@@ -36,11 +36,11 @@ bool Agreement::viewIsLive(const std::vector<std::uint32_t>& view) const {
 Agreement::Verdict Agreement::verify(const RoleCommitMsg& m, AgreementDecision& d) {
   auto round = rounds_.find(m.round);
   if (round == rounds_.end()) return Verdict::kWait;
-  std::vector<SkillAdvertMsg> view_adverts;
+  AdvertRefs view_adverts;
   for (std::uint32_t id : m.view) {
     auto a = round->second.adverts.find(id);
     if (a == round->second.adverts.end()) return Verdict::kWait;
-    view_adverts.push_back(a->second);
+    view_adverts.push_back(a->second.get());
   }
   if (viewDigest(inputs_.epoch, view_adverts) != m.view_digest && !mutated(Mutation::kR8ViewDigest))
     return Verdict::kWrongView;

@@ -19,9 +19,14 @@ using detail::Mutation;
 using detail::who;
 
 AgreementOutput Agreement::onAdvert(const SkillAdvertMsg& m, std::uint64_t now) {
+  return onAdvert(std::make_shared<const SkillAdvertMsg>(m), now);
+}
+
+AgreementOutput Agreement::onAdvert(std::shared_ptr<const SkillAdvertMsg> shared, std::uint64_t now) {
   AgreementOutput out;
+  const SkillAdvertMsg& m = *shared;
   if (phase_ == AgreementPhase::kIdle || m.epoch > inputs_.epoch) {
-    if (early_adverts_.size() < kMaxEarly) early_adverts_.push_back(m);
+    if (early_adverts_.size() < kMaxEarly) early_adverts_.push_back(std::move(shared));
     return out;
   }
   if (m.epoch < inputs_.epoch) {
@@ -40,7 +45,7 @@ AgreementOutput Agreement::onAdvert(const SkillAdvertMsg& m, std::uint64_t now) 
                            " refused: it changed its skills within epoch " + std::to_string(m.epoch));
     return out;
   }
-  if (!rounds_[m.round].adverts.emplace(m.agent_id, m).second) return out;  // a duplicate
+  if (!rounds_[m.round].adverts.emplace(m.agent_id, shared).second) return out;  // a duplicate
   if (phase_ != AgreementPhase::kDecided) ++delivered_;
   if (phase_ == AgreementPhase::kAdvertised && m.round == round_ && live_.count(m.agent_id))
     --awaited_adverts_;
@@ -84,6 +89,9 @@ AgreementOutput Agreement::onCommit(const RoleCommitMsg& m, std::uint64_t now) {
     return out;
   }
   if (m.epoch < inputs_.epoch || m.agent_id == self_) return out;
+  // O(1) for what a decided pursuer reads most: a commit of a decision already heard (its first commit was
+  // checked and kept), nothing to catch up on.
+  if (commits_.count(CommitKey{m.round, m.view_digest, m.coalition_digest})) return out;
   // The sender need not be in the view: an agent the others had lost adopts their coalition and idles.
   if (!knownPursuer(m.agent_id) || m.view.empty() || !isSortedSet(m.view) ||
       !std::all_of(m.view.begin(), m.view.end(), [&](std::uint32_t id) { return knownPursuer(id); })) {

@@ -10,22 +10,40 @@
 
 namespace pursuit::coordinator {
 
+namespace {
+Agreement::AdvertRefs refsOf(const std::vector<SkillAdvertMsg>& adverts) {
+  Agreement::AdvertRefs refs;
+  refs.reserve(adverts.size());
+  for (const auto& a : adverts) refs.push_back(&a);
+  return refs;
+}
+}  // namespace
+
 CoalitionProblem Agreement::problemOf(const EpochInputs& inputs, const std::vector<SkillAdvertMsg>& adverts) {
+  return problemOf(inputs, refsOf(adverts));
+}
+
+std::uint64_t Agreement::viewDigest(std::uint32_t epoch, const std::vector<SkillAdvertMsg>& adverts) {
+  return viewDigest(epoch, refsOf(adverts));
+}
+
+CoalitionProblem Agreement::problemOf(const EpochInputs& inputs, const AdvertRefs& adverts) {
   CoalitionProblem p;
   p.width = inputs.width;
   p.height = inputs.height;
   p.weights = inputs.weights;
   p.evaders = inputs.evaders;
   std::vector<std::uint32_t> ids;
-  for (const auto& a : adverts) {
+  for (const SkillAdvertMsg* advert : adverts) {
+    const SkillAdvertMsg& a = *advert;
     p.pursuers.push_back({a.agent_id, inputs.pursuers.at(a.agent_id), a.tasks_achieved, a.tasks_affected});
     ids.push_back(a.agent_id);
   }
   std::sort(ids.begin(), ids.end());
   // Tying: the union of what the members hold, for groups entirely inside the view; the larger value wins.
   std::map<std::pair<std::uint32_t, std::vector<std::uint32_t>>, double> tying;
-  for (const auto& a : adverts)
-    for (const auto& t : a.tying) {
+  for (const SkillAdvertMsg* a : adverts)
+    for (const auto& t : a->tying) {
       if (!std::all_of(t.pursuers.begin(), t.pursuers.end(),
                        [&](std::uint32_t m) { return contains(ids, m); }))
         continue;
@@ -42,10 +60,11 @@ CoalitionProblem Agreement::problemOf(const EpochInputs& inputs, const std::vect
 
 // Every list is length-prefixed (Fnv1a::ids, and the counts of adverts and tying entries), so that two
 // different views cannot hash alike by moving ids from one list to the next.
-std::uint64_t Agreement::viewDigest(std::uint32_t epoch, const std::vector<SkillAdvertMsg>& adverts) {
+std::uint64_t Agreement::viewDigest(std::uint32_t epoch, const AdvertRefs& adverts) {
   Fnv1a h;
   h.word(epoch).word(adverts.size());
-  for (const auto& a : adverts) {
+  for (const SkillAdvertMsg* advert : adverts) {
+    const SkillAdvertMsg& a = *advert;
     h.word(a.agent_id).word(a.tasks_achieved).word(a.tasks_affected).word(a.tying.size());
     for (const auto& t : a.tying) h.word(t.evader).ids(t.pursuers).real(t.value);
   }
@@ -63,13 +82,19 @@ Status Agreement::invalidAdvert(const SkillAdvertMsg& m) const {
   if (m.tasks_achieved > m.tasks_affected) return Error{"tasks_achieved exceeds tasks_affected"};
   if (std::abs(m.omega - pursuerProcessingDegree(m.tasks_achieved, m.tasks_affected)) > 1e-9)
     return Error{"omega does not match its ts/ta"};
-  const Cell at = inputs_.pursuers.at(m.agent_id);
   if (m.distances.size() != inputs_.evaders.size()) return Error{"Dist does not list every active evader"};
-  for (const auto& e : inputs_.evaders) {
-    auto it = std::find_if(m.distances.begin(), m.distances.end(), [&](auto& d) { return d.evader == e.id; });
-    if (it == m.distances.end()) return Error{"Dist misses evader " + std::to_string(e.id)};
-    if (!(std::abs(it->distance - world::euclideanDistance(at, e.pos)) <= 1e-6))
-      return Error{"Dist to evader " + std::to_string(e.id) + " does not match the positions"};
+  const std::size_t row = static_cast<std::size_t>(
+      std::lower_bound(pursuer_ids_.begin(), pursuer_ids_.end(), m.agent_id) - pursuer_ids_.begin());
+  const double* expected = expected_dist_->data() + row * inputs_.evaders.size();
+  for (std::size_t k = 0; k < inputs_.evaders.size(); ++k) {
+    const std::uint32_t e = inputs_.evaders[k].id;
+    // The evaders' order, as every honest sender lists them; any other order is searched.
+    auto it = m.distances[k].evader == e ? m.distances.begin() + static_cast<std::ptrdiff_t>(k)
+                                         : std::find_if(m.distances.begin(), m.distances.end(),
+                                                        [&](auto& d) { return d.evader == e; });
+    if (it == m.distances.end()) return Error{"Dist misses evader " + std::to_string(e)};
+    if (!(std::abs(it->distance - expected[k]) <= 1e-6))
+      return Error{"Dist to evader " + std::to_string(e) + " does not match the positions"};
   }
   if (m.vote_round < -1 || (m.vote_round >= 0 && static_cast<std::uint32_t>(m.vote_round) >= m.round))
     return Error{"vote of round " + std::to_string(m.vote_round) + " is not earlier than its round " +
@@ -89,6 +114,6 @@ Status Agreement::invalidAdvert(const SkillAdvertMsg& m) const {
   return {};
 }
 
-std::uint64_t Agreement::skillsDigest(const SkillAdvertMsg& m) { return viewDigest(0, {m}); }
+std::uint64_t Agreement::skillsDigest(const SkillAdvertMsg& m) { return viewDigest(0, AdvertRefs{&m}); }
 
 }  // namespace pursuit::coordinator

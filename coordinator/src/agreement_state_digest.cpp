@@ -49,7 +49,7 @@ class StateHash {
       const bool left = number < a_.round_ || (number == a_.round_ && a_.phase_ == AgreementPhase::kDecided);
       if ((number < 64 && (forgotten_rounds >> number & 1)) || (left && r.adverts.empty())) continue;
       h_.word(number).word(r.adverts.size());
-      for (const auto& [id, m] : r.adverts) advert(m);
+      for (const auto& [id, m] : r.adverts) advert(*m);
       if (left) continue;
       h_.word(r.proposals.size());
       for (const auto& [id, m] : r.proposals) proposal(m);
@@ -83,7 +83,7 @@ class StateHash {
     for (const auto& [key, m] : a_.commits_)
       h_.word(m.epoch).word(m.round).word(m.view_digest).word(m.coalition_digest).ids(m.view);
     h_.word(a_.early_adverts_.size());
-    for (const auto& m : a_.early_adverts_) advert(m);
+    for (const auto& m : a_.early_adverts_) advert(*m);
     h_.word(a_.early_proposals_.size());
     for (const auto& m : a_.early_proposals_) proposal(m);
     h_.word(a_.early_commits_.size());

@@ -56,7 +56,7 @@ class MemoryBus final : public Bus {
         return Error{"not publishing on " + std::string(topicName(t)) + ": " + valid.error().message};
     const Delivery d{m, endpoint_.self};
     std::lock_guard lock(shared_->mutex);
-    if (qosOf(t).transient_local) shared_->history[{static_cast<int>(t), keyOf(m)}] = d;
+    if (qosOf(t).transient_local) shared_->history.insert_or_assign({static_cast<int>(t), keyOf(m)}, d);
     for (auto* e : shared_->endpoints)
       if (e != &endpoint_ && e->topics.has(t)) e->inbox.push(d);
     return {};

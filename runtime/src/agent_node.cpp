@@ -217,7 +217,7 @@ void AgentNode::handle(const dds::Delivery& delivery, Clock::time_point now) {
   else if (status && status->agent_id == s.core.id && s.core.options.heartbeats)
     s.onRival(*status);
   else
-    s.role->onPeer(message, now);
+    s.role->onPeer(delivery.message, now);
 }
 
 void AgentNode::tick(Clock::time_point now) {

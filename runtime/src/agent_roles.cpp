@@ -98,7 +98,8 @@ class PursuerRole final : public AgentRole {
         agreement_(core.id,
                    coordinator::AgreementOptions{
                        static_cast<std::uint64_t>(core.options.round_timeout.count()),
-                       core.options.coalition == "agr" ? "agr" : core.scenario.coalition.solver}),
+                       core.options.coalition == "agr" ? "agr" : core.scenario.coalition.solver,
+                       core.options.epochs}),
         tying_(core.scenario.coalition.tying_step, core.scenario.coalition.tying_first),
         peers_(core.options.lease) {}
 
@@ -135,7 +136,8 @@ class PursuerRole final : public AgentRole {
     tryAct(now);
   }
 
-  void onPeer(const protocol::Message& message, Clock::time_point now) override {
+  void onPeer(const dds::SharedMessage& shared, Clock::time_point now) override {
+    const protocol::Message& message = *shared;
     if (auto* status = std::get_if<protocol::AgentStatusMsg>(&message)) {
       // Evaders' heartbeats are for the world; they stop here, before any coalition logic. Only an agent
       // that joined the run plays it; one still claiming an id or waiting for the world does not.
@@ -149,8 +151,9 @@ class PursuerRole final : public AgentRole {
                             "id " + std::to_string(sender));
       if (core_.options.heartbeats && sender != core_.id) heard(sender, now);  // any message renews the lease
       const auto t = AgentCore::ms(now);
-      if (auto* a = std::get_if<protocol::SkillAdvertMsg>(&message))
-        publish(agreement_.onAdvert(*a, t), now);
+      if (auto* a = std::get_if<protocol::SkillAdvertMsg>(&message))  // kept as shared, not copied
+        publish(agreement_.onAdvert(std::shared_ptr<const protocol::SkillAdvertMsg>(shared.shared(), a), t),
+                now);
       else if (auto* p = std::get_if<protocol::RoleProposalMsg>(&message))
         publish(agreement_.onProposal(*p, t), now);
       else if (auto* c = std::get_if<protocol::RoleCommitMsg>(&message))

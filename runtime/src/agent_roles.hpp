@@ -71,7 +71,7 @@ class AgentRole {
   virtual void answer(const protocol::WorldStateMsg& m, const world::Game& game, const WorldReport& report,
                       dds::Clock::time_point now) = 0;
   // A well-formed heartbeat of another process or coalition message, from the run's participants.
-  virtual void onPeer(const protocol::Message& /*message*/, dds::Clock::time_point /*now*/) {}
+  virtual void onPeer(const dds::SharedMessage& /*message*/, dds::Clock::time_point /*now*/) {}
   virtual void tick(dds::Clock::time_point /*now*/) {}  // leases and agreement deadlines
   virtual std::int64_t group() const { return -1; }     // the evader pursued, for the intents
   virtual const coordinator::Agreement* agreement() const { return nullptr; }

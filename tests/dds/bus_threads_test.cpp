@@ -80,7 +80,7 @@ TEST(MemoryBusThreads, EndpointsThatJoinAndLeaveWhileOthersPublishGetTheHistory)
     auto late = hub.connect(d::TopicSet{}.add(proto::Topic::kState));
     const auto m = late->receive(d::Clock::now() + seconds(10));
     ASSERT_TRUE(m.has_value());
-    EXPECT_TRUE(std::holds_alternative<proto::WorldStateMsg>(m->message));
+    EXPECT_TRUE(std::holds_alternative<proto::WorldStateMsg>(*m->message));
   }
   stop = true;
   publisher.join();
@@ -124,5 +124,5 @@ TEST(MemoryBusDepth, AnEndpointThatLagsGetsEverySampleOfAKeyAsTheDdsInboxDoes) {
   std::vector<d::Delivery> received;
   EXPECT_EQ(reader->receiveAll(d::Clock::now(), received), n);
   for (std::uint32_t t = 0; t < received.size(); ++t)
-    EXPECT_EQ(std::get<proto::MoveIntentMsg>(received[t].message).tick, t);
+    EXPECT_EQ(std::get<proto::MoveIntentMsg>(*received[t].message).tick, t);
 }

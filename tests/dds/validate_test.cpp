@@ -154,7 +154,7 @@ TEST(WellFormed, APublishThatBreaksTheContractFails) {
   EXPECT_TRUE(writer->publish(goodState()).ok());
   auto got = reader->receive({});
   ASSERT_TRUE(got.has_value());
-  EXPECT_EQ(std::get<proto::WorldStateMsg>(got->message).captured.size(), 1u);
+  EXPECT_EQ(std::get<proto::WorldStateMsg>(*got->message).captured.size(), 1u);
   EXPECT_FALSE(reader->receive({}).has_value());
   // Each endpoint writes under a sender of its own, never the unknown (all-zero) one.
   EXPECT_TRUE(got->sender.known());

@@ -135,12 +135,12 @@ int main(int argc, char** argv) {
   while (d::Clock::now() < end) {
     auto got = b.receive(d::Clock::now() + std::chrono::milliseconds(100));
     if (!got) continue;
-    if (auto* m = std::get_if<proto::GridMapMsg>(&got->message)) {
+    if (auto* m = std::get_if<proto::GridMapMsg>(&*got->message)) {
       if (!world) world = got->sender;
       if (got->sender == *world) map = *m;
       continue;
     }
-    const auto* st = std::get_if<proto::WorldStateMsg>(&got->message);
+    const auto* st = std::get_if<proto::WorldStateMsg>(&*got->message);
     if (!st || !world || got->sender != *world) continue;  // its own second world's states come back to it
     if (st->phase == proto::Phase::kRunOver) break;
     if (++states % 5) continue;

@@ -60,7 +60,7 @@ TEST(WorldStart, TheMapCarriesTheRunsConfiguration) {
   Start s;
   auto m = s.observer->receive({});
   ASSERT_TRUE(m);
-  const auto* map = std::get_if<proto::GridMapMsg>(&m->message);
+  const auto* map = std::get_if<proto::GridMapMsg>(&*m->message);
   ASSERT_TRUE(map);
   EXPECT_EQ(map->seed, 11u);
   EXPECT_EQ(map->coalition, "yamam");

@@ -58,7 +58,7 @@ TEST(WorldMap, RepeatedEverySecondOnlyWhileJoinedAgentsWaitForTheRun) {
   r::WorldServer& world = run.startWorld(r::WorldOptions{}, d::TopicSet{}, t0);
   const auto maps = [&] {
     int n = 0;
-    while (auto m = run.observer->receive({})) n += std::holds_alternative<proto::GridMapMsg>(m->message);
+    while (auto m = run.observer->receive({})) n += std::holds_alternative<proto::GridMapMsg>(*m->message);
     return n;
   };
   EXPECT_EQ(maps(), 1);

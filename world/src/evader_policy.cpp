@@ -1,5 +1,6 @@
 #include "pursuit/world/evader_policy.hpp"
 
+#include <array>
 #include <charconv>
 #include <cstdio>
 #include <limits>
@@ -21,34 +22,36 @@ Action randomAction(const std::vector<Action>& legal, Rng& rng) {
 }
 
 // The legal action maximizing the geodesic distance to the nearest pursuer; ties by the Rng. With every
-// field at hand the distances are looked up; otherwise one multi-source search gives the same values.
+// field at hand the distances are looked up; otherwise a breadth-first search from each target up to the
+// nearest pursuer gives the same values.
 Action fleeAction(const Game& game, const std::vector<Action>& legal, Cell from, Rng& rng,
                   GeodesicDistances& distances) {
   std::vector<Cell> pursuers;
   for (const Agent& p : game.agents())
     if (p.role == Role::kPursuer && p.active) pursuers.push_back(p.pos);
-  std::vector<std::uint16_t> nearest_field;
-  if (!distances.complete()) nearest_field = distances.nearestOf(pursuers);
-  std::vector<Action> best;
-  int best_distance = -1;
-  for (Action a : legal) {
-    const Cell target = step(from, a);
-    int nearest = std::numeric_limits<int>::max();
-    if (!distances.complete()) {
-      const int d = nearest_field[game.grid().index(target)];
-      if (!pursuers.empty()) nearest = d == 0xFFFF ? GeodesicDistances::kUnreachable : d;
-    } else {
-      const auto& field = distances.fieldTo(target);
+  std::array<Cell, kAllActions.size()> targets{};
+  std::array<int, kAllActions.size()> nearest{};
+  for (std::size_t k = 0; k < legal.size(); ++k) targets[k] = step(from, legal[k]);
+  nearest.fill(std::numeric_limits<int>::max());
+  if (!pursuers.empty() && !distances.complete()) {
+    distances.nearestOf(std::span(targets.data(), legal.size()), pursuers, nearest);
+  } else if (!pursuers.empty()) {
+    for (std::size_t k = 0; k < legal.size(); ++k) {
+      const auto& field = distances.fieldTo(targets[k]);
       for (Cell p : pursuers) {
         const int d = field[game.grid().index(p)];
-        nearest = std::min(nearest, d == 0xFFFF ? GeodesicDistances::kUnreachable : d);
+        nearest[k] = std::min(nearest[k], d == 0xFFFF ? GeodesicDistances::kUnreachable : d);
       }
     }
-    if (nearest > best_distance) {
-      best_distance = nearest;
+  }
+  std::vector<Action> best;
+  int best_distance = -1;
+  for (std::size_t k = 0; k < legal.size(); ++k) {
+    if (nearest[k] > best_distance) {
+      best_distance = nearest[k];
       best.clear();
     }
-    if (nearest == best_distance) best.push_back(a);
+    if (nearest[k] == best_distance) best.push_back(legal[k]);
   }
   return best.size() == 1 ? best.front() : randomAction(best, rng);
 }

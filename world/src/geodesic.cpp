@@ -3,103 +3,187 @@
 #include <algorithm>
 #include <cassert>
 
+#include "target_search.hpp"
+
 namespace pursuit::world {
 
-GeodesicDistances::GeodesicDistances(const Grid& grid, std::size_t max_fields)
+using detail::TargetSearch;
+
+GeodesicDistances::GeodesicDistances(const Grid& grid, std::size_t max_targets, std::size_t budget_bytes)
     : grid_(grid),
-      max_fields_(max_fields == 0 ? static_cast<std::size_t>(grid.cellCount()) : max_fields),
-      fields_(static_cast<std::size_t>(grid.cellCount())),
-      last_used_(static_cast<std::size_t>(grid.cellCount()), 0) {
-  assert(grid.cellCount() < kNone);
+      padded_(std::make_unique<detail::PaddedGrid>()),
+      max_targets_(max_targets),
+      budget_(budget_bytes),
+      search_of_(static_cast<std::size_t>(grid.cellCount()), -1) {
+  const int w = grid.width(), h = grid.height();
+  padded_->width = w;
+  padded_->stride = w + 2;
+  padded_->blocked.assign(static_cast<std::size_t>(w + 2) * (h + 2), 1);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) padded_->blocked[padded_->index(x, y)] = grid.isObstacle({x, y}) ? 1 : 0;
 }
+
+GeodesicDistances::~GeodesicDistances() = default;
 
 int GeodesicDistances::distance(Cell from, Cell to) {
   if (grid_.isObstacle(from) || grid_.isObstacle(to)) return kUnreachable;
-  const std::uint16_t d = fieldTo(to)[grid_.index(from)];
-  return d == kNone ? kUnreachable : d;
+  if (complete_) {
+    const std::uint16_t d = (*fields_[grid_.index(to)])[grid_.index(from)];
+    return d == kNone ? kUnreachable : d;
+  }
+  const int target = grid_.index(to);
+  TargetSearch& search = searchTo(target);
+  const std::size_t before = search.bytes();
+  const std::uint32_t d = search.distanceFrom(*padded_, padded_->index(from.x, from.y));
+  bytes_ = bytes_ - before + search.bytes();
+  while (bytes_ > budget_ && live_ > 1) evictOne(search_of_[target]);
+  return d == TargetSearch::kUnknown ? kUnreachable : static_cast<int>(d);
+}
+
+TargetSearch& GeodesicDistances::searchTo(int target) {
+  if (const std::int32_t s = search_of_[target]; s >= 0) {
+    touch(s);
+    return *searches_[s];
+  }
+  if (max_targets_ > 0 && live_ >= max_targets_) evictOne(-1);
+  std::int32_t s = -1;
+  if (!free_.empty()) {
+    s = free_.back();
+    free_.pop_back();
+  } else {
+    s = static_cast<std::int32_t>(searches_.size());
+    searches_.push_back(std::make_unique<TargetSearch>());
+    prev_.push_back(-1);
+    next_.push_back(-1);
+  }
+  const Cell c = grid_.cellAt(target);
+  searches_[s]->reset(*padded_, padded_->index(c.x, c.y));
+  search_of_[target] = s;
+  ++live_;
+  bytes_ += searches_[s]->bytes();
+  prev_[s] = -1;
+  next_[s] = newest_;
+  if (newest_ >= 0) prev_[newest_] = s;
+  newest_ = s;
+  if (oldest_ < 0) oldest_ = s;
+  return *searches_[s];
+}
+
+void GeodesicDistances::touch(int s) {
+  if (s == newest_) return;
+  // Unlink, then make it the newest.
+  if (prev_[s] >= 0) next_[prev_[s]] = next_[s];
+  if (next_[s] >= 0) prev_[next_[s]] = prev_[s];
+  if (oldest_ == s) oldest_ = prev_[s];
+  prev_[s] = -1;
+  next_[s] = newest_;
+  prev_[newest_] = s;
+  newest_ = s;
+}
+
+void GeodesicDistances::evictOne(int keep) {
+  std::int32_t s = oldest_;
+  if (s == keep) s = prev_[s];
+  if (s < 0) return;
+  if (prev_[s] >= 0) next_[prev_[s]] = next_[s];
+  if (next_[s] >= 0) prev_[next_[s]] = prev_[s];
+  if (oldest_ == s) oldest_ = prev_[s];
+  if (newest_ == s) newest_ = next_[s];
+  const int t = searches_[s]->target();
+  search_of_[grid_.index({t % padded_->stride - 1, t / padded_->stride - 1})] = -1;
+  bytes_ -= searches_[s]->bytes();
+  --live_;
+  // A search that grew large gives its memory back; the others keep theirs for the next target.
+  if (searches_[s]->bytes() > budget_ / 16) searches_[s] = std::make_unique<TargetSearch>();
+  free_.push_back(s);
 }
 
 const std::vector<std::uint16_t>& GeodesicDistances::fieldTo(Cell target) {
   assert(grid_.inside(target));
-  const int index = grid_.index(target);
-  auto& slot = fields_[index];
-  last_used_[index] = ++clock_;
-  if (!slot) {
-    std::unique_ptr<std::vector<std::uint16_t>> reuse;
-    if (cached_ >= max_fields_) {  // bounded memory: the least recently used field makes room
-      std::size_t oldest = 0;
-      std::uint64_t age = UINT64_MAX;
-      for (std::size_t i = 0; i < fields_.size(); ++i)
-        if (fields_[i] && static_cast<int>(i) != index && last_used_[i] < age) {
-          age = last_used_[i];
-          oldest = i;
-        }
-      reuse = std::move(fields_[oldest]);
-      --cached_;
-    }
-    slot = reuse ? std::move(reuse) : std::make_unique<std::vector<std::uint16_t>>();
-    compute(target, *slot);
-    ++cached_;
-  }
-  return *slot;
+  if (complete_) return *fields_[grid_.index(target)];
+  computeField(target, scratch_field_);
+  return scratch_field_;
 }
 
 void GeodesicDistances::precomputeAll() {
-  if (max_fields_ < static_cast<std::size_t>(grid_.cellCount())) return;
-  for (int i = 0; i < grid_.cellCount(); ++i)
-    if (!grid_.isObstacle(grid_.cellAt(i))) fieldTo(grid_.cellAt(i));
+  if (grid_.cellCount() >= kNone || complete_) return;
+  fields_.resize(static_cast<std::size_t>(grid_.cellCount()));
+  for (int i = 0; i < grid_.cellCount(); ++i) {
+    if (grid_.isObstacle(grid_.cellAt(i))) continue;
+    fields_[i] = std::make_unique<std::vector<std::uint16_t>>();
+    computeField(grid_.cellAt(i), *fields_[i]);
+  }
+  for (auto& f : fields_)  // an obstacle's field: unreachable everywhere
+    if (!f)
+      f = std::make_unique<std::vector<std::uint16_t>>(static_cast<std::size_t>(grid_.cellCount()), kNone);
   complete_ = true;
 }
 
-std::vector<std::uint16_t> GeodesicDistances::nearestOf(const std::vector<Cell>& sources) const {
-  std::vector<std::uint16_t> field(static_cast<std::size_t>(grid_.cellCount()), kNone);
-  std::vector<int> queue;
-  queue.reserve(static_cast<std::size_t>(grid_.cellCount()));
-  for (Cell s : sources) {
-    if (grid_.isObstacle(s) || field[grid_.index(s)] == 0) continue;
-    field[grid_.index(s)] = 0;
-    queue.push_back(grid_.index(s));
+void GeodesicDistances::nearestOf(std::span<const Cell> from, const std::vector<Cell>& sources,
+                                  std::span<int> out) {
+  assert(out.size() >= from.size());
+  const std::size_t cells = padded_->blocked.size();
+  if (seen_.size() != cells) {
+    seen_.assign(cells, 0);
+    source_.assign(cells, 0);
+    queue_.reserve(cells);
   }
-  for (std::size_t head = 0; head < queue.size(); ++head) {
-    const Cell c = grid_.cellAt(queue[head]);
-    const auto next = static_cast<std::uint16_t>(field[queue[head]] + 1);
-    for (Cell n : neighbours(c)) {
-      if (grid_.isObstacle(n)) continue;
-      const int i = grid_.index(n);
-      if (field[i] != kNone) continue;
-      field[i] = next;
-      queue.push_back(i);
+  if (++source_stamp_ == 0) std::fill(source_.begin(), source_.end(), source_stamp_++);
+  for (Cell s : sources)
+    if (!grid_.isObstacle(s)) source_[padded_->index(s.x, s.y)] = source_stamp_;
+  const int offsets[4] = {-padded_->stride, 1, padded_->stride, -1};
+  for (std::size_t k = 0; k < from.size(); ++k) {
+    out[k] = kUnreachable;
+    if (grid_.isObstacle(from[k])) continue;
+    if (++stamp_ == 0) std::fill(seen_.begin(), seen_.end(), stamp_++);
+    const int start = padded_->index(from[k].x, from[k].y);
+    if (source_[start] == source_stamp_) {
+      out[k] = 0;
+      continue;
+    }
+    queue_.assign(1, start);
+    seen_[start] = stamp_;
+    // Level by level: [begin, end) of queue_ holds the cells at distance `level`.
+    bool found = false;
+    for (std::size_t begin = 0, level = 0; begin < queue_.size() && !found; ++level) {
+      const std::size_t end = queue_.size();
+      for (std::size_t i = begin; i < end && !found; ++i)
+        for (int off : offsets) {
+          const int n = queue_[i] + off;
+          if (padded_->blocked[n] || seen_[n] == stamp_) continue;
+          if (source_[n] == source_stamp_) {
+            out[k] = static_cast<int>(level + 1);
+            found = true;
+            break;
+          }
+          seen_[n] = stamp_;
+          queue_.push_back(n);
+        }
+      begin = end;
     }
   }
-  return field;
 }
 
-void GeodesicDistances::compute(Cell target, std::vector<std::uint16_t>& field) const {
-  // Breadth-first search over a copy of the grid with a blocked border, so that a neighbour is an index
-  // offset and needs no bounds check.
-  const int w = grid_.width(), h = grid_.height(), stride = w + 2;
-  if (padded_.empty()) {
-    padded_.assign(static_cast<std::size_t>(stride) * (h + 2), 1);
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) padded_[(y + 1) * stride + x + 1] = grid_.isObstacle({x, y}) ? 1 : 0;
-  }
+void GeodesicDistances::computeField(Cell target, std::vector<std::uint16_t>& field) {
+  assert(grid_.cellCount() < kNone);
+  const int w = grid_.width(), h = grid_.height(), stride = padded_->stride;
   field.assign(static_cast<std::size_t>(grid_.cellCount()), kNone);
   if (grid_.isObstacle(target)) return;
-  std::vector<std::uint16_t> dist(padded_.size(), kNone);
-  queue_.resize(static_cast<std::size_t>(grid_.cellCount()));
+  std::vector<std::uint16_t> dist(padded_->blocked.size(), kNone);
+  std::vector<int> queue(static_cast<std::size_t>(grid_.cellCount()));
   const int offsets[4] = {-stride, 1, stride, -1};
   std::size_t head = 0, tail = 0;
-  const int start = (target.y + 1) * stride + target.x + 1;
+  const int start = padded_->index(target.x, target.y);
   dist[start] = 0;
-  queue_[tail++] = start;
+  queue[tail++] = start;
   while (head < tail) {
-    const int c = queue_[head++];
-    const std::uint16_t next = static_cast<std::uint16_t>(dist[c] + 1);
-    for (int k = 0; k < 4; ++k) {
-      const int n = c + offsets[k];
-      if (padded_[n] || dist[n] != kNone) continue;
+    const int c = queue[head++];
+    const auto next = static_cast<std::uint16_t>(dist[c] + 1);
+    for (int off : offsets) {
+      const int n = c + off;
+      if (padded_->blocked[n] || dist[n] != kNone) continue;
       dist[n] = next;
-      queue_[tail++] = n;
+      queue[tail++] = n;
     }
   }
   for (int y = 0; y < h; ++y)

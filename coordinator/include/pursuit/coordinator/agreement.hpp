@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "pursuit/coordinator/coalition.hpp"
+#include "pursuit/coordinator/epoch_cache.hpp"
 #include "pursuit/core/result.hpp"
 #include "pursuit/protocol/messages.hpp"
 
@@ -65,6 +66,8 @@ struct AgreementOptions {
   // as long, so that a network slower than the timeout still lets a round finish once it is stable.
   std::uint64_t round_timeout_ms = 500;
   std::string solver = "exact";  // the optimum: exact (or enumerate, the same coalition)
+  // In process: one for every pursuer of the process (epoch_cache.hpp); it must outlive the Agreement.
+  EpochCache* shared = nullptr;
 };
 
 // Where an agent stands in its epoch (DESIGN §5). Every handler reads "in phase X, on event Y, do Z":
@@ -89,6 +92,8 @@ class Agreement {
   AgreementOutput start(const EpochInputs& inputs, const OwnSkills& own, const std::set<std::uint32_t>& live,
                         std::uint64_t now);
   AgreementOutput onAdvert(const SkillAdvertMsg& m, std::uint64_t now);
+  // The same, without a copy: the advert is kept as it is shared (the in-memory bus hands one copy to all).
+  AgreementOutput onAdvert(std::shared_ptr<const SkillAdvertMsg> m, std::uint64_t now);
   AgreementOutput onProposal(const RoleProposalMsg& m, std::uint64_t now);
   AgreementOutput onCommit(const RoleCommitMsg& m, std::uint64_t now);
   // A peer's lease ran out (during an agreement), or a decided member left the grid (after one).
@@ -121,6 +126,10 @@ class Agreement {
   static CoalitionProblem problemOf(const EpochInputs& inputs,
                                     const std::vector<SkillAdvertMsg>& view_adverts);
   static std::uint64_t viewDigest(std::uint32_t epoch, const std::vector<SkillAdvertMsg>& view_adverts);
+  // The same over the adverts themselves, without copies (what the agreement uses).
+  using AdvertRefs = std::vector<const SkillAdvertMsg*>;
+  static CoalitionProblem problemOf(const EpochInputs& inputs, const AdvertRefs& view_adverts);
+  static std::uint64_t viewDigest(std::uint32_t epoch, const AdvertRefs& view_adverts);
   static std::uint64_t coalitionDigest(const Coalition& coalition);
   // What an advert says of the sender's skills (not its round or vote): the same in every round of an epoch.
   static std::uint64_t skillsDigest(const SkillAdvertMsg& m);
@@ -136,7 +145,7 @@ class Agreement {
     std::uint64_t coalition_digest = 0;
   };
   struct Round {
-    std::map<std::uint32_t, SkillAdvertMsg> adverts;
+    std::map<std::uint32_t, std::shared_ptr<const SkillAdvertMsg>> adverts;
     std::map<std::uint32_t, RoleProposalMsg> proposals;
   };
   struct Proposed {  // this agent's proposal in the current round
@@ -159,21 +168,23 @@ class Agreement {
 
   void countAwaitedAdverts();
   bool sameProposal(const RoleProposalMsg& m) const;
-  std::optional<Vote> chosenVote(const std::vector<SkillAdvertMsg>& adverts,
-                                 const std::vector<std::uint32_t>& view) const;
+  std::optional<Vote> chosenVote(const AdvertRefs& adverts, const std::vector<std::uint32_t>& view) const;
   Verdict verify(const RoleCommitMsg& m, AgreementDecision& d);
   Status invalidAdvert(const SkillAdvertMsg& m) const;  // a failure names what is wrong in it
   bool knownPursuer(std::uint32_t id) const { return inputs_.pursuers.count(id) > 0; }
   bool viewIsLive(const std::vector<std::uint32_t>& view) const;
   void replay(std::uint64_t now, AgreementOutput& out);
   RoleCommitMsg commitMessage() const;
-  const Coalition& optimumOf(std::uint64_t view_digest, const std::vector<SkillAdvertMsg>& view_adverts);
+  const Coalition& optimumOf(std::uint64_t view_digest, const AdvertRefs& view_adverts);
 
   std::uint32_t self_;
   AgreementOptions options_;
   std::unique_ptr<CoalitionSolver> solver_;
   AgreementPhase phase_ = AgreementPhase::kIdle;
   EpochInputs inputs_;
+  std::uint64_t inputs_digest_ = 0;
+  std::vector<std::uint32_t> pursuer_ids_;  // of inputs_, ascending: the rows of expected_dist_
+  std::shared_ptr<const std::vector<double>> expected_dist_;  // every pursuer's Dist (distanceTable)
   OwnSkills own_;
   std::set<std::uint32_t> live_;
   std::uint32_t round_ = 0;
@@ -195,7 +206,7 @@ class Agreement {
   std::map<std::uint64_t, Coalition> optima_;  // the optimum of each view met, by view digest
   std::uint32_t delivered_ = 0, solves_ = 0;
   // Messages of a later epoch than ours, kept until start() reaches it (bounded).
-  std::vector<SkillAdvertMsg> early_adverts_;
+  std::vector<std::shared_ptr<const SkillAdvertMsg>> early_adverts_;
   std::vector<RoleProposalMsg> early_proposals_;
   std::vector<RoleCommitMsg> early_commits_;
 };

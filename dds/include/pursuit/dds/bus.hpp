@@ -5,6 +5,7 @@
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -37,9 +38,26 @@ struct Sender {
   std::string text() const;  // "01.0f.3a.…" (twelve bytes in hex), as the vendors' tools print it
 };
 
+// A sample's contents, immutable and shared by every reader it is delivered to (the in-memory bus hands the
+// same copy to all its endpoints, so that a world state of 4,096 agents is not copied once per agent).
+// Converts to the message it holds; `*` for std::get and std::visit.
+class SharedMessage {
+ public:
+  SharedMessage(protocol::Message m)  // NOLINT(google-explicit-constructor): a Delivery of a message
+      : p_(std::make_shared<const protocol::Message>(std::move(m))) {}
+  operator const protocol::Message&() const { return *p_; }  // NOLINT(google-explicit-constructor)
+  const protocol::Message& operator*() const { return *p_; }
+  const protocol::Message* operator->() const { return p_.get(); }
+  // The shared owner, for a reader that keeps a part of the message (std::shared_ptr's aliasing form).
+  const std::shared_ptr<const protocol::Message>& shared() const { return p_; }
+
+ private:
+  std::shared_ptr<const protocol::Message> p_;
+};
+
 // A received sample and who wrote it.
 struct Delivery {
-  protocol::Message message;
+  SharedMessage message;
   Sender sender;
 };
 

@@ -47,6 +47,7 @@ struct AgentNodeOptions {
   std::uint64_t scenario_digest = 0;           // world::scenarioDigest of the scenario, in every heartbeat
   world::GeodesicDistances* shared = nullptr;  // in process: one precomputed cache for every agent
   GameCache* games = nullptr;                  // in process: one for every agent
+  coordinator::EpochCache* epochs = nullptr;   // in process: one for every pursuer (epoch_cache.hpp)
 };
 
 class AgentNode {

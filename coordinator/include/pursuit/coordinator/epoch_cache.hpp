@@ -1,0 +1,49 @@
+// What the pursuers of one process compute alike in an epoch, computed once for all of them (in process,
+// `pursuit sim`: a thousand pursuers hold the same view). Every pursuer still receives every advert,
+// proposal and commit and decides for itself; only the pure functions of identical inputs are looked up:
+// the optimum of a view (by the digest of the epoch's inputs, the view digest and the solver) and the
+// expected Dist of every pursuer to every evader (by the inputs' digest). Over DDS each process has its own.
+// Not thread-safe: the thread that drives every Agreement sharing it. Bounded: the oldest entries go first.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <memory>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "pursuit/coordinator/coalition.hpp"
+
+namespace pursuit::coordinator {
+
+struct EpochInputs;
+
+class EpochCache {
+ public:
+  explicit EpochCache(std::size_t capacity = 64) : capacity_(capacity) {}
+
+  const Coalition* optimum(std::uint64_t inputs, std::uint64_t view, const std::string& solver) const;
+  void keepOptimum(std::uint64_t inputs, std::uint64_t view, const std::string& solver, Coalition coalition);
+  // Dist (eq. 2's inputs) of every pursuer of `in` (ascending id) to every evader (in order), row-major.
+  std::shared_ptr<const std::vector<double>> distances(const EpochInputs& in, std::uint64_t inputs);
+
+  std::size_t solvesSaved() const { return hits_; }  // optima found here instead of solved again
+
+ private:
+  using Key = std::tuple<std::uint64_t, std::uint64_t, std::string>;
+  std::size_t capacity_;
+  std::map<Key, Coalition> optima_;
+  std::deque<Key> optima_order_;
+  std::map<std::uint64_t, std::shared_ptr<const std::vector<double>>> distances_;
+  std::deque<std::uint64_t> distances_order_;
+  mutable std::size_t hits_ = 0;
+};
+
+// The Dist table of `in` (EpochCache::distances' layout), computed.
+std::vector<double> distanceTable(const EpochInputs& in);
+// A digest of everything in `in`: epoch, grid, weights, pursuers' cells, evaders' cells and Ψ.
+std::uint64_t inputsDigest(const EpochInputs& in);
+
+}  // namespace pursuit::coordinator

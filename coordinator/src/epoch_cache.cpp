@@ -1,0 +1,65 @@
+#include "pursuit/coordinator/epoch_cache.hpp"
+
+#include "pursuit/coordinator/agreement.hpp"
+#include "pursuit/core/fnv1a.hpp"
+
+namespace pursuit::coordinator {
+
+const Coalition* EpochCache::optimum(std::uint64_t inputs, std::uint64_t view,
+                                     const std::string& solver) const {
+  auto it = optima_.find(Key{inputs, view, solver});
+  if (it == optima_.end()) return nullptr;
+  ++hits_;
+  return &it->second;
+}
+
+void EpochCache::keepOptimum(std::uint64_t inputs, std::uint64_t view, const std::string& solver,
+                             Coalition coalition) {
+  Key key{inputs, view, solver};
+  if (!optima_.emplace(key, std::move(coalition)).second) return;
+  optima_order_.push_back(std::move(key));
+  if (optima_order_.size() > capacity_) {
+    optima_.erase(optima_order_.front());
+    optima_order_.pop_front();
+  }
+}
+
+std::shared_ptr<const std::vector<double>> EpochCache::distances(const EpochInputs& in,
+                                                                 std::uint64_t inputs) {
+  auto it = distances_.find(inputs);
+  if (it != distances_.end()) return it->second;
+  auto table = std::make_shared<const std::vector<double>>(distanceTable(in));
+  distances_.emplace(inputs, table);
+  distances_order_.push_back(inputs);
+  if (distances_order_.size() > capacity_) {
+    distances_.erase(distances_order_.front());
+    distances_order_.pop_front();
+  }
+  return table;
+}
+
+std::vector<double> distanceTable(const EpochInputs& in) {
+  std::vector<double> table;
+  table.reserve(in.pursuers.size() * in.evaders.size());
+  for (const auto& [id, at] : in.pursuers)
+    for (const auto& e : in.evaders) table.push_back(world::euclideanDistance(at, e.pos));
+  return table;
+}
+
+std::uint64_t inputsDigest(const EpochInputs& in) {
+  Fnv1a h;
+  h.word(in.epoch).word(static_cast<std::uint64_t>(in.width)).word(static_cast<std::uint64_t>(in.height));
+  h.real(in.weights.omega).real(in.weights.dist).real(in.weights.tying);
+  h.word(in.pursuers.size());
+  for (const auto& [id, at] : in.pursuers)
+    h.word(id).word(static_cast<std::uint64_t>(at.x)).word(static_cast<std::uint64_t>(at.y));
+  h.word(in.evaders.size());
+  for (const auto& e : in.evaders)
+    h.word(e.id)
+        .word(static_cast<std::uint64_t>(e.pos.x))
+        .word(static_cast<std::uint64_t>(e.pos.y))
+        .word(e.required);
+  return h.value();
+}
+
+}  // namespace pursuit::coordinator
