@@ -128,6 +128,16 @@ CLI::App* addSimCommand(CLI::App& app, SimArgs& sim) {
   sim_cmd->add_option("--out", sim.out,
                       "Folder for results.json and trace.jsonl (one subfolder per method when several)");
   addQuietOption(sim_cmd, sim.quiet);
+  sim_cmd->add_flag_callback(
+      "--timing", [&sim] { sim.timing = std::max(sim.timing, TimingLines::kPerRun); },
+      "After each method's run, one line on stderr: 'timing: METHOD + PLANNER: episodes=E captured=C/N "
+      "ticks=T agent_steps=S seconds=W agent_steps_per_s=R ticks_per_s=Q agreement_seconds=A "
+      "agreement_share=F vm_hwm_kib=M' (W: wall seconds of the episodes; A: of them, handling the "
+      "agreement's messages; agent_steps: intents applied; M: the process's peak RSS so far)");
+  sim_cmd->add_flag_callback(
+      "--timing-episodes", [&sim] { sim.timing = TimingLines::kPerEpisode; },
+      "--timing, and after each episode 'timing: METHOD + PLANNER: episode=K ticks=T seconds=W "
+      "vm_rss_kib=R vm_hwm_kib=M' (RSS now and peak, from /proc/self/status)");
   return sim_cmd;
 }
 

@@ -10,6 +10,7 @@
 
 #include "pursuit/cli/process_commands.hpp"
 #include "pursuit/cli/report_command.hpp"
+#include "pursuit/cli/sim_runs.hpp"
 #include "pursuit/cli/solve_command.hpp"
 
 namespace pursuit::cli {
@@ -24,6 +25,7 @@ struct SimArgs {
   std::string spawn = "scenario";
   std::string out;
   bool quiet = false;
+  TimingLines timing = TimingLines::kNone;  // --timing, --timing-episodes
 };
 
 // Each add*Command declares one subcommand and its options, parsed into the struct it is given (which must

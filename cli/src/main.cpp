@@ -32,6 +32,7 @@ int runSim(const pursuit::cli::SimArgs& args) {
   plan.random_spawn = args.spawn == "random";
   plan.out = args.out;
   plan.quiet = args.quiet;
+  plan.timing = args.timing;
   plan.on_start = [&](const pursuit::cli::SimOptions& o, const pursuit::world::Scenario& scenario) {
     spdlog::info("sim: {} episodes of '{}' with {} / {}, seed {}, spawn {}", o.episodes, scenario.name,
                  o.coalition, scenario.planner.kind, o.seed, args.spawn);

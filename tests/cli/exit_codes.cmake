@@ -143,3 +143,50 @@ execute_process(COMMAND ${SCRIPT} -qec "${PURSUIT} sim --scenario ${paper} --epi
 if(NOT rc EQUAL 0 OR NOT out MATCHES "\rsim yamam \\+ shortest: episode [0-9]+/300, tick [0-9]+, [0-9]+ done, [0-9]+ ticks/s, [0-9]+:[0-9][0-9] left")
   message(FATAL_ERROR "progress on a terminal: exit ${rc}, output: ${out}")
 endif()
+
+# sim --timing (bench/scale.sh reads it): one line per method after its run, even with --quiet, whose ticks
+# are those results.json records and whose rates are its counts over its seconds; --timing-episodes adds a
+# line per episode with the RSS. Without either, no such line.
+set(number "[0-9][0-9.e+-]*")
+execute_process(COMMAND ${PURSUIT} sim --scenario ${paper} --episodes 2 --planner shortest --quiet --timing --out ${WORK_DIR}/timed
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 60)
+if(NOT rc EQUAL 0 OR NOT err MATCHES "^timing: yamam \\+ shortest: episodes=2 captured=([0-9]+)/4 ticks=([0-9]+) agent_steps=([0-9]+) seconds=(${number}) agent_steps_per_s=(${number}) ticks_per_s=${number} agreement_seconds=${number} agreement_share=(${number}) vm_hwm_kib=[1-9][0-9]*\n$")
+  message(FATAL_ERROR "sim --timing: exit ${rc}, stderr: ${err}")
+endif()
+set(captured ${CMAKE_MATCH_1})
+set(ticks ${CMAKE_MATCH_2})
+set(steps ${CMAKE_MATCH_3})
+set(seconds ${CMAKE_MATCH_4})
+set(rate ${CMAKE_MATCH_5})
+set(share ${CMAKE_MATCH_6})
+file(READ "${WORK_DIR}/timed/results.json" results)
+string(JSON first_ticks GET "${results}" episodes 0 ticks)
+string(JSON second_ticks GET "${results}" episodes 1 ticks)
+string(JSON first_captured GET "${results}" episodes 0 captured)
+string(JSON second_captured GET "${results}" episodes 1 captured)
+math(EXPR recorded_ticks "${first_ticks} + ${second_ticks}")
+math(EXPR recorded_captured "${first_captured} + ${second_captured}")
+if(NOT ticks EQUAL recorded_ticks OR NOT captured EQUAL recorded_captured)
+  message(FATAL_ERROR "sim --timing says ${ticks} ticks and ${captured} captures, results.json ${recorded_ticks} and ${recorded_captured}")
+endif()
+# A tick applies the intents of the agents still on the grid: at least one, at most the scenario's 12 (an
+# episode's closing intents counted too).
+math(EXPR most "12 * (${ticks} + 2)")
+if(steps LESS ticks OR steps GREATER most)
+  message(FATAL_ERROR "sim --timing: ${steps} agent-steps in ${ticks} ticks")
+endif()
+execute_process(COMMAND python3 -c "import sys; s, w, r, f = map(float, sys.argv[1:]); sys.exit(0 if w > 0 and abs(r - s / w) <= 1e-3 * r and 0 <= f <= 1 else 1)"
+                ${steps} ${seconds} ${rate} ${share} RESULT_VARIABLE consistent)
+if(NOT consistent EQUAL 0)
+  message(FATAL_ERROR "sim --timing: agent_steps_per_s ${rate} is not ${steps} / ${seconds}, or the share ${share} is not in [0, 1]")
+endif()
+execute_process(COMMAND ${PURSUIT} sim --scenario ${paper} --episodes 2 --coalition yamam,agr --quiet --timing-episodes
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 60)
+set(episode_line "timing: [a-z]+ \\+ [a-z]+: episode=[12] ticks=[0-9]+ seconds=${number} vm_rss_kib=[1-9][0-9]* vm_hwm_kib=[1-9][0-9]*\n")
+if(NOT rc EQUAL 0 OR NOT err MATCHES "^${episode_line}${episode_line}timing: yamam \\+ qlearning: episodes=2 [^\n]+\n${episode_line}${episode_line}timing: agr \\+ shortest: episodes=2 [^\n]+\n$")
+  message(FATAL_ERROR "sim --timing-episodes with two methods: exit ${rc}, stderr: ${err}")
+endif()
+execute_process(COMMAND ${PURSUIT} sim --scenario ${paper} --episodes 1 --quiet RESULT_VARIABLE rc ERROR_VARIABLE err TIMEOUT 60)
+if(NOT rc EQUAL 0 OR err MATCHES "timing:")
+  message(FATAL_ERROR "sim without --timing printed a timing line: ${err}")
+endif()

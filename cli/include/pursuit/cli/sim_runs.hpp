@@ -14,6 +14,10 @@
 
 namespace pursuit::cli {
 
+// What `sim --timing` prints on stderr: nothing, one "timing:" line per method after its run (SimTiming, the
+// captures and the peak RSS), or also one after each episode (its ticks, seconds, RSS and peak RSS).
+enum class TimingLines { kNone, kPerRun, kPerEpisode };
+
 struct MethodRunsOptions {
   std::vector<std::string> methods;  // yamam | agr, played in this order, each by a Simulator of its own
   std::string planner, agr_planner;  // as plannerFor() takes them; empty: the paper's pairing
@@ -22,6 +26,8 @@ struct MethodRunsOptions {
   bool random_spawn = false;
   std::filesystem::path out;  // empty: no files; one method: out/; several: out/METHOD/
   bool quiet = true;          // no Progress line ("sim METHOD + PLANNER") on stderr
+  // `sim --timing`: its lines on stderr, even when quiet.
+  TimingLines timing = TimingLines::kNone;
   // Told of each method: its folder made, before its first episode; its files written, after its last.
   std::function<void(const SimOptions&, const world::Scenario&)> on_start, on_written;
 };
