@@ -2,6 +2,8 @@
 // help texts and the values they accept. main's thread only.
 #include "command_line.hpp"
 
+#include <algorithm>
+
 #include "pursuit/dds/dds_bus.hpp"
 
 namespace pursuit::cli {
@@ -167,6 +169,9 @@ CLI::App* addReportCommand(CLI::App& app, ReportOptions& report) {
       ->check(CLI::Range(1u, 100000u));
   report_cmd->add_option("--episode", report.episode, "The episode drawn on the grid (of the first run)")
       ->check(CLI::Range(1u, 1000000u));
+  report_cmd->add_option("--scaling", report.scaling,
+                         "Draw only OUT/scaling.png (default OUT: the file's folder): agent-steps/s against "
+                         "agents, one line per grid and planner, from this data file of bench/scale.sh");
   report_cmd->add_flag("--quiet", report.quiet,
                        "Only table1.md on stdout, nothing on stderr unless it fails");
   return report_cmd;

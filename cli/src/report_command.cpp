@@ -123,9 +123,31 @@ int fail(const Error& error, int exit_code) {
   return exit_code;
 }
 
+// `report --scaling FILE`: OUT/scaling.png (OUT: --out, or the file's folder) and its data under OUT/data;
+// unless quiet, the cases not measured and what was written on stderr.
+int runScalingReport(const ReportOptions& o) {
+  if (!o.runs.empty() || !o.seeds.empty())
+    return fail(Error{"--scaling draws the scaling curve alone: give it without --run and --seeds"},
+                kUsageError);
+  const auto scaling = report::readScaling(o.scaling);
+  if (!scaling) return fail(scaling.error(), kUsageError);
+  const std::string first =
+      fs::path(o.scaling).parent_path().empty() ? "." : fs::path(o.scaling).parent_path().string();
+  const auto out = reportFolder(o, first);
+  if (!out) return fail(out.error(), kUsageError);
+  report::writeScalingData(scaling.value(), fs::absolute(out.value() / "data"));
+  const auto png = report::drawScaling(scaling.value(), out.value(), o.scaling);
+  if (!png) return fail(png.error(), 1);
+  if (o.quiet) return 0;
+  for (const std::string& c : scaling.value().unmeasured) std::cerr << "report: not plotted: " << c << "\n";
+  std::cerr << "report: wrote " << png.value() << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int runReportCommand(const ReportOptions& o) {
+  if (!o.scaling.empty()) return runScalingReport(o);
   const auto dirs = runFolders(o);
   if (!dirs) return fail(dirs.error(), kUsageError);
   const auto runs = report::loadRuns(dirs.value(), o.episode);

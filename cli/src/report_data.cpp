@@ -1,11 +1,14 @@
 // `pursuit report`: the data files under OUT/data that the pictures plot, one per curve of Figures 4–7 and
 // three for the grid (report_parts.hpp). Calling thread only.
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <functional>
 #include <iterator>
 #include <optional>
+#include <regex>
 #include <set>
+#include <sstream>
 
 #include "pursuit/world/scenario.hpp"
 #include "report_parts.hpp"
@@ -91,7 +94,105 @@ void writeTrajectories(const LoadedRun& drawn, const fs::path& data, GridFrame& 
   }
 }
 
+std::vector<std::string> fieldsOf(const std::string& line) {
+  std::istringstream in(line);
+  std::vector<std::string> fields;
+  for (std::string f; in >> f;) fields.push_back(f);
+  return fields;
+}
+
+// `text` as a positive number (a whole one up to 10^9 when `whole`); nullopt when it is not one.
+std::optional<double> positive(const std::string& text, bool whole) {
+  if (text.empty() || text.front() == '-' || text.front() == '+') return std::nullopt;
+  try {
+    std::size_t used = 0;
+    const double v = whole ? static_cast<double>(std::stoul(text, &used)) : std::stod(text, &used);
+    if (used == text.size() && v > 0 && std::isfinite(v) && (!whole || v <= 1e9)) return v;
+  } catch (const std::exception&) {
+  }
+  return std::nullopt;
+}
+
+// The header's column of each name the curve needs, or the first name it lacks.
+Result<std::map<std::string, std::size_t>> scalingColumns(const std::vector<std::string>& header) {
+  std::map<std::string, std::size_t> at;
+  for (const char* name : {"grid", "planner", "agents", "status", "agent_steps_per_s"}) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) return Error{std::string("the header line has no column '") + name + "'"};
+    at[name] = static_cast<std::size_t>(it - header.begin());
+  }
+  return at;
+}
+
+// One row into `scaling`; the error says what is wrong with it (without the file and line).
+Status addScalingRow(const std::vector<std::string>& row, const std::map<std::string, std::size_t>& at,
+                     std::set<std::string>& seen, ScalingCurves& scaling) {
+  const std::string& grid = row[at.at("grid")];
+  const std::string& planner = row[at.at("planner")];
+  const std::string& status = row[at.at("status")];
+  std::smatch size;
+  if (!std::regex_match(grid, size, std::regex("([0-9]{1,6})x([0-9]{1,6})")))
+    return Error{"grid '" + grid + "': expected WIDTHxHEIGHT"};
+  if (!std::regex_match(planner, std::regex("[a-z_]+"))) return Error{"planner '" + planner + "'"};
+  const auto agents = positive(row[at.at("agents")], true);
+  if (!agents) return Error{"agents '" + row[at.at("agents")] + "': expected a positive whole number"};
+  const std::string curve = grid + " " + planner, name = curve + " " + row[at.at("agents")];
+  if (!seen.insert(name).second) return Error{"a second row for " + name};
+  if (status != "ok") {
+    scaling.unmeasured.push_back(name + ": " + status);
+    return {};
+  }
+  const auto rate = positive(row[at.at("agent_steps_per_s")], false);
+  if (!rate)
+    return Error{"agent_steps_per_s '" + row[at.at("agent_steps_per_s")] + "': expected a positive number"};
+  auto& points = scaling.curves[{std::stoull(size[1]) * std::stoull(size[2]), curve}];
+  points.push_back({static_cast<std::uint32_t>(*agents), *rate});
+  std::sort(points.begin(), points.end(), [](auto& a, auto& b) { return a.agents < b.agents; });
+  return {};
+}
+
 }  // namespace
+
+Result<ScalingCurves> readScaling(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) return Error{"--scaling " + file.string() + ": cannot open it"};
+  std::optional<std::map<std::string, std::size_t>> at;
+  std::size_t width = 0, number = 0;
+  std::set<std::string> seen;
+  ScalingCurves scaling;
+  for (std::string line; std::getline(in, line);) {
+    ++number;
+    const std::vector<std::string> fields = fieldsOf(line);
+    if (fields.empty() || fields.front().front() == '#') continue;
+    const std::string where = file.string() + " line " + std::to_string(number) + ": ";
+    if (!at) {
+      auto columns = scalingColumns(fields);
+      if (!columns) return Error{where + columns.error().message + " (not a data file of bench/scale.sh)"};
+      at = columns.value();
+      width = fields.size();
+      continue;
+    }
+    if (fields.size() != width)
+      return Error{where + std::to_string(fields.size()) + " fields, the header has " +
+                   std::to_string(width)};
+    if (Status added = addScalingRow(fields, *at, seen, scaling); !added)
+      return Error{where + added.error().message};
+  }
+  if (!at)
+    return Error{"--scaling " + file.string() +
+                 ": no header line naming the columns (not a data file of bench/scale.sh)"};
+  if (scaling.curves.empty())
+    return Error{"--scaling " + file.string() + ": no measured case (status ok) to plot"};
+  return scaling;
+}
+
+void writeScalingData(const ScalingCurves& scaling, const fs::path& data) {
+  std::size_t k = 0;
+  for (const auto& [curve, points] : scaling.curves) {
+    std::ofstream out(data / ("scaling_" + std::to_string(++k) + ".dat"));
+    for (const ScalingPoint& p : points) out << p.agents << " " << p.steps_per_s << "\n";
+  }
+}
 
 void writeCurveData(const std::vector<LoadedRun>& runs, const fs::path& data) {
   std::uint32_t episodes = 0, max_tick = 0;

@@ -80,6 +80,25 @@ struct GridFrame {
 Result<GridFrame> writeGridData(const std::string& scenario, std::uint32_t episode, const LoadedRun& drawn,
                                 const fs::path& data);
 
+// The scaling curve (`report --scaling FILE`): bench/scale.sh's data file, whitespace-separated columns
+// under a header line naming them; grid (WxH), planner, agents, status and agent_steps_per_s are read, other
+// columns ignored. A case of status "ok" is a point; any other status (timeout, error) is a case not
+// measured.
+struct ScalingPoint {
+  std::uint32_t agents = 0;
+  double steps_per_s = 0;
+};
+struct ScalingCurves {
+  // (cells of the grid, "GRID PLANNER") → its points, by agents: the curves, smallest grid first.
+  std::map<std::pair<std::uint64_t, std::string>, std::vector<ScalingPoint>> curves;
+  std::vector<std::string> unmeasured;  // "GRID PLANNER AGENTS: STATUS"
+};
+// Fails, naming the file and the line, on a missing column, a row of another width, a bad value, a case
+// given twice, or no case measured.
+Result<ScalingCurves> readScaling(const fs::path& file);
+// DATA/scaling_K.dat (K = 1, 2, ...: the curves in order): agents, agent-steps/s.
+void writeScalingData(const ScalingCurves& scaling, const fs::path& data);
+
 // ---- report_plot.cpp
 
 // The PNG files the pictures are drawn into, in OUT.
@@ -90,5 +109,10 @@ inline constexpr std::array<const char*, 5> kPictures = {"fig4_capture_time", "f
 // missing or failing, with its log; a PNG not written).
 Result<std::vector<std::string>> drawPictures(const std::vector<LoadedRun>& runs, const fs::path& out,
                                               std::uint32_t episode, const GridFrame& grid);
+
+// OUT/data/scaling.gp drawn by gnuplot into OUT/scaling.png (agent-steps/s against agents, log axes, one
+// line per grid and planner, from writeScalingData()'s files); its path, or why not. `source` names the
+// data file in the title.
+Result<std::string> drawScaling(const ScalingCurves& scaling, const fs::path& out, const fs::path& source);
 
 }  // namespace pursuit::cli::report

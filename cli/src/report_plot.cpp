@@ -138,23 +138,30 @@ bool isPng(const fs::path& p) {
   return in && std::string(magic, 8) == std::string("\x89PNG\r\n\x1a\n", 8) && fs::file_size(p) > 1000;
 }
 
+// Writes `text` to `script_file` and runs gnuplot on it, its output into `log_file`; the error says why it
+// failed, with gnuplot's log.
+Status runScript(const std::string& text, const fs::path& script_file, const fs::path& log_file) {
+  std::ofstream(script_file) << text;
+  const int rc = runGnuplot(script_file, log_file);
+  if (rc == 0) return {};
+  std::ostringstream message;
+  message << "gnuplot "
+          << (rc < 0 ? std::string("could not be started (is gnuplot installed? apt-get install gnuplot-nox)")
+                     : "failed (exit " + std::to_string(rc) + ")")
+          << "; script " << script_file.string() << ":";
+  if (std::ifstream log(log_file); log && log.peek() != std::ifstream::traits_type::eof())
+    message << "\n" << log.rdbuf();
+  return Error{message.str()};
+}
+
 }  // namespace
 
 Result<std::vector<std::string>> drawPictures(const std::vector<LoadedRun>& runs, const fs::path& out,
                                               std::uint32_t episode, const GridFrame& grid) {
   const Plot plot{runs, grouped(runs), fs::absolute(out), fs::absolute(out / "data")};
-  const fs::path script_file = out / "data" / "report.gp", log_file = out / "data" / "gnuplot.log";
-  std::ofstream(script_file) << script(plot, episode, grid);
-  const int rc = runGnuplot(script_file, log_file);
-  if (rc != 0) {
-    std::ostringstream log;
-    log << std::ifstream(log_file).rdbuf();
-    return Error{
-        "gnuplot " +
-        (rc < 0 ? std::string("could not be started (is gnuplot installed? apt-get install gnuplot-nox)")
-                : "failed (exit " + std::to_string(rc) + ")") +
-        "; script " + script_file.string() + ":" + (log.str().empty() ? "" : "\n" + log.str())};
-  }
+  const fs::path log_file = out / "data" / "gnuplot.log";
+  if (Status drawn = runScript(script(plot, episode, grid), out / "data" / "report.gp", log_file); !drawn)
+    return drawn.error();
   std::vector<std::string> written;
   for (const char* name : kPictures) {
     const fs::path png = out / (std::string(name) + ".png");
@@ -163,6 +170,30 @@ Result<std::vector<std::string>> drawPictures(const std::vector<LoadedRun>& runs
     written.push_back(png.string());
   }
   return written;
+}
+
+Result<std::string> drawScaling(const ScalingCurves& scaling, const fs::path& out, const fs::path& source) {
+  const fs::path png = fs::absolute(out / "scaling.png"), data = fs::absolute(out / "data");
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 1100,700 font 'DejaVu Sans,12'\nset output " << quoted(png) << "\n"
+     << "set grid\nset logscale xy\nset format x '%.0s%c'\nset format y '%.0s%c'\nset key outside right top\n"
+     << "set title \"pursuit sim: agent-steps per second against agents (" << source.filename().string()
+     << (scaling.unmeasured.empty()
+             ? ""
+             : "; " + std::to_string(scaling.unmeasured.size()) + " cases not measured")
+     << ")\" noenhanced\nset xlabel \"agents (pursuers + evaders)\"\nset ylabel \"agent-steps/s\"\nplot ";
+  std::size_t k = 0;
+  for (const auto& [key, points] : scaling.curves) {
+    ++k;
+    gp << (k == 1 ? "" : ", ") << quoted(data / ("scaling_" + std::to_string(k) + ".dat"))
+       << " using 1:2 with linespoints lw 2 pt 7 title \"" << key.second << "\"";
+  }
+  gp << "\n";
+  const fs::path log_file = data / "scaling.log";
+  if (Status drawn = runScript(gp.str(), data / "scaling.gp", log_file); !drawn) return drawn.error();
+  if (!isPng(png))
+    return Error{"gnuplot did not write a PNG at " + png.string() + " (see " + log_file.string() + ")"};
+  return png.string();
 }
 
 }  // namespace pursuit::cli::report

@@ -78,3 +78,70 @@ run(2 ${PURSUIT} report --run ${WORK_DIR}/cmp --episode 99)
 if(NOT err MATCHES "--episode 99: no such episode")
   message(FATAL_ERROR "--episode 99: ${err}")
 endif()
+
+# The scaling curve of bench/scale.sh's data file (report --scaling): one line per grid and planner, smallest
+# grid first, the points in order of agents; a case not measured is named, not plotted.
+set(scaling "${WORK_DIR}/scaling")
+file(MAKE_DIRECTORY "${scaling}")
+string(JOIN "\n" rows
+  "# written by hand for this test"
+  "grid planner agents pursuers evaders status agent_steps_per_s peak_rss_kib"
+  "256x256 shortest 125 100 25 ok 9000.5 300000"
+  "80x80 shortest 125 100 25 ok 40000 120000"
+  "80x80 shortest 12 10 2 ok 250000 90000"
+  "80x80 qlearning 12 10 2 ok 200000 90000"
+  "80x80 qlearning 125 100 25 timeout - -"
+  "256x256 shortest 12 10 2 error - -"
+  "")
+file(WRITE "${scaling}/scale.dat" "${rows}")
+run(0 ${PURSUIT} report --scaling ${scaling}/scale.dat)
+file(READ "${scaling}/scaling.png" magic LIMIT 8 HEX)
+file(SIZE "${scaling}/scaling.png" size)
+if(NOT magic STREQUAL "89504e470d0a1a0a" OR size LESS 5000)
+  message(FATAL_ERROR "${scaling}/scaling.png is not a PNG image (${magic}, ${size} bytes)")
+endif()
+foreach(curve "1;12 200000\n" "2;12 250000\n125 40000\n" "3;125 9000.5\n")
+  list(GET curve 0 k)
+  list(GET curve 1 expected)
+  file(READ "${scaling}/data/scaling_${k}.dat" points)
+  if(NOT points STREQUAL expected)
+    message(FATAL_ERROR "scaling_${k}.dat: '${points}', expected '${expected}'")
+  endif()
+endforeach()
+file(READ "${scaling}/data/scaling.gp" script)
+if(NOT script MATCHES "set logscale xy" OR NOT script MATCHES
+   "scaling_1.dat' using 1:2 with linespoints [^\n]*title \"80x80 qlearning\", [^\n]*title \"80x80 shortest\", [^\n]*title \"256x256 shortest\"\n")
+  message(FATAL_ERROR "the scaling script does not draw the three curves on log axes:\n${script}")
+endif()
+if(NOT err MATCHES "not plotted: 80x80 qlearning 125: timeout\nreport: not plotted: 256x256 shortest 12: error\n")
+  message(FATAL_ERROR "report --scaling does not name the cases not measured: ${err}")
+endif()
+
+# Bad scaling input: exit 2, the file and the line named, no picture.
+function(bad_scaling name content needle)
+  file(WRITE "${scaling}/${name}.dat" "${content}")
+  run(2 ${PURSUIT} report --scaling ${scaling}/${name}.dat --out ${scaling}/${name})
+  if(NOT err MATCHES "${needle}")
+    message(FATAL_ERROR "report --scaling ${name}.dat: ${err}")
+  endif()
+  if(EXISTS "${scaling}/${name}/scaling.png")
+    message(FATAL_ERROR "report --scaling ${name}.dat drew a picture")
+  endif()
+endfunction()
+set(header "grid planner agents status agent_steps_per_s\n")
+bad_scaling(empty "" "empty.dat: no header line naming the columns")
+bad_scaling(no_rate "grid planner agents status\n80x80 shortest 12 ok\n" "no_rate.dat line 1: the header line has no column 'agent_steps_per_s'")
+bad_scaling(width "${header}80x80 shortest 12 ok\n" "width.dat line 2: 4 fields, the header has 5")
+bad_scaling(agents "${header}80x80 shortest twelve ok 5\n" "agents.dat line 2: agents 'twelve': expected a positive whole number")
+bad_scaling(rate "${header}80x80 shortest 12 ok 0\n" "rate.dat line 2: agent_steps_per_s '0': expected a positive number")
+bad_scaling(grid "${header}80 shortest 12 ok 5\n" "grid.dat line 2: grid '80': expected WIDTHxHEIGHT")
+bad_scaling(twice "${header}80x80 shortest 12 ok 5\n80x80 shortest 12 ok 6\n" "twice.dat line 3: a second row for 80x80 shortest 12")
+bad_scaling(unmeasured "${header}80x80 shortest 12 timeout -\n" "unmeasured.dat: no measured case \\(status ok\\) to plot")
+run(2 ${PURSUIT} report --scaling ${scaling}/missing.dat)
+if(NOT err MATCHES "--scaling ${scaling}/missing.dat: cannot open it")
+  message(FATAL_ERROR "report --scaling of a missing file: ${err}")
+endif()
+run(2 ${PURSUIT} report --scaling ${scaling}/scale.dat --run ${WORK_DIR}/cmp)
+if(NOT err MATCHES "--scaling draws the scaling curve alone")
+  message(FATAL_ERROR "report --scaling with --run: ${err}")
+endif()

@@ -3,7 +3,8 @@
 // time per episode), 5 (Ω per tick), 6 (the pursuers' reward per tick), 7 (the evaders' utility per tick)
 // and the grid with one episode's trajectories coloured by group. With several runs of one method and
 // planner (seeds), the curves are their mean with a 95 % band. `--seeds A-B` first plays the paper's
-// pairing with `pursuit sim` for each seed.
+// pairing with `pursuit sim` for each seed. `--scaling FILE` instead draws only the scaling curve of
+// bench/scale.sh's data file (OUT/scaling.png).
 #pragma once
 
 #include <cstdint>
@@ -19,6 +20,7 @@ struct ReportOptions {
   std::string seeds;              // "7-11" or "7,9": play yamam and agr (the paper's pairing) per seed first
   std::uint32_t episodes = 40;    // with --seeds
   std::uint32_t episode = 1;      // the one drawn on the grid
+  std::string scaling;            // bench/scale.sh's data file: draw OUT/scaling.png, nothing else
   bool quiet = false;
 };
 
