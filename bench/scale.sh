@@ -138,7 +138,7 @@ run_case() {  # size planner agents pursuers evaders scenario
 
 # The scenario of size $1 with $2 pursuers and $3 evaders (planner chosen per run), or why it is not.
 scenario_for() {
-  local f="$out/cases/scale-${1}x${1}-${2}p${3}e.yaml"
+  local f="$out/cases/scale-${1}x${1}-${2}p${3}e-seed$seed-ticks$max_ticks.yaml"
   [ -s "$f" ] || python3 "$root/bench/scale_scenario.py" --width "$1" --height "$1" --pursuers "$2" --evaders "$3" \
     --max-ticks "$max_ticks" --seed "$seed" --out "$f" 2> "$f.err" || { tail -n 1 "$f.err"; rm -f "$f"; return 1; }
   echo "$f"
