@@ -154,6 +154,8 @@ Status addScalingRow(const std::vector<std::string>& row, const std::map<std::st
 }  // namespace
 
 Result<ScalingCurves> readScaling(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return Error{"--scaling " + file.string() + ": no such file"};
   std::ifstream in(file);
   if (!in) return Error{"--scaling " + file.string() + ": cannot open it"};
   std::optional<std::map<std::string, std::size_t>> at;
