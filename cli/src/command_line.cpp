@@ -2,6 +2,8 @@
 // help texts and the values they accept. main's thread only.
 #include "command_line.hpp"
 
+#include <algorithm>
+
 #include "pursuit/dds/dds_bus.hpp"
 
 namespace pursuit::cli {
@@ -128,6 +130,16 @@ CLI::App* addSimCommand(CLI::App& app, SimArgs& sim) {
   sim_cmd->add_option("--out", sim.out,
                       "Folder for results.json and trace.jsonl (one subfolder per method when several)");
   addQuietOption(sim_cmd, sim.quiet);
+  sim_cmd->add_flag_callback(
+      "--timing", [&sim] { sim.timing = std::max(sim.timing, TimingLines::kPerRun); },
+      "After each method's run, one line on stderr: 'timing: METHOD + PLANNER: episodes=E captured=C/N "
+      "ticks=T agent_steps=S seconds=W agent_steps_per_s=R ticks_per_s=Q agreement_seconds=A "
+      "agreement_share=F vm_hwm_kib=M' (W: wall seconds of the episodes; A: of them, handling the "
+      "agreement's messages; agent_steps: intents applied; M: the process's peak RSS so far)");
+  sim_cmd->add_flag_callback(
+      "--timing-episodes", [&sim] { sim.timing = TimingLines::kPerEpisode; },
+      "--timing, and after each episode 'timing: METHOD + PLANNER: episode=K ticks=T seconds=W "
+      "vm_rss_kib=R vm_hwm_kib=M' (RSS now and peak, from /proc/self/status)");
   return sim_cmd;
 }
 
@@ -157,6 +169,9 @@ CLI::App* addReportCommand(CLI::App& app, ReportOptions& report) {
       ->check(CLI::Range(1u, 100000u));
   report_cmd->add_option("--episode", report.episode, "The episode drawn on the grid (of the first run)")
       ->check(CLI::Range(1u, 1000000u));
+  report_cmd->add_option("--scaling", report.scaling,
+                         "Draw only OUT/scaling.png (default OUT: the file's folder): agent-steps/s against "
+                         "agents, one line per grid and planner, from this data file of bench/scale.sh");
   report_cmd->add_flag("--quiet", report.quiet,
                        "Only table1.md on stdout, nothing on stderr unless it fails");
   return report_cmd;
