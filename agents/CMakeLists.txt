@@ -3,6 +3,7 @@ add_library(pursuit_agents
   src/path_guide.cpp
   src/planner.cpp
   src/agents.cpp
+  src/situation_cache.cpp
 )
 add_library(pursuit::agents ALIAS pursuit_agents)
 target_include_directories(pursuit_agents PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

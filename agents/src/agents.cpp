@@ -42,6 +42,17 @@ std::optional<world::Action> moveBetween(world::Cell from, world::Cell to) {
 std::optional<PlannerInput> PursuerAgent::situationOf(const world::Game& game, std::uint32_t pursuer,
                                                       const coordinator::Group& group,
                                                       world::GeodesicDistances& distances) {
+  if (situations_)
+    if (const auto* known = situations_->situation(game, pursuer, group.evader, group.pursuers))
+      return *known;
+  auto input = computeSituation(game, pursuer, group, distances);
+  if (situations_) situations_->keepSituation(pursuer, group.evader, group.pursuers, input);
+  return input;
+}
+
+std::optional<PlannerInput> PursuerAgent::computeSituation(const world::Game& game, std::uint32_t pursuer,
+                                                           const coordinator::Group& group,
+                                                           world::GeodesicDistances& distances) {
   const int self = game.indexOf(pursuer);
   const int prey = game.indexOf(group.evader);
   if (self < 0 || prey < 0 || !game.agents()[prey].active) return std::nullopt;
@@ -53,7 +64,16 @@ std::optional<PlannerInput> PursuerAgent::situationOf(const world::Game& game, s
     if (m == pursuer) me = static_cast<int>(cells.size());
     cells.push_back(game.agents()[k].pos);
   }
-  const auto target = captureTarget(cells, me, game.agents()[prey].pos, distances);
+  const std::vector<Cell> slots = captureSlots(game.grid(), game.agents()[prey].pos);
+  const std::vector<int>* assignment =
+      situations_ ? situations_->assignment(game, group.evader, group.pursuers) : nullptr;
+  std::vector<int> computed;
+  if (!assignment) {
+    computed = slots.empty() ? std::vector<int>{} : assignCaptureSlots(cells, slots, distances);
+    if (situations_) situations_->keepAssignment(group.evader, group.pursuers, computed);
+    assignment = &computed;
+  }
+  const auto target = captureTarget(cells, me, slots, *assignment, distances);
   if (!target) return std::nullopt;
   const world::Cell at = game.agents()[self].pos;
   return PlannerInput{guideTowards(game, at, target->slot, distances), at, target->slot, target->spare};

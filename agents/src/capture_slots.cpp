@@ -64,7 +64,13 @@ std::optional<CaptureTarget> captureTarget(std::span<const Cell> members, int in
                                            world::GeodesicDistances& distances) {
   const std::vector<Cell> slots = captureSlots(distances.grid(), evader);
   if (slots.empty()) return std::nullopt;
-  const std::vector<int> assignment = assignCaptureSlots(members, slots, distances);
+  return captureTarget(members, index, slots, assignCaptureSlots(members, slots, distances), distances);
+}
+
+std::optional<CaptureTarget> captureTarget(std::span<const Cell> members, int index,
+                                           std::span<const Cell> slots, const std::vector<int>& assignment,
+                                           world::GeodesicDistances& distances) {
+  if (slots.empty()) return std::nullopt;
   if (assignment[index] >= 0) return CaptureTarget{slots[assignment[index]]};
   Cell nearest = slots.front();
   int nearest_d = std::numeric_limits<int>::max();

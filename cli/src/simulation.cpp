@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "pursuit/agents/situation_cache.hpp"
 #include "pursuit/coordinator/epoch_cache.hpp"
 #include "pursuit/dds/memory_bus.hpp"
 #include "pursuit/protocol/messages.hpp"
@@ -34,6 +35,7 @@ struct Simulator::State {
     agent_options.shared = &distances;
     agent_options.games = &games;
     agent_options.epochs = &epochs;
+    agent_options.situations = &situations;
     for (const auto& p : scenario.pursuers) addAgent(p.id, agent_topics, agent_options);
     for (const auto& e : scenario.evaders) addAgent(e.id, agent_topics, agent_options);
     runtime::WorldOptions world_options;
@@ -58,19 +60,22 @@ struct Simulator::State {
     bool progress = true;
     while (progress && world->result().episodes.size() < episodes) {
       progress = false;
-      for (std::size_t k = 0; k < nodes.size(); ++k)
-        while (auto m = buses[k]->receive(kNow)) {
+      for (std::size_t k = 0; k < nodes.size(); ++k) {
+        auto m = buses[k]->receive(kNow);
+        if (!m) continue;
+        // A node's batch that holds a coalition message counts as the agreement's time (two clock reads
+        // per batch, not per message).
+        const auto start = std::chrono::steady_clock::now();
+        bool coalition = false;
+        do {
           const protocol::Topic topic = protocol::topicOf(m->message);
-          if (topic == protocol::Topic::kAdvert || topic == protocol::Topic::kProposal ||
-              topic == protocol::Topic::kCommit) {
-            const auto start = std::chrono::steady_clock::now();
-            nodes[k]->handle(*m, kNow);
-            agreement += std::chrono::steady_clock::now() - start;
-          } else {
-            nodes[k]->handle(*m, kNow);
-          }
-          progress = true;
-        }
+          coalition = coalition || topic == protocol::Topic::kAdvert || topic == protocol::Topic::kProposal ||
+                      topic == protocol::Topic::kCommit;
+          nodes[k]->handle(*m, kNow);
+        } while ((m = buses[k]->receive(kNow)));
+        if (coalition) agreement += std::chrono::steady_clock::now() - start;
+        progress = true;
+      }
       while (world->result().episodes.size() < episodes) {
         auto m = world_bus->receive(kNow);
         if (!m) break;
@@ -87,6 +92,7 @@ struct Simulator::State {
   world::GeodesicDistances distances;
   runtime::GameCache games;
   coordinator::EpochCache epochs;
+  agents::SituationCache situations;
   dds::MemoryBusHub hub;
   std::vector<std::unique_ptr<dds::Bus>> buses;
   std::vector<std::unique_ptr<runtime::AgentNode>> nodes;

@@ -36,8 +36,7 @@ class Inbox {
   // From the owner's loop.
   std::optional<Delivery> pop(Clock::time_point deadline) {
     std::unique_lock lock(mutex_);
-    if (queue_.empty() && deadline > Clock::now())
-      ready_.wait_until(lock, deadline, [&] { return !queue_.empty(); });
+    if (queue_.empty() && ahead(deadline)) ready_.wait_until(lock, deadline, [&] { return !queue_.empty(); });
     if (queue_.empty()) return std::nullopt;
     Delivery m = std::move(queue_.front());
     queue_.pop_front();
@@ -46,8 +45,7 @@ class Inbox {
   // From the owner's loop: everything queued, once the first message came or the deadline passed.
   std::size_t popAll(Clock::time_point deadline, std::vector<Delivery>& out) {
     std::unique_lock lock(mutex_);
-    if (queue_.empty() && deadline > Clock::now())
-      ready_.wait_until(lock, deadline, [&] { return !queue_.empty(); });
+    if (queue_.empty() && ahead(deadline)) ready_.wait_until(lock, deadline, [&] { return !queue_.empty(); });
     const std::size_t n = queue_.size();
     for (Delivery& m : queue_) out.push_back(std::move(m));
     queue_.clear();
@@ -60,6 +58,10 @@ class Inbox {
   }
 
  private:
+  // A deadline not yet reached; the zero time point (the simulator's "now") without reading the clock.
+  static bool ahead(Clock::time_point deadline) {
+    return deadline != Clock::time_point{} && deadline > Clock::now();
+  }
   mutable std::mutex mutex_;  // guards queue_
   std::condition_variable ready_;
   std::deque<Delivery> queue_;

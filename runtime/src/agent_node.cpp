@@ -177,6 +177,13 @@ const world::Game& GameCache::gameOf(const world::Scenario& scenario, const prot
     it->active = true;
   }
   game_ = std::make_unique<world::Game>(scenario.grid, std::move(agents));
+  scratch_.clear();
+  for (const world::Agent& a : game_->agents())
+    if (a.role == Role::kPursuer && a.active) scratch_.push_back(a.id);
+  if (scratch_ != pursuers_ || version_ == 0) {
+    pursuers_.swap(scratch_);
+    ++version_;
+  }
   episode_ = m.episode;
   tick_ = m.tick;
   digest_ = m.digest;

@@ -101,7 +101,9 @@ class PursuerRole final : public AgentRole {
                        core.options.coalition == "agr" ? "agr" : core.scenario.coalition.solver,
                        core.options.epochs}),
         tying_(core.scenario.coalition.tying_step, core.scenario.coalition.tying_first),
-        peers_(core.options.lease) {}
+        peers_(core.options.lease) {
+    pursuer_.shareSituations(core.options.situations);
+  }
 
   void startEpisode(std::uint32_t episode) override { pursuer_.startEpisode(episode); }
   void endRole() override { pursuer_.endRole(); }
@@ -130,7 +132,7 @@ class PursuerRole final : public AgentRole {
     if (!agreement_started_ || agreement_.epoch() != m.task_epoch)
       startAgreement(m, now);
     else
-      loseWhoLeftTheGrid(m, now);
+      loseWhoLeftTheGrid(now);
     pending_ = m;
     pending_report_ = report;
     tryAct(now);
@@ -223,15 +225,18 @@ class PursuerRole final : public AgentRole {
     std::set<std::uint32_t> live;  // the pursuers on the grid: the world hears them (DESIGN §5)
     for (const auto& [pid, cell] : in.pursuers) live.insert(pid);
     grid_pursuers_ = live;
+    grid_version_ = core_.games->pursuersVersion();
     publish(agreement_.start(in, own, live, AgentCore::ms(now)), now);
   }
 
   // A pursuer of the epoch missing from the world state has been lost by the world (DESIGN §7): a decided
   // member of it reopens the epoch, so that a spare pursuer can take its place.
-  void loseWhoLeftTheGrid(const protocol::WorldStateMsg& m, Clock::time_point now) {
-    std::set<std::uint32_t> grid;
-    for (const auto& pose : m.agents)
-      if (core_.isPursuer(pose.agent_id)) grid.insert(pose.agent_id);
+  // The set is compared only when it changed (GameCache::pursuersVersion): O(1) on most ticks.
+  void loseWhoLeftTheGrid(Clock::time_point now) {
+    if (core_.games->pursuersVersion() == grid_version_) return;
+    grid_version_ = core_.games->pursuersVersion();
+    const auto& on_grid = core_.games->pursuersOnGrid();
+    std::set<std::uint32_t> grid(on_grid.begin(), on_grid.end());
     std::vector<std::uint32_t> left;
     for (std::uint32_t p : grid_pursuers_)
       if (!grid.count(p)) left.push_back(p);
@@ -269,6 +274,7 @@ class PursuerRole final : public AgentRole {
   coordinator::TyingTable tying_;
   LeaseTable<std::uint32_t> peers_;        // the other pursuers' leases
   std::set<std::uint32_t> grid_pursuers_;  // pursuers on the grid in the last world state answered
+  std::uint64_t grid_version_ = 0;         // GameCache::pursuersVersion() of grid_pursuers_
   bool agreement_started_ = false;
   bool agreement_open_ = false;                     // the agreement is not decided (leases count)
   std::optional<protocol::WorldStateMsg> pending_;  // a state to answer once the coalition is committed

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pursuit/agents/planner.hpp"
+#include "pursuit/agents/situation_cache.hpp"
 #include "pursuit/coordinator/coalition.hpp"
 #include "pursuit/world/evader_policy.hpp"
 #include "pursuit/world/game.hpp"
@@ -48,12 +49,18 @@ class PursuerAgent {
   // The role ended with no successor state (capture of its evader, end of the episode).
   void endRole();
 
+  // In process: one memo of the situations for every pursuer (situation_cache.hpp); it must outlive this.
+  void shareSituations(SituationCache* cache) { situations_ = cache; }
+
  private:
   // What a pursuer of `group` sees in `game` (its slot, guidance, spare or not); nullopt when its evader
   // or itself is off the grid or the evader has no free neighbour. The same for this agent and its peers.
-  static std::optional<PlannerInput> situationOf(const world::Game& game, std::uint32_t pursuer,
-                                                 const coordinator::Group& group,
-                                                 world::GeodesicDistances& distances);
+  std::optional<PlannerInput> situationOf(const world::Game& game, std::uint32_t pursuer,
+                                          const coordinator::Group& group,
+                                          world::GeodesicDistances& distances);
+  std::optional<PlannerInput> computeSituation(const world::Game& game, std::uint32_t pursuer,
+                                               const coordinator::Group& group,
+                                               world::GeodesicDistances& distances);
   // Eq. (8)'s reward for going from `from` to `to` with `slot` as target (the static geodesic distance).
   double rewardOf(Cell from, Cell to, Cell slot, bool refused, bool captured,
                   world::GeodesicDistances& distances) const;
@@ -74,7 +81,8 @@ class PursuerAgent {
   std::int64_t evader_ = kNoGroup;
   std::vector<std::uint32_t> members_;
   std::vector<coordinator::Group> coalition_;
-  std::vector<PeerSituation> peers_;   // this tick's, when learning from peers
+  std::vector<PeerSituation> peers_;  // this tick's, when learning from peers
+  SituationCache* situations_ = nullptr;
   std::optional<world::Cell> target_;  // this tick's capture slot
   world::Cell before_;
   int distance_before_ = 0;

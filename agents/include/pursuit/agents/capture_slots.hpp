@@ -28,5 +28,9 @@ struct CaptureTarget {
 };
 std::optional<CaptureTarget> captureTarget(std::span<const Cell> members, int index, Cell evader,
                                            world::GeodesicDistances& distances);
+// The same, from the evader's `slots` and their `assignment` (assignCaptureSlots) already at hand.
+std::optional<CaptureTarget> captureTarget(std::span<const Cell> members, int index,
+                                           std::span<const Cell> slots, const std::vector<int>& assignment,
+                                           world::GeodesicDistances& distances);
 
 }  // namespace pursuit::agents

@@ -28,8 +28,8 @@ struct SimOptions {
 };
 
 // Where the time of a run went (`pursuit sim --timing`, bench/scale.sh): wall seconds of the episodes played,
-// of them the seconds spent handling the agreement's messages (adverts, proposals, commits, the solves
-// included), the ticks played and the agent-steps (intents the world applied).
+// of them the seconds of the agents' batches that held an agreement message (adverts, proposals, commits, the
+// solves included), the ticks played and the agent-steps (intents the world applied).
 struct SimTiming {
   double seconds = 0;
   double agreement_seconds = 0;

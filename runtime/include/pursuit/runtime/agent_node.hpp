@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "pursuit/agents/situation_cache.hpp"
 #include "pursuit/coordinator/agreement.hpp"
 #include "pursuit/dds/bus.hpp"
 #include "pursuit/runtime/liveness.hpp"
@@ -25,11 +26,17 @@ namespace pursuit::runtime {
 class GameCache {
  public:
   const world::Game& gameOf(const world::Scenario& scenario, const protocol::WorldStateMsg& state);
+  // The pursuers on the grid in the last game (ascending id), and a number that changes whenever that set
+  // differs from the one of the game before: a reader that saw this number has seen this set.
+  const std::vector<std::uint32_t>& pursuersOnGrid() const { return pursuers_; }
+  std::uint64_t pursuersVersion() const { return version_; }
 
  private:
   std::uint32_t episode_ = 0, tick_ = 0;
   std::uint64_t digest_ = 0;
   std::unique_ptr<world::Game> game_;
+  std::vector<std::uint32_t> pursuers_, scratch_;
+  std::uint64_t version_ = 0;
 };
 
 struct AgentNodeOptions {
@@ -44,10 +51,11 @@ struct AgentNodeOptions {
   std::chrono::milliseconds round_timeout{2000};
   std::size_t distance_fields = 64;  // cache bound of the agent's own distance fields
   std::uint64_t nonce = 0;  // this process's, in every heartbeat (tells two processes of one id apart)
-  std::uint64_t scenario_digest = 0;           // world::scenarioDigest of the scenario, in every heartbeat
-  world::GeodesicDistances* shared = nullptr;  // in process: one precomputed cache for every agent
-  GameCache* games = nullptr;                  // in process: one for every agent
-  coordinator::EpochCache* epochs = nullptr;   // in process: one for every pursuer (epoch_cache.hpp)
+  std::uint64_t scenario_digest = 0;             // world::scenarioDigest of the scenario, in every heartbeat
+  world::GeodesicDistances* shared = nullptr;    // in process: one precomputed cache for every agent
+  GameCache* games = nullptr;                    // in process: one for every agent
+  coordinator::EpochCache* epochs = nullptr;     // in process: one for every pursuer (epoch_cache.hpp)
+  agents::SituationCache* situations = nullptr;  // in process: one for every pursuer (situation_cache.hpp)
 };
 
 class AgentNode {
