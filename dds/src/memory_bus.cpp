@@ -2,6 +2,7 @@
 // the DDS listeners fill, under the hub's lock so that every endpoint sees one order. Thread-safe.
 #include "pursuit/dds/memory_bus.hpp"
 
+#include <array>
 #include <map>
 #include <mutex>
 #include <string>
@@ -22,7 +23,8 @@ struct MemoryBusHub::Shared {
   };
   mutable std::mutex mutex;  // guards everything below (taken before an endpoint's inbox lock)
   std::vector<Endpoint*> endpoints;
-  std::uint32_t connected = 0;  // endpoints ever connected: the next one's number
+  std::array<std::vector<Endpoint*>, kTopicCount> readers;  // the endpoints reading each topic
+  std::uint32_t connected = 0;                              // endpoints ever connected: the next one's number
   std::map<std::pair<int, std::uint32_t>, Delivery> history;  // (topic, key) → last sample (qosOf)
 };
 
@@ -41,10 +43,13 @@ class MemoryBus final : public Bus {
       if (topics.has(static_cast<Topic>(key.first))) late.push_back(m);
     endpoint_.inbox.pushAll(late);
     shared_->endpoints.push_back(&endpoint_);
+    for (int t = 0; t < kTopicCount; ++t)
+      if (topics.has(static_cast<Topic>(t))) shared_->readers[t].push_back(&endpoint_);
   }
   ~MemoryBus() override {
     std::lock_guard lock(shared_->mutex);
     std::erase(shared_->endpoints, &endpoint_);
+    for (auto& list : shared_->readers) std::erase(list, &endpoint_);
   }
   MemoryBus(const MemoryBus&) = delete;
   MemoryBus& operator=(const MemoryBus&) = delete;
@@ -54,11 +59,11 @@ class MemoryBus final : public Bus {
     if (checked_)  // as the DDS backends do (they also log it)
       if (Status valid = wellFormed(m); !valid)
         return Error{"not publishing on " + std::string(topicName(t)) + ": " + valid.error().message};
-    const Delivery d{m, endpoint_.self};
+    const Delivery d{m, endpoint_.self, checked_};
     std::lock_guard lock(shared_->mutex);
     if (qosOf(t).transient_local) shared_->history.insert_or_assign({static_cast<int>(t), keyOf(m)}, d);
-    for (auto* e : shared_->endpoints)
-      if (e != &endpoint_ && e->topics.has(t)) e->inbox.push(d);
+    for (auto* e : shared_->readers[static_cast<int>(t)])
+      if (e != &endpoint_) e->inbox.push(d);
     return {};
   }
 

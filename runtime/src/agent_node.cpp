@@ -200,7 +200,8 @@ void AgentNode::handle(const dds::Delivery& delivery, Clock::time_point now) {
   const protocol::Message& message = delivery.message;
   s.core.from = delivery.sender;
   s.core.now = now;
-  if (Status valid = dds::wellFormed(message); !valid)
+  s.core.sample = delivery.message.shared();
+  if (Status valid = delivery.well_formed ? Status{} : dds::wellFormed(message); !valid)
     return s.core.refuse(
         "a malformed " + std::string(protocol::topicName(protocol::topicOf(message))) + " sample",
         valid.error().message);

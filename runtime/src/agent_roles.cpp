@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <climits>
 #include <optional>
+#include <tuple>
 
 #include "pursuit/agents/agents.hpp"
 #include "pursuit/coordinator/agreement.hpp"
@@ -105,7 +106,10 @@ class PursuerRole final : public AgentRole {
     pursuer_.shareSituations(core.options.situations);
   }
 
-  void startEpisode(std::uint32_t episode) override { pursuer_.startEpisode(episode); }
+  void startEpisode(std::uint32_t episode) override {
+    pursuer_.startEpisode(episode);
+    role_.reset();  // startEpisode clears the role
+  }
   void endRole() override { pursuer_.endRole(); }
   std::int64_t group() const override { return pursuer_.evader(); }
   const coordinator::Agreement* agreement() const override { return &agreement_; }
@@ -133,7 +137,11 @@ class PursuerRole final : public AgentRole {
       startAgreement(m, now);
     else
       loseWhoLeftTheGrid(now);
-    pending_ = m;
+    // Kept as shared with the state's other readers when it is the sample being handled (it always is from
+    // AgentNode::handle), copied otherwise.
+    const auto* sample = core_.sample ? std::get_if<protocol::WorldStateMsg>(core_.sample.get()) : nullptr;
+    pending_ = sample == &m ? std::shared_ptr<const protocol::WorldStateMsg>(core_.sample, sample)
+                            : std::make_shared<const protocol::WorldStateMsg>(m);
     pending_report_ = report;
     tryAct(now);
   }
@@ -252,7 +260,11 @@ class PursuerRole final : public AgentRole {
   void tryAct(Clock::time_point now) {
     if (!pending_ || !agreement_.decision() || agreement_.epoch() != pending_->task_epoch) return;
     const auto& d = *agreement_.decision();
-    pursuer_.setRole(d.evader, d.members, d.coalition.groups);
+    const RoleKey key{d.epoch, d.round, d.coalition_digest, d.view.size()};
+    if (role_ != key) {  // the same decision as the last tick's: the role is set already
+      pursuer_.setRole(d.evader, d.members, d.coalition.groups);
+      role_ = key;
+    }
     const world::Game& game = core_.gameOf(*pending_);
     core_.sendIntent(pending_->tick, pursuer_.decide(game, *core_.distances), group(), pending_report_, now);
     pending_.reset();
@@ -276,8 +288,13 @@ class PursuerRole final : public AgentRole {
   std::set<std::uint32_t> grid_pursuers_;  // pursuers on the grid in the last world state answered
   std::uint64_t grid_version_ = 0;         // GameCache::pursuersVersion() of grid_pursuers_
   bool agreement_started_ = false;
-  bool agreement_open_ = false;                     // the agreement is not decided (leases count)
-  std::optional<protocol::WorldStateMsg> pending_;  // a state to answer once the coalition is committed
+  bool agreement_open_ = false;  // the agreement is not decided (leases count)
+  std::shared_ptr<const protocol::WorldStateMsg>
+      pending_;  // a state to answer once the coalition is committed
+  // The decision the role was last set from (epoch, round, coalition digest, view size), until an episode
+  // ends.
+  using RoleKey = std::tuple<std::uint32_t, std::uint32_t, std::uint64_t, std::size_t>;
+  std::optional<RoleKey> role_;
   WorldReport pending_report_;
 };
 

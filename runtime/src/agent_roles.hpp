@@ -36,8 +36,9 @@ struct AgentCore {
   std::unique_ptr<GameCache> own_games;
   GameCache* games = nullptr;  // the shared cache, or own_games
   RefusalLog refusals;
-  dds::Sender from;              // the writer of the sample being handled
-  dds::Clock::time_point now{};  // when it was received
+  dds::Sender from;                                 // the writer of the sample being handled
+  std::shared_ptr<const protocol::Message> sample;  // the sample being handled, shared with its other readers
+  dds::Clock::time_point now{};                     // when it was received
   std::uint32_t episode = 0;
   bool acted = false;  // an intent was sent for the last state answered
   dds::Clock::time_point

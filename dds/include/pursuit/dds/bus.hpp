@@ -59,6 +59,9 @@ class SharedMessage {
 struct Delivery {
   SharedMessage message;
   Sender sender;
+  // The bus that carried it checked it against the IDL already (wellFormed: the in-memory bus's checked
+  // endpoints do when publishing), so that a reader need not check it again. False from DDS.
+  bool well_formed = false;
 };
 
 class Bus {
