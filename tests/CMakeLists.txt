@@ -113,7 +113,7 @@ pursuit_unit_test(runtime_tests
 target_link_libraries(runtime_tests PRIVATE pursuit_test_in_process)
 # What a sample must be to be read (wellFormed); the memory bus and the DDS backends' Inbox with writers on
 # other threads (ThreadSanitizer in build/tsan).
-pursuit_unit_test(bus_tests dds/validate_test.cpp dds/bus_threads_test.cpp)
+pursuit_unit_test(bus_tests dds/validate_test.cpp dds/bus_threads_test.cpp protocol/map_cells_test.cpp)
 pursuit_unit_test(cli_tests
   cli/solve_command_test.cpp
   cli/simulation_test.cpp

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cstring>
+#include <span>
+
+#include "pursuit/protocol/map_cells.hpp"
 
 namespace pursuit::dds::cyclonedds {
 namespace {
@@ -21,6 +24,12 @@ auto copyOf(const Seq& s) {
   return std::vector<std::remove_const_t<T>>(s._buffer, s._buffer + s._length);
 }
 
+template <typename Seq>
+auto viewOf(const Seq& s) {
+  using T = std::remove_pointer_t<decltype(s._buffer)>;
+  return std::span<const std::remove_const_t<T>>(s._buffer, s._length);
+}
+
 template <std::size_t N>
 void copyString(char (&out)[N], const std::string& in) {
   const std::size_t n = std::min(in.size(), N - 1);
@@ -38,8 +47,11 @@ std::string stringOf(const char (&in)[N]) {
 void toWire(const GridMapMsg& m, GridMapWire& w) {
   w.sample.width = m.width;
   w.sample.height = m.height;
-  w.cells = m.cells;
+  auto cells = protocol::cellsToWire(m.cells);
+  w.cells = std::move(cells.cells);
+  w.cells_packed = std::move(cells.cells_packed);
   point(w.sample.cells, w.cells);
+  point(w.sample.cells_packed, w.cells_packed);
   copyString(w.sample.scenario, m.scenario);
   w.sample.run_id = m.run_id;
   w.sample.seed = m.seed;
@@ -54,7 +66,9 @@ Message fromWire(const pursuit_GridMap& w) {
   GridMapMsg m;
   m.width = w.width;
   m.height = w.height;
-  m.cells = copyOf(w.cells);
+  auto cells = protocol::cellsFromWire(m.width, m.height, viewOf(w.cells), viewOf(w.cells_packed));
+  m.cells = std::move(cells.cells);
+  m.cells_fault = std::move(cells.fault);
   m.scenario = stringOf(w.scenario);
   m.run_id = w.run_id;
   m.seed = w.seed;

@@ -13,7 +13,7 @@ using namespace protocol;  // NOLINT(google-build-using-namespace): the messages
 
 struct GridMapWire {
   pursuit_GridMap sample{};
-  std::vector<std::uint8_t> cells, scenario_text;
+  std::vector<std::uint8_t> cells, cells_packed, scenario_text;
 };
 struct WorldStateWire {
   pursuit_WorldState sample{};

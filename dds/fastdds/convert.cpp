@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "pursuit/protocol/map_cells.hpp"
+
 namespace pursuit::dds::fastdds {
 // Samples are checked against the IDL's bounds before they are converted (wellFormed): nothing is cut here.
 
@@ -9,7 +11,9 @@ namespace pursuit::dds::fastdds {
   ::pursuit::GridMap w;
   w.width(m.width);
   w.height(m.height);
-  w.cells(m.cells);
+  auto cells = protocol::cellsToWire(m.cells);
+  w.cells(std::move(cells.cells));
+  w.cells_packed(std::move(cells.cells_packed));
   w.scenario(m.scenario);
   w.run_id(m.run_id);
   w.seed(m.seed);
@@ -24,7 +28,9 @@ GridMapMsg fromWire(const ::pursuit::GridMap& w) {
   GridMapMsg m;
   m.width = w.width();
   m.height = w.height();
-  m.cells = w.cells();
+  auto cells = protocol::cellsFromWire(m.width, m.height, w.cells(), w.cells_packed());
+  m.cells = std::move(cells.cells);
+  m.cells_fault = std::move(cells.fault);
   m.scenario = w.scenario().to_string();
   m.run_id = w.run_id();
   m.seed = w.seed();

@@ -59,7 +59,23 @@ Why first(W&&... whys) {
   return out;
 }
 
+// A map of at least one cell, within the wire's bounds (map_cells.hpp).
+Why mapSize(const GridMapMsg& m) {
+  const std::string grid = std::to_string(m.width) + "x" + std::to_string(m.height);
+  if (m.width == 0 || m.height == 0) return Error{"GridMap is " + grid};
+  if (m.width > bounds::kMapSide || m.height > bounds::kMapSide)
+    return Error{"GridMap is " + grid + ": a side over " + std::to_string(bounds::kMapSide) +
+                 " (positions are int16)"};
+  const std::size_t n = static_cast<std::size_t>(m.width) * m.height;
+  if (n > bounds::kMapCells)
+    return Error{"GridMap is " + grid + ": " + std::to_string(n) + " cells, over the bound of " +
+                 std::to_string(bounds::kMapCells)};
+  return {};
+}
+
 Why check(const GridMapMsg& m) {
+  if (!m.cells_fault.empty()) return Error{m.cells_fault};
+  if (auto w = mapSize(m); !w) return w;
   if (auto w = first(overBound("GridMap.cells", m.cells.size(), bounds::kCells),
                      overBound("GridMap.scenario", m.scenario.size(), bounds::kScenarioName),
                      overBound("GridMap.coalition", m.coalition.size(), bounds::kConfigName),
@@ -67,8 +83,6 @@ Why check(const GridMapMsg& m) {
                      overBound("GridMap.scenario_text", m.scenario_text.size(), bounds::kScenarioText));
       !w)
     return w;
-  if (m.width == 0 || m.height == 0)
-    return Error{std::string("GridMap is ") + std::to_string(m.width) + "x" + std::to_string(m.height)};
   if (m.cells.size() != static_cast<std::size_t>(m.width) * m.height)
     return Error{"GridMap.cells has " + std::to_string(m.cells.size()) + " cells for a " +
                  std::to_string(m.width) + "x" + std::to_string(m.height) + " grid"};

@@ -138,6 +138,32 @@ TEST(WellFormed, AMapMustDescribeItsGrid) {
   expectRefused(map, "GridMap.coalition");
 }
 
+// Any grid of 1 to 1048576 cells with sides of at most 32768 (int16 positions), and nothing beyond.
+TEST(WellFormed, AMapFitsTheWiresBounds) {
+  auto sized = [](std::uint32_t w, std::uint32_t h) {
+    proto::GridMapMsg map = goodMap();
+    map.width = static_cast<std::uint16_t>(w);
+    map.height = static_cast<std::uint16_t>(h);
+    map.cells.assign(static_cast<std::size_t>(w) * h, 0);
+    return map;
+  };
+  for (auto [w, h] :
+       {std::pair{1u, 1u}, {256u, 256u}, {257u, 256u}, {1024u, 1024u}, {32768u, 32u}, {32u, 32768u}})
+    if (const pursuit::Status valid = d::wellFormed(sized(w, h)); !valid)
+      ADD_FAILURE() << w << "x" << h << ": " << valid.error().message;
+  expectRefused(sized(1024, 1025), "GridMap is 1024x1025: 1049600 cells, over the bound of 1048576");
+  expectRefused(sized(32769, 1), "GridMap is 32769x1: a side over 32768");
+  expectRefused(sized(1, 32769), "GridMap is 1x32769: a side over 32768");
+  expectRefused(sized(0, 1), "GridMap is 0x1");
+}
+
+// A map whose cells broke the wire rule at the edge that read it is refused with the edge's reason.
+TEST(WellFormed, AMapWhoseWireCellsWereMalformedIsRefusedWithTheReason) {
+  proto::GridMapMsg map = goodMap();
+  map.cells_fault = "GridMap.cells_packed has 3 bytes for a 3x2 grid";
+  expectRefused(map, "GridMap.cells_packed has 3 bytes for a 3x2 grid");
+}
+
 // The writers refuse what the readers would: nothing is cut to fit on the way out either.
 TEST(WellFormed, APublishThatBreaksTheContractFails) {
   d::MemoryBusHub hub;

@@ -45,7 +45,20 @@ inline std::vector<protocol::Message> cdrSamples() {
   AgentStatusMsg status{3,     0,  7,     123, 4, 1, "fastdds", 5, 0x123456789u, AgentStage::kJoined,
                         0x77u, 42, {1, 2}};
   AgentStatusMsg claiming{kClaimKey, 1, 0, 0, 0, 0, "cyclonedds", 0, 9, AgentStage::kClaiming, 1, 0, {}};
-  return {map, state, empty_state, intent, advert, proposal, no_group, commit, status, claiming};
+  // Maps past the 65536 cells that travel plain: only cells_packed is filled (map_cells.hpp), at the
+  // smallest such size, with a last byte only partly used (1023x1025), and at the bound.
+  std::vector<Message> out{map,      state,    empty_state, intent, advert,
+                           proposal, no_group, commit,      status, claiming};
+  for (auto [w, h] : {std::pair{257, 256}, {1023, 1025}, {1024, 1024}}) {
+    GridMapMsg big = map;
+    big.width = static_cast<std::uint16_t>(w);
+    big.height = static_cast<std::uint16_t>(h);
+    big.cells.assign(static_cast<std::size_t>(w) * h, 0);
+    for (std::size_t i = 0; i < big.cells.size(); ++i) big.cells[i] = (i * 2654435761u >> 9) % 5 == 0;
+    big.cells.back() = 1;
+    out.push_back(big);
+  }
+  return out;
 }
 
 }  // namespace pursuit::view::testing

@@ -119,6 +119,36 @@ TEST(Cdr, ACountPastTheBoundIsRefused) {
   EXPECT_TRUE(decodeCdr(Topic::kStatus, encodeCdr(status)));
 }
 
+// A big map's cells travel packed and come back plain; a packed member that breaks the rule is refused.
+TEST(Cdr, ABigMapTravelsPackedAndAMalformedOneIsRefused) {
+  const auto samples = testing::cdrSamples();
+  const auto& big = std::get<GridMapMsg>(samples[10]);  // 257x256
+  std::string bytes = encodeCdr(big);
+  // width, height, then cells' count: 0 (no plain cells)
+  EXPECT_EQ(hex(bytes.substr(4, 8)), "0101000100000000");
+  const auto back = decodeCdr(Topic::kMap, bytes);
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_EQ(std::get<GridMapMsg>(back.value()).cells, big.cells);
+  // the same bytes as a 256x256 map (whose cells travel plain) and as a 257x257 one (8257 bytes packed)
+  auto refused = [&](std::uint16_t w, std::uint16_t h, const std::string& part) {
+    std::string b = bytes;
+    std::memcpy(b.data() + 4, &w, 2);
+    std::memcpy(b.data() + 6, &h, 2);
+    auto got = decodeCdr(Topic::kMap, b);
+    ASSERT_FALSE(got) << w << "x" << h;
+    EXPECT_NE(got.error().message.find(part), std::string::npos) << got.error().message;
+  };
+  refused(256, 256, "travel plain in GridMap.cells");
+  refused(257, 257, "GridMap.cells_packed has 8224 bytes for a 257x257 grid (8257 expected)");
+  // 1023x1025: a bit set past the last cell (cells_packed is the last member)
+  bytes = encodeCdr(samples[11]);
+  bytes.back() = static_cast<char>(bytes.back() | 0x80);
+  auto got = decodeCdr(Topic::kMap, bytes);
+  ASSERT_FALSE(got);
+  EXPECT_NE(got.error().message.find("bits set past the last cell"), std::string::npos)
+      << got.error().message;
+}
+
 TEST(Cdr, BytesLeftOverAreRefusedButDeclaredPaddingIsNot) {
   std::string bytes = encodeCdr(testing::cdrSamples()[5]) + std::string(2, '\0');
   auto back = decodeCdr(Topic::kProposal, bytes);

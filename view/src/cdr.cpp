@@ -9,6 +9,8 @@
 #include <type_traits>
 #include <variant>
 
+#include "pursuit/protocol/map_cells.hpp"
+
 namespace pursuit::view {
 
 namespace {
@@ -155,11 +157,15 @@ class Reader {
 };
 
 // The members of each type in the order of idl/pursuit.idl. `M` is the message, const for the writer.
+// The map's cells travel in their wire form (map_cells.hpp): packed when written, unpacked when read (a
+// form that breaks the rule leaves its reason in cells_fault, which decodeAs returns as the error).
 template <typename Io, typename M>
 void fields(Io& io, M& m) requires std::is_same_v<std::remove_const_t<M>, GridMapMsg> {
+  WireCells wire;
+  if constexpr (std::is_const_v<M>) wire = cellsToWire(m.cells);
   io.value(m.width);
   io.value(m.height);
-  io.values("GridMap.cells", m.cells, bounds::kCells);
+  io.values("GridMap.cells", wire.cells, bounds::kCells);
   io.text("GridMap.scenario", m.scenario, bounds::kScenarioName);
   io.value(m.run_id);
   io.value(m.seed);
@@ -167,6 +173,12 @@ void fields(Io& io, M& m) requires std::is_same_v<std::remove_const_t<M>, GridMa
   io.text("GridMap.planner", m.planner, bounds::kConfigName);
   io.value(m.scenario_digest);
   io.bytes("GridMap.scenario_text", m.scenario_text, bounds::kScenarioText);
+  io.values("GridMap.cells_packed", wire.cells_packed, bounds::kCellsPacked);
+  if constexpr (!std::is_const_v<M>) {
+    auto cells = cellsFromWire(m.width, m.height, wire.cells, wire.cells_packed);
+    m.cells = std::move(cells.cells);
+    m.cells_fault = std::move(cells.fault);
+  }
 }
 
 template <typename Io, typename M>
@@ -286,6 +298,8 @@ Result<Message> decodeAs(std::string_view type, std::string_view bytes) {
   if (reader.error()) return Error{*reader.error()};
   if (reader.left() != padding)
     return Error{what + ": " + std::to_string(reader.left()) + " bytes left over after the last member"};
+  if constexpr (std::is_same_v<M, GridMapMsg>)
+    if (!m.cells_fault.empty()) return Error{what + ": " + m.cells_fault};
   return Message(std::move(m));
 }
 

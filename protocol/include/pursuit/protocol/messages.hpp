@@ -14,7 +14,13 @@ namespace pursuit::protocol {
 
 // The bounds of idl/pursuit.idl's strings and sequences, for the converters of both backends.
 namespace bounds {
-inline constexpr std::size_t kCells = 1048576;         // GridMap.cells
+inline constexpr std::size_t kCells = 1048576;       // GridMap.cells
+inline constexpr std::size_t kCellsPacked = 131072;  // GridMap.cells_packed (1048576 cells, 8 a byte)
+// The largest map on the wire (width × height), the most cells that travel plain in GridMap.cells (beyond,
+// only GridMap.cells_packed: map_cells.hpp), and the longest side (AgentPose.x, y are int16: 0..32767).
+inline constexpr std::size_t kMapCells = 1048576;
+inline constexpr std::size_t kPlainCells = 65536;
+inline constexpr std::size_t kMapSide = 32768;
 inline constexpr std::size_t kScenarioName = 64;       // GridMap.scenario
 inline constexpr std::size_t kConfigName = 16;         // GridMap.coalition, GridMap.planner
 inline constexpr std::size_t kVendorName = 32;         // AgentStatus.vendor
@@ -81,7 +87,7 @@ struct RoleCommitMsg {
 struct GridMapMsg {
   std::uint16_t width = 0;
   std::uint16_t height = 0;
-  std::vector<std::uint8_t> cells;  // row-major, 1 = obstacle
+  std::vector<std::uint8_t> cells;  // row-major, 1 = obstacle; always plain here (packed on the wire)
   std::string scenario;
   std::uint64_t run_id = 0;
   // The run's configuration (DESIGN §7: one run, one configuration).
@@ -90,6 +96,9 @@ struct GridMapMsg {
   std::string planner;                // qlearning, shortest or greedy
   std::uint64_t scenario_digest = 0;  // world::scenarioDigest of scenario_text
   std::string scenario_text;          // world::describeScenario, one "key: value" line per setting
+  // Set by the edge that read the sample when its cells broke the wire rule (map_cells.hpp): the reason,
+  // which wellFormed refuses the map with; empty otherwise and on every map this program makes.
+  std::string cells_fault;
 };
 
 struct AgentPoseMsg {
