@@ -6,6 +6,8 @@
 #include <limits>
 #include <sstream>
 
+#include "pursuit/world/scenario.hpp"
+
 namespace pursuit::cli {
 namespace {
 
@@ -106,8 +108,12 @@ Result<coordinator::CoalitionProblem> parseCoalitionProblem(const std::string& t
     if (!doc.is_object()) throw Bad{"input: expected a JSON object"};
     coordinator::CoalitionProblem p;
     const json& grid = field(doc, "grid", "");
-    p.width = static_cast<int>(integer(grid, "width", "grid", 1, 65535));
-    p.height = static_cast<int>(integer(grid, "height", "grid", 1, 65535));
+    // The grid bound of scenarios (world/scenario.hpp: the largest map the wire carries).
+    p.width = static_cast<int>(integer(grid, "width", "grid", 1, world::kMaxGridSide));
+    p.height = static_cast<int>(integer(grid, "height", "grid", 1, world::kMaxGridSide));
+    if (static_cast<long long>(p.width) * p.height > world::kMaxGridCells)
+      throw Bad{"grid: " + std::to_string(p.width) + "x" + std::to_string(p.height) + " has more than " +
+                std::to_string(world::kMaxGridCells) + " cells"};
     if (doc.contains("weights")) {
       const json& w = doc["weights"];
       if (!w.is_object()) throw Bad{"weights: expected an object"};

@@ -137,8 +137,15 @@ TEST(ScenarioErrors, Grid) {
   expectError("grid: {height: 4}\n" + kAgents, "grid.width", "missing");
   expectError("grid: {width: five, height: 4}\n" + kAgents, "grid.width", "integer");
   expectError("grid: {width: 2000, height: 2000}\n" + kAgents, "'grid'", "cells");
-  expectError("grid: {width: 256, height: 256}\n" + kAgents, "'grid'", "more than 65534 cells");
-  EXPECT_TRUE(w::parseScenario("grid: {width: 256, height: 255}\n" + kAgents, kSource).ok());
+  // The largest map the wire carries: 1048576 cells, sides of at most 32768 (int16 positions).
+  expectError("grid: {width: 1024, height: 1025}\n" + kAgents, "'grid'",
+              "1024x1025 has more than 1048576 cells, the largest map the wire carries");
+  expectError("grid: {width: 32769, height: 1}\n" + kAgents, "grid.width",
+              "'32769' is out of range [1, 32768]");
+  expectError("grid: {width: 8, height: 32769}\n" + kAgents, "grid.height", "'32769' is out of range");
+  EXPECT_TRUE(w::parseScenario("grid: {width: 256, height: 256}\n" + kAgents, kSource).ok());
+  EXPECT_TRUE(w::parseScenario("grid: {width: 1024, height: 1024}\n" + kAgents, kSource).ok());
+  EXPECT_TRUE(w::parseScenario("grid: {width: 32768, height: 32}\n" + kAgents, kSource).ok());
 }
 
 TEST(ScenarioErrors, Map) {

@@ -114,11 +114,11 @@ Grid readGrid(Reader& r, const YAML::Node& node) {
   r.onlyKeys(node, "grid", {"width", "height", "map", "obstacles"});
   if (!node["width"]) r.fail("grid.width", "missing");
   if (!node["height"]) r.fail("grid.height", "missing");
-  const int width = static_cast<int>(r.integer(node["width"], "grid.width", 1, 65535));
-  const int height = static_cast<int>(r.integer(node["height"], "grid.height", 1, 65535));
+  const int width = static_cast<int>(r.integer(node["width"], "grid.width", 1, kMaxGridSide));
+  const int height = static_cast<int>(r.integer(node["height"], "grid.height", 1, kMaxGridSide));
   if (static_cast<long long>(width) * height > kMaxGridCells)
     r.fail("grid", std::to_string(width) + "x" + std::to_string(height) + " has more than " +
-                       std::to_string(kMaxGridCells) + " cells, the largest grid supported");
+                       std::to_string(kMaxGridCells) + " cells, the largest map the wire carries");
   Grid grid(width, height);
   if (const YAML::Node map = node["map"]) {
     std::istringstream rows(r.text(map, "grid.map"));

@@ -13,9 +13,10 @@
 
 namespace pursuit::world {
 
-// The distance fields hold 16-bit distances, so a grid has fewer than 65535 cells (256×255 at most; the
-// wire bound of GridMap.cells is 1048576).
-inline constexpr int kMaxGridCells = 65534;
+// The largest grid is the largest map the wire carries (idl/pursuit.idl GridMap, protocol::bounds::kMapCells
+// and kMapSide): at most 1048576 cells, each side at most 32768 cells (AgentPose.x and y are int16).
+inline constexpr int kMaxGridCells = 1048576;
+inline constexpr int kMaxGridSide = 32768;
 inline constexpr int kMaxAgents = 4096;  // WorldState.agents bound on the wire
 
 struct PursuerSpec {
