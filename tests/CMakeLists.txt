@@ -254,6 +254,22 @@ if(PURSUIT_OTHER_EXE)  # a stranger of the other vendor: its type support writes
                    --flood 100000 --min-tick-ms 10)
 endif()
 
+# The largest map and world state the wire carries (integration/bigmap.sh): a world on a 1024x1024 scenario
+# seen by `view --once`, and a world state of 4096 agents (pursuit_bigsample), on this vendor and, with the
+# other vendor's build, from each vendor to the other.
+add_executable(pursuit_bigsample integration/bigsample_main.cpp)
+target_link_libraries(pursuit_bigsample PRIVATE pursuit::dds)
+add_test(NAME dds.bigmap COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/bigmap.sh --exe $<TARGET_FILE:pursuit>
+         --sample $<TARGET_FILE:pursuit_bigsample>)
+set_tests_properties(dds.bigmap PROPERTIES LABELS integration TIMEOUT 200 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+if(PURSUIT_OTHER_EXE)
+  get_filename_component(other_build "${PURSUIT_OTHER_EXE}" DIRECTORY)
+  add_test(NAME dds.bigmap_other_vendor COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/bigmap.sh
+           --exe $<TARGET_FILE:pursuit> --sample $<TARGET_FILE:pursuit_bigsample>
+           --other ${PURSUIT_OTHER_EXE} --other-sample ${other_build}/../tests/pursuit_bigsample)
+  set_tests_properties(dds.bigmap_other_vendor PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endif()
+
 # DDS Security (docs/security.md; integration/secure.sh, certificates made at test time by
 # scripts/make-certs.sh): a secure run against `sim` with an uncertified intruder on the domain; and the
 # refusals (a writer the permissions do not grant, an expired or foreign-CA certificate, a missing file,
