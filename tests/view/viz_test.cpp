@@ -96,6 +96,36 @@ TEST(ChannelFeed, TheSampleGoesOnItsTopicsChannelAsCdrEveryTime) {
   EXPECT_EQ(f.out[0].channel, channelOf(proto::Topic::kIntent));
 }
 
+// A map of more runs of obstacles than the scene draws: no cubes, said once on /viz/events (the world
+// repeats its map), and the grid still has every cell.
+TEST(ChannelFeed, ABigMapIsLeftOutOfTheSceneOnceToldAndWholeInTheGrid) {
+  proto::GridMapMsg big = tinyMap();
+  big.width = big.height = 1024;
+  big.cells.assign(1024 * 1024, 0);
+  for (std::size_t i = 0; i < big.cells.size(); i += 3) big.cells[i] = 1;  // 349526 single-cell runs
+  big.cells[0] = 0;  // (0, 0) is free: a pursuer stands there
+  Feeder f;
+  f.take(big, kT0);
+  auto scene = f.on(Derived::kScene);
+  ASSERT_EQ(scene.size(), 1u);
+  EXPECT_EQ(scene[0]["entities"][0]["id"], "obstacles");
+  EXPECT_TRUE(scene[0]["entities"][0]["cubes"].empty());
+  const auto events = f.on(Derived::kEvents);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_NE(events[0]["message"].get<std::string>().find("more than the scene draws"), std::string::npos)
+      << events[0];
+  f.take(big, kT0 + kMs);  // the same run's map again: not told twice
+  EXPECT_TRUE(f.on(Derived::kEvents).empty());
+  f.take(stateOf(0, {kPursuer1}), kT0 + 2 * kMs);
+  const auto grids = f.on(Derived::kGrid);
+  ASSERT_EQ(grids.size(), 1u);
+  const auto cells = fromBase64(grids[0]["data"]);
+  ASSERT_EQ(cells.size(), 1024u * 1024u);
+  EXPECT_EQ(cells[0], 3);  // the pursuer
+  EXPECT_EQ(cells[3], 1);
+  EXPECT_EQ(cells[4], 0);
+}
+
 TEST(ChannelFeed, AStateAfterAMapGivesTheGridTheSceneAndTheMetrics) {
   Feeder f;
   f.take(tinyMap(), kT0);

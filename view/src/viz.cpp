@@ -20,6 +20,9 @@ using viz::LogLevel;
 
 // Obstacles of at most this much JSON go with every scene update; a bigger set only with the map.
 constexpr std::size_t kInlineObstacles = 64 * 1024;
+// A map of more runs of obstacles than this (about 4 MB of cubes) has none in the scene, which a viewer
+// could not draw at speed; /viz/grid shows every cell of any map. Told once on /viz/events.
+constexpr std::size_t kMaxObstacleCubes = 20000;
 
 std::string fixed(double value, int digits) {
   char buffer[48];
@@ -39,8 +42,9 @@ struct ChannelFeed::Told {
   bool over = false;
   bool refused = false;
 
-  std::string obstacles;          // the map's obstacles entity
-  bool obstacles_inline = false;  // small enough to go with every scene update
+  std::string obstacles;                    // the map's obstacles entity
+  bool obstacles_inline = false;            // small enough to go with every scene update
+  std::optional<std::uint64_t> warned_run;  // the run whose map was told too big for the scene
   std::vector<std::uint8_t> cells;
   std::size_t sizes[kDerivedCount] = {};  // each derived message's last size: the next one's reserve
 
@@ -116,7 +120,18 @@ struct ChannelFeed::Told {
   // A new map: its obstacles entity, sent at once in an update that clears the scene of the run before.
   void takeMap(const RunModel& model, std::uint64_t ns, std::vector<ChannelMessage>& out) {
     if (!model.run()) return;
-    obstacles = viz::obstaclesEntity(*model.run(), ns);
+    const RunInfo& run = *model.run();
+    const std::size_t runs = viz::obstacleRuns(run);
+    const bool cubes = runs <= kMaxObstacleCubes;
+    obstacles = viz::obstaclesEntity(run, ns, cubes);
+    if (!cubes && warned_run != run.run_id) {
+      warned_run = run.run_id;
+      log(ns, LogLevel::kWarning,
+          "map " + std::to_string(run.width) + "x" + std::to_string(run.height) + ": " +
+              std::to_string(runs) + " runs of obstacles, more than the scene draws (" +
+              std::to_string(kMaxObstacleCubes) + "); /viz/scene shows none of them, /viz/grid every cell",
+          out);
+    }
     obstacles_inline = obstacles.size() <= kInlineObstacles;
     emit(Derived::kScene, ns, out, [&](std::string& text) { viz::appendSceneOf(text, obstacles, ns, true); });
   }

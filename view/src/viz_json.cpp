@@ -207,11 +207,21 @@ void appendGrid(std::string& out, const RunInfo& run, const std::vector<std::uin
   out += "\"}";
 }
 
-std::string obstaclesEntity(const RunInfo& run, std::uint64_t ns) {
+std::size_t obstacleRuns(const RunInfo& run) {
+  std::size_t runs = 0;
+  for (int y = 0; y < run.height; ++y) {
+    const auto row = static_cast<std::size_t>(y) * run.width;
+    for (int x = 0; x < run.width; ++x)
+      runs += run.cells[row + x] != 0 && (x == 0 || run.cells[row + x - 1] == 0);
+  }
+  return runs;
+}
+
+std::string obstaclesEntity(const RunInfo& run, std::uint64_t ns, bool cubes) {
   std::string out;
   beginEntity(out, "obstacles", ns);
   bool first = true;
-  for (int y = 0; y < run.height; ++y)
+  for (int y = 0; y < run.height && cubes; ++y)
     for (int x = 0; x < run.width;) {
       const auto row = static_cast<std::size_t>(y) * run.width;
       if (run.cells[row + x] == 0) {

@@ -30,8 +30,11 @@ void gridCells(const RunInfo& run, const DrawnState& state, std::vector<std::uin
 void appendGrid(std::string& out, const RunInfo& run, const std::vector<std::uint8_t>& cells,
                 std::uint64_t ns);
 
-// The obstacles as one scene entity ("obstacles"): a cube per run of obstacle cells along a row.
-std::string obstaclesEntity(const RunInfo& run, std::uint64_t ns);
+// The runs of obstacle cells along the rows: the cubes obstaclesEntity would draw.
+std::size_t obstacleRuns(const RunInfo& run);
+// The obstacles as one scene entity ("obstacles"): a cube per run of obstacle cells along a row; with
+// `cubes` false, none (a map too big for the scene: /viz/grid shows it).
+std::string obstaclesEntity(const RunInfo& run, std::uint64_t ns, bool cubes = true);
 // foxglove.SceneUpdate with the agents (a cube and a label each, coloured by group) and the capture slots
 // (each evader's free 4-neighbours, flat and translucent in its colour), then `also` (entities, or empty).
 void appendScene(std::string& out, const RunInfo& run, const DrawnState& state, std::uint64_t ns,
