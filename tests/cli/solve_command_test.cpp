@@ -59,6 +59,19 @@ TEST(SolveInput, ANumberTooLargeForADoubleIsAnErrorNotACrash) {
   EXPECT_NE(parsed.error().message.find("input is not JSON"), std::string::npos) << parsed.error().message;
 }
 
+// The grids of scenarios: up to 1048576 cells, sides up to 32768 (the wire's largest map).
+TEST(SolveInput, TheGridBoundIsTheScenarios) {
+  auto sized = [](int w, int h) {
+    auto doc = base();
+    doc["grid"] = {{"width", w}, {"height", h}};
+    return doc;
+  };
+  EXPECT_TRUE(cli::parseCoalitionProblem(sized(1024, 1024).dump()));
+  expectRefused(sized(1024, 1025), "grid: 1024x1025 has more than 1048576 cells");
+  expectRefused(sized(32769, 1), "grid.width: 32769 is out of range");
+  expectRefused(sized(80, 0), "grid.height: 0 is out of range");
+}
+
 TEST(SolveInput, RefusesBadInstances) {
   EXPECT_FALSE(cli::parseCoalitionProblem("{not json").ok());
   EXPECT_NE(cli::parseCoalitionProblem("{not json").error().message.find("not JSON"), std::string::npos);

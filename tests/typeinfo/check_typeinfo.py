@@ -59,7 +59,8 @@ def check_same_vendor(a, lines, structs, vendor):
         if list(sample) != structs[struct]:
             errors.append(f"{topic}: the sample's fields {list(sample)} are not the IDL's members")
     m = fields(lines["sample"].get("pursuit/world/map", ""))
-    want = {"width": "80", "height": "80", "cells": "[6400]", "scenario": '"paper"', "seed": "7",
+    # 6400 cells travel plain in `cells`; `cells_packed` is empty (maps of at most 65536 cells)
+    want = {"width": "80", "height": "80", "cells": "[6400]", "cells_packed": "[0]", "scenario": '"paper"', "seed": "7",
             "coalition": '"yamam"', "planner": '"qlearning"'}
     for key, value in want.items():
         if m.get(key) != value:

@@ -148,6 +148,28 @@ TEST(ScenarioErrors, Grid) {
   EXPECT_TRUE(w::parseScenario("grid: {width: 32768, height: 32}\n" + kAgents, kSource).ok());
 }
 
+// The largest grid as an ASCII map of 1024 rows (about 1 MB of YAML, as bench/scale_scenario.py writes).
+TEST(ScenarioLoad, AMapOf1024RowsLoadsWhole) {
+  std::string yaml = "grid:\n  width: 1024\n  height: 1024\n  map: |\n";
+  int obstacles = 0;
+  for (int y = 0; y < 1024; ++y) {
+    yaml += "    ";
+    for (int x = 0; x < 1024; ++x) {
+      const bool wall = (x * 7 + y * 13) % 11 == 0 && x + y > 4;
+      obstacles += wall;
+      yaml += wall ? '#' : '.';
+    }
+    yaml += '\n';
+  }
+  const w::Scenario s = parseOk(yaml + kAgents);
+  ASSERT_EQ(s.grid.width(), 1024);
+  ASSERT_EQ(s.grid.height(), 1024);
+  int seen = 0;
+  for (auto c : s.grid.cells()) seen += c != 0;
+  EXPECT_EQ(seen, obstacles);
+  EXPECT_TRUE(s.grid.isObstacle({1023 - 2, 1}) == ((1021 * 7 + 13) % 11 == 0));
+}
+
 TEST(ScenarioErrors, Map) {
   const std::string head = "grid:\n  width: 5\n  height: 4\n  map: |\n";
   expectError(head + "    .....\n    ....\n    .....\n    .....\n" + kAgents, "grid.map row 1",
