@@ -113,7 +113,7 @@ pursuit_unit_test(runtime_tests
 target_link_libraries(runtime_tests PRIVATE pursuit_test_in_process)
 # What a sample must be to be read (wellFormed); the memory bus and the DDS backends' Inbox with writers on
 # other threads (ThreadSanitizer in build/tsan).
-pursuit_unit_test(bus_tests dds/validate_test.cpp dds/bus_threads_test.cpp)
+pursuit_unit_test(bus_tests dds/validate_test.cpp dds/bus_threads_test.cpp protocol/map_cells_test.cpp)
 pursuit_unit_test(cli_tests
   cli/solve_command_test.cpp
   cli/simulation_test.cpp
@@ -252,6 +252,22 @@ if(PURSUIT_OTHER_EXE)  # a stranger of the other vendor: its type support writes
   # announcement, after a 1 s run is over.
   pursuit_dds_test(dds.hostile_messages_other_vendor --episodes 8 --inject ${other_build}/../tests/pursuit_inject
                    --flood 100000 --min-tick-ms 10)
+endif()
+
+# The largest map and world state the wire carries (integration/bigmap.sh): a world on a 1024x1024 scenario
+# seen by `view --once`, and a world state of 4096 agents (pursuit_bigsample), on this vendor and, with the
+# other vendor's build, from each vendor to the other.
+add_executable(pursuit_bigsample integration/bigsample_main.cpp)
+target_link_libraries(pursuit_bigsample PRIVATE pursuit::dds)
+add_test(NAME dds.bigmap COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/bigmap.sh --exe $<TARGET_FILE:pursuit>
+         --sample $<TARGET_FILE:pursuit_bigsample>)
+set_tests_properties(dds.bigmap PROPERTIES LABELS integration TIMEOUT 200 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+if(PURSUIT_OTHER_EXE)
+  get_filename_component(other_build "${PURSUIT_OTHER_EXE}" DIRECTORY)
+  add_test(NAME dds.bigmap_other_vendor COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/bigmap.sh
+           --exe $<TARGET_FILE:pursuit> --sample $<TARGET_FILE:pursuit_bigsample>
+           --other ${PURSUIT_OTHER_EXE} --other-sample ${other_build}/../tests/pursuit_bigsample)
+  set_tests_properties(dds.bigmap_other_vendor PROPERTIES LABELS integration TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 endif()
 
 # DDS Security (docs/security.md; integration/secure.sh, certificates made at test time by

@@ -137,8 +137,37 @@ TEST(ScenarioErrors, Grid) {
   expectError("grid: {height: 4}\n" + kAgents, "grid.width", "missing");
   expectError("grid: {width: five, height: 4}\n" + kAgents, "grid.width", "integer");
   expectError("grid: {width: 2000, height: 2000}\n" + kAgents, "'grid'", "cells");
-  expectError("grid: {width: 256, height: 256}\n" + kAgents, "'grid'", "more than 65534 cells");
-  EXPECT_TRUE(w::parseScenario("grid: {width: 256, height: 255}\n" + kAgents, kSource).ok());
+  // The largest map the wire carries: 1048576 cells, sides of at most 32768 (int16 positions).
+  expectError("grid: {width: 1024, height: 1025}\n" + kAgents, "'grid'",
+              "1024x1025 has more than 1048576 cells, the largest map the wire carries");
+  expectError("grid: {width: 32769, height: 1}\n" + kAgents, "grid.width",
+              "'32769' is out of range [1, 32768]");
+  expectError("grid: {width: 8, height: 32769}\n" + kAgents, "grid.height", "'32769' is out of range");
+  EXPECT_TRUE(w::parseScenario("grid: {width: 256, height: 256}\n" + kAgents, kSource).ok());
+  EXPECT_TRUE(w::parseScenario("grid: {width: 1024, height: 1024}\n" + kAgents, kSource).ok());
+  EXPECT_TRUE(w::parseScenario("grid: {width: 32768, height: 32}\n" + kAgents, kSource).ok());
+}
+
+// The largest grid as an ASCII map of 1024 rows (about 1 MB of YAML, as bench/scale_scenario.py writes).
+TEST(ScenarioLoad, AMapOf1024RowsLoadsWhole) {
+  std::string yaml = "grid:\n  width: 1024\n  height: 1024\n  map: |\n";
+  int obstacles = 0;
+  for (int y = 0; y < 1024; ++y) {
+    yaml += "    ";
+    for (int x = 0; x < 1024; ++x) {
+      const bool wall = (x * 7 + y * 13) % 11 == 0 && x + y > 4;
+      obstacles += wall;
+      yaml += wall ? '#' : '.';
+    }
+    yaml += '\n';
+  }
+  const w::Scenario s = parseOk(yaml + kAgents);
+  ASSERT_EQ(s.grid.width(), 1024);
+  ASSERT_EQ(s.grid.height(), 1024);
+  int seen = 0;
+  for (auto c : s.grid.cells()) seen += c != 0;
+  EXPECT_EQ(seen, obstacles);
+  EXPECT_TRUE(s.grid.isObstacle({1023 - 2, 1}) == ((1021 * 7 + 13) % 11 == 0));
 }
 
 TEST(ScenarioErrors, Map) {
