@@ -10,6 +10,7 @@ endfunction()
 
 pursuit_unit_test(world_tests
   world/grid_test.cpp
+  world/geodesic_search_test.cpp
   world/game_test.cpp
   world/evader_policy_test.cpp
   world/scenario_test.cpp

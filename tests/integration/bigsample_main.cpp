@@ -52,7 +52,7 @@ bool sameAsWritten(const proto::WorldStateMsg& got) {
 int read(d::Bus& bus, int seconds) {
   const auto deadline = d::Clock::now() + std::chrono::seconds(seconds);
   while (auto got = bus.receive(deadline)) {
-    const auto* state = std::get_if<proto::WorldStateMsg>(&got->message);
+    const auto* state = std::get_if<proto::WorldStateMsg>(&*got->message);
     if (!state) continue;
     if (pursuit::Status valid = d::wellFormed(got->message); !valid) {
       std::cerr << "pursuit_bigsample: a malformed state: " << valid.error().message << "\n";
