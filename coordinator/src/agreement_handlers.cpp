@@ -34,7 +34,14 @@ AgreementOutput Agreement::onAdvert(std::shared_ptr<const SkillAdvertMsg> shared
                            std::to_string(m.epoch));
     return out;
   }
-  if (const Status valid = invalidAdvert(m); !valid) {
+  // A pure function of the advert and the epoch's inputs: in process, judged once for all its readers.
+  const Status* known = options_.shared ? options_.shared->verdict(shared, inputs_digest_) : nullptr;
+  Status judged;
+  if (!known) {
+    judged = invalidAdvert(m);
+    if (options_.shared) options_.shared->keepVerdict(shared, inputs_digest_, judged);
+  }
+  if (const Status& valid = known ? *known : judged; !valid) {
     out.rejected.push_back("advert from " + who(m.agent_id) + " refused: " + valid.error().message);
     return out;
   }

@@ -38,6 +38,24 @@ std::shared_ptr<const std::vector<double>> EpochCache::distances(const EpochInpu
   return table;
 }
 
+namespace {
+constexpr std::size_t kMaxVerdicts = std::size_t{1} << 20;  // ~ an epoch of 1,000 pursuers
+}  // namespace
+
+const Status* EpochCache::verdict(const std::shared_ptr<const protocol::SkillAdvertMsg>& advert,
+                                  std::uint64_t inputs) const {
+  auto it = verdicts_.find(advert.get());
+  if (it == verdicts_.end() || it->second.inputs != inputs) return nullptr;
+  return &it->second.status;
+}
+
+void EpochCache::keepVerdict(std::shared_ptr<const protocol::SkillAdvertMsg> advert, std::uint64_t inputs,
+                             Status verdict) {
+  if (verdicts_.size() >= kMaxVerdicts) verdicts_.clear();
+  const protocol::SkillAdvertMsg* key = advert.get();
+  verdicts_.insert_or_assign(key, Verdict{std::move(advert), inputs, std::move(verdict)});
+}
+
 std::vector<double> distanceTable(const EpochInputs& in) {
   std::vector<double> table;
   table.reserve(in.pursuers.size() * in.evaders.size());

@@ -12,9 +12,12 @@
 #include <memory>
 #include <string>
 #include <tuple>
+#include <unordered_map>
 #include <vector>
 
 #include "pursuit/coordinator/coalition.hpp"
+#include "pursuit/core/result.hpp"
+#include "pursuit/protocol/messages.hpp"
 
 namespace pursuit::coordinator {
 
@@ -29,6 +32,14 @@ class EpochCache {
   // Dist (eq. 2's inputs) of every pursuer of `in` (ascending id) to every evader (in order), row-major.
   std::shared_ptr<const std::vector<double>> distances(const EpochInputs& in, std::uint64_t inputs);
 
+  // The verdict on an advert (the very object, shared by its readers in process) against the inputs of
+  // digest `inputs`, when one of them judged it already; null otherwise. keepVerdict holds the advert
+  // until the cache forgets it, so that its address names no other advert meanwhile.
+  const Status* verdict(const std::shared_ptr<const protocol::SkillAdvertMsg>& advert,
+                        std::uint64_t inputs) const;
+  void keepVerdict(std::shared_ptr<const protocol::SkillAdvertMsg> advert, std::uint64_t inputs,
+                   Status verdict);
+
   std::size_t solvesSaved() const { return hits_; }  // optima found here instead of solved again
 
  private:
@@ -38,6 +49,12 @@ class EpochCache {
   std::deque<Key> optima_order_;
   std::map<std::uint64_t, std::shared_ptr<const std::vector<double>>> distances_;
   std::deque<std::uint64_t> distances_order_;
+  struct Verdict {
+    std::shared_ptr<const protocol::SkillAdvertMsg> advert;
+    std::uint64_t inputs;
+    Status status;
+  };
+  std::unordered_map<const protocol::SkillAdvertMsg*, Verdict> verdicts_;  // forgotten all at once when full
   mutable std::size_t hits_ = 0;
 };
 
