@@ -84,8 +84,8 @@ row() {  # grid planner agents pursuers evaders status runs episodes ticks steps
 }
 md() { echo "$*" >> "$table"; }
 : > "$table"
-md "| grid | planner | agents (P+E) | runs | episodes | ticks | agent-steps/s | ticks/s | peak RSS (MiB) | agreement share | captured |"
-md "|---|---|---|---|---|---|---|---|---|---|---|"
+md "| grid | planner | agents (P+E) | runs | episodes | ticks | agent-steps/s | ticks/s | peak RSS (MiB) | agreement share | epochs | longest epoch agreement (s) | captured |"
+md "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 
 # One case: its scenario, then RUNS timed runs (after a measuring run if the first is too short).
 run_case() {  # size planner agents pursuers evaders scenario
@@ -102,7 +102,7 @@ run_case() {  # size planner agents pursuers evaders scenario
       local why; why="$(failure "$rc" "$dir/run$k")"
       [ ${#lines[@]} -gt 0 ] && why="$why (${#lines[@]} of $runs runs done)"
       echo "scale.sh: ${grid} $planner $agents: $why" >&2
-      md "$label $why | | | | | | | |"
+      md "$label $why | | | | | | | | | |"
       local status=error
       case $rc in 124 | 137) status=timeout ;; 2) status=refused ;; esac
       row "$grid" "$planner" "$agents" "$p" "$e" "$status" \
@@ -126,6 +126,9 @@ run_case() {  # size planner agents pursuers evaders scenario
   ticks_s="$(for l in "${lines[@]}"; do field ticks_per_s "$l"; done | median)"
   rss="$(for l in "${lines[@]}"; do field peak_kib "$l"; done | median)"
   share="$(for l in "${lines[@]}"; do field agreement_share "$l"; done | median)"
+  local epochs longest
+  epochs="$(for l in "${lines[@]}"; do field epochs "$l"; done | median)"
+  longest="$(for l in "${lines[@]}"; do field max_epoch_agreement_seconds "$l"; done | median)"
   # Seeded runs play the same episodes: one value each, unless a run differed (then all, comma-separated).
   ticks="$(for l in "${lines[@]}"; do field ticks "$l"; done | sort -u | paste -sd,)"
   captured="$(for l in "${lines[@]}"; do field captured "$l"; done | sort -u | paste -sd,)"
@@ -133,7 +136,8 @@ run_case() {  # size planner agents pursuers evaders scenario
   row "$grid" "$planner" "$agents" "$p" "$e" ok "$runs" "$n" "$ticks" "$steps" "$ticks_s" "$rss" "$share" \
     "$([[ "$captured" == *,* ]] && echo "$captured" || echo "${captured%%/*}")" "$evaders"
   md "$label $runs | $n | $ticks | $(printf '%.0f' "$steps") | $(printf '%.1f' "$ticks_s") |" \
-    "$(awk -v k="$rss" 'BEGIN { printf "%.0f", k / 1024 }') | $(awk -v f="$share" 'BEGIN { printf "%.1f %%", 100 * f }') | $captured |"
+    "$(awk -v k="$rss" 'BEGIN { printf "%.0f", k / 1024 }') | $(awk -v f="$share" 'BEGIN { printf "%.1f %%", 100 * f }') |" \
+    "$epochs | $(awk -v s="$longest" 'BEGIN { printf "%.3f", s }') | $captured |"
 }
 
 # The scenario of size $1 with $2 pursuers and $3 evaders (planner chosen per run), or why it is not.
@@ -149,7 +153,7 @@ for size in $sizes; do
     read -r p e <<< "$(split_agents "$agents")"
     if ! scenario="$(scenario_for "$size" "$p" "$e")"; then
       for planner in $planners; do
-        md "| ${size}×${size} | $planner | $agents ($p+$e) | not run: $scenario | | | | | | | |"
+        md "| ${size}×${size} | $planner | $agents ($p+$e) | not run: $scenario | | | | | | | | | |"
         row "${size}x${size}" "$planner" "$agents" "$p" "$e" error 0 - - - - - - - -
       done
       continue

@@ -1,5 +1,6 @@
 #include "pursuit/cli/simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <limits>
 #include <string>
@@ -73,7 +74,17 @@ struct Simulator::State {
                       topic == protocol::Topic::kCommit;
           nodes[k]->handle(*m, kNow);
         } while ((m = buses[k]->receive(kNow)));
-        if (coalition) agreement += std::chrono::steady_clock::now() - start;
+        if (coalition) {
+          const auto spent = std::chrono::steady_clock::now() - start;
+          agreement += spent;
+          epoch_agreement += spent;
+        }
+        if (world->result().epochs.size() != timing.epochs) {  // an agreement was decided
+          timing.epochs = world->result().epochs.size();
+          timing.max_epoch_agreement_seconds = std::max(
+              timing.max_epoch_agreement_seconds, std::chrono::duration<double>(epoch_agreement).count());
+          epoch_agreement = {};
+        }
         progress = true;
       }
       while (world->result().episodes.size() < episodes) {
@@ -100,6 +111,7 @@ struct Simulator::State {
   std::unique_ptr<runtime::WorldServer> world;
   SimTiming timing;
   std::chrono::steady_clock::duration agreement{};
+  std::chrono::steady_clock::duration epoch_agreement{};  // since the last decided epoch
 };
 
 Simulator::Simulator(const world::Scenario& scenario, const SimOptions& options, std::ostream* trace)

@@ -150,7 +150,7 @@ endif()
 set(number "[0-9][0-9.e+-]*")
 execute_process(COMMAND ${PURSUIT} sim --scenario ${paper} --episodes 2 --planner shortest --quiet --timing --out ${WORK_DIR}/timed
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 60)
-if(NOT rc EQUAL 0 OR NOT err MATCHES "^timing: yamam \\+ shortest: episodes=2 captured=([0-9]+)/4 ticks=([0-9]+) agent_steps=([0-9]+) seconds=(${number}) agent_steps_per_s=(${number}) ticks_per_s=${number} agreement_seconds=${number} agreement_share=(${number}) vm_hwm_kib=[1-9][0-9]*\n$")
+if(NOT rc EQUAL 0 OR NOT err MATCHES "^timing: yamam \\+ shortest: episodes=2 captured=([0-9]+)/4 ticks=([0-9]+) agent_steps=([0-9]+) seconds=(${number}) agent_steps_per_s=(${number}) ticks_per_s=${number} agreement_seconds=${number} agreement_share=(${number}) epochs=[1-9][0-9]* max_epoch_agreement_seconds=${number} vm_hwm_kib=[1-9][0-9]*\n$")
   message(FATAL_ERROR "sim --timing: exit ${rc}, stderr: ${err}")
 endif()
 set(captured ${CMAKE_MATCH_1})

@@ -33,6 +33,8 @@ struct SimOptions {
 struct SimTiming {
   double seconds = 0;
   double agreement_seconds = 0;
+  std::uint64_t epochs = 0;                // agreements decided (results.json's epochs)
+  double max_epoch_agreement_seconds = 0;  // the longest of them: its batches since the previous decision
   std::uint64_t ticks = 0;
   std::uint64_t agent_steps = 0;
 };
