@@ -34,7 +34,7 @@ using detail::mutated;
 using detail::Mutation;
 
 std::uint32_t epochOf(const std::shared_ptr<const SkillAdvertMsg>& m) { return m->epoch; }
-std::uint32_t epochOf(const RoleProposalMsg& m) { return m.epoch; }
+std::uint32_t epochOf(const std::shared_ptr<const RoleProposalMsg>& m) { return m->epoch; }
 std::uint32_t epochOf(const RoleCommitMsg& m) { return m.epoch; }
 
 void merge(AgreementOutput& into, AgreementOutput&& from) {
@@ -113,7 +113,8 @@ void Agreement::replay(std::uint64_t now, AgreementOutput& out) {
     }
   };
   take(early_adverts_, [&](std::shared_ptr<const SkillAdvertMsg> m) { return onAdvert(std::move(m), now); });
-  take(early_proposals_, [&](const RoleProposalMsg& m) { return onProposal(m, now); });
+  take(early_proposals_,
+       [&](std::shared_ptr<const RoleProposalMsg> m) { return onProposal(std::move(m), now); });
   take(early_commits_, [&](const RoleCommitMsg& m) { return onCommit(m, now); });
 }
 
@@ -245,7 +246,7 @@ void Agreement::propose(AgreementOutput& out) {
       m.members = g.pursuers;
     }
   vote_ = Vote{round_, p.view, m.view_digest, m.coalition_digest};
-  r.proposals[self_] = m;
+  r.proposals[self_] = std::make_shared<const RoleProposalMsg>(m);
   out.proposal = m;
   proposed_ = std::move(p);
   phase_ = AgreementPhase::kProposed;
@@ -257,7 +258,7 @@ void Agreement::propose(AgreementOutput& out) {
     if (it == r.proposals.end())
       ++awaited_proposals_;
     else
-      mismatch_ = mismatch_ || !sameProposal(it->second);
+      mismatch_ = mismatch_ || !sameProposal(*it->second);
   }
 }
 

@@ -62,9 +62,14 @@ AgreementOutput Agreement::onAdvert(std::shared_ptr<const SkillAdvertMsg> shared
 }
 
 AgreementOutput Agreement::onProposal(const RoleProposalMsg& m, std::uint64_t now) {
+  return onProposal(std::make_shared<const RoleProposalMsg>(m), now);
+}
+
+AgreementOutput Agreement::onProposal(std::shared_ptr<const RoleProposalMsg> shared, std::uint64_t now) {
   AgreementOutput out;
+  const RoleProposalMsg& m = *shared;
   if (phase_ == AgreementPhase::kIdle || m.epoch > inputs_.epoch) {
-    if (early_proposals_.size() < kMaxEarly) early_proposals_.push_back(m);
+    if (early_proposals_.size() < kMaxEarly) early_proposals_.push_back(std::move(shared));
     return out;
   }
   if (m.epoch < inputs_.epoch || m.agent_id == self_) return out;
@@ -72,9 +77,9 @@ AgreementOutput Agreement::onProposal(const RoleProposalMsg& m, std::uint64_t no
     out.rejected.push_back("proposal from " + who(m.agent_id) + " refused: unknown pursuer");
     return out;
   }
-  auto [known, fresh] = rounds_[m.round].proposals.emplace(m.agent_id, m);
+  auto [known, fresh] = rounds_[m.round].proposals.emplace(m.agent_id, shared);
   if (!fresh) {
-    if (known->second.view_digest != m.view_digest || known->second.coalition_digest != m.coalition_digest)
+    if (known->second->view_digest != m.view_digest || known->second->coalition_digest != m.coalition_digest)
       out.rejected.push_back("proposal from " + who(m.agent_id) +
                              " refused: a second, different one in round " + std::to_string(m.round));
     return out;

@@ -52,7 +52,7 @@ class StateHash {
       for (const auto& [id, m] : r.adverts) advert(*m);
       if (left) continue;
       h_.word(r.proposals.size());
-      for (const auto& [id, m] : r.proposals) proposal(m);
+      for (const auto& [id, m] : r.proposals) proposal(*m);
     }
     h_.word(~std::uint64_t{0});  // the end of the rounds
   }
@@ -85,7 +85,7 @@ class StateHash {
     h_.word(a_.early_adverts_.size());
     for (const auto& m : a_.early_adverts_) advert(*m);
     h_.word(a_.early_proposals_.size());
-    for (const auto& m : a_.early_proposals_) proposal(m);
+    for (const auto& m : a_.early_proposals_) proposal(*m);
     h_.word(a_.early_commits_.size());
     for (const auto& m : a_.early_commits_) commit(m);
   }

@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cassert>
 #include <climits>
 #include <optional>
 #include <tuple>
@@ -31,16 +32,35 @@ AgentCore::AgentCore(const world::Scenario& sc, std::uint32_t i, AgentNodeOption
   } else {
     distances = options.shared;
   }
-  for (const auto& p : sc.pursuers) roles[p.id] = Role::kPursuer;
+  for (const auto& p : sc.pursuers) roles.emplace_back(p.id, Role::kPursuer);
   for (const auto& e : sc.evaders) {
-    roles[e.id] = Role::kEvader;
-    required[e.id] = e.required;
+    roles.emplace_back(e.id, Role::kEvader);
+    required.emplace_back(e.id, e.required);
   }
+  std::sort(roles.begin(), roles.end());
+  std::sort(required.begin(), required.end());
 }
 
+namespace {
+template <typename Table>
+auto findId(const Table& table, std::uint32_t id) {
+  auto it = std::lower_bound(table.begin(), table.end(), id,
+                             [](const auto& e, std::uint32_t v) { return e.first < v; });
+  return it != table.end() && it->first == id ? it : table.end();
+}
+}  // namespace
+
 bool AgentCore::isPursuer(std::uint32_t agent) const {
-  auto r = roles.find(agent);
+  auto r = findId(roles, agent);
   return r != roles.end() && r->second == Role::kPursuer;
+}
+
+bool AgentCore::isAgent(std::uint32_t agent) const { return findId(roles, agent) != roles.end(); }
+
+std::uint32_t AgentCore::requiredOf(std::uint32_t evader) const {
+  auto r = findId(required, evader);
+  assert(r != required.end());
+  return r->second;
 }
 
 void AgentCore::sendIntent(std::uint32_t tick, world::Action action, std::int64_t group,
@@ -165,7 +185,9 @@ class PursuerRole final : public AgentRole {
         publish(agreement_.onAdvert(std::shared_ptr<const protocol::SkillAdvertMsg>(shared.shared(), a), t),
                 now);
       else if (auto* p = std::get_if<protocol::RoleProposalMsg>(&message))
-        publish(agreement_.onProposal(*p, t), now);
+        publish(
+            agreement_.onProposal(std::shared_ptr<const protocol::RoleProposalMsg>(shared.shared(), p), t),
+            now);
       else if (auto* c = std::get_if<protocol::RoleCommitMsg>(&message))
         publish(agreement_.onCommit(*c, t), now);
     }
@@ -219,11 +241,11 @@ class PursuerRole final : public AgentRole {
     in.height = sc.grid.height();
     in.weights = {sc.coalition.weight_omega, sc.coalition.weight_dist, sc.coalition.weight_tying};
     for (const auto& pose : m.agents) {
-      if (!core_.roles.count(pose.agent_id)) continue;
+      if (!core_.isAgent(pose.agent_id)) continue;
       if (core_.isPursuer(pose.agent_id))
         in.pursuers[pose.agent_id] = {pose.x, pose.y};
       else
-        in.evaders.push_back({pose.agent_id, {pose.x, pose.y}, core_.required.at(pose.agent_id)});
+        in.evaders.push_back({pose.agent_id, {pose.x, pose.y}, core_.requiredOf(pose.agent_id)});
     }
     coordinator::OwnSkills own{pursuer_.skills().tasks_achieved, pursuer_.skills().tasks_affected, {}};
     for (const auto& t : tying_.entries())

@@ -10,6 +10,8 @@
 #include <memory>
 #include <set>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "pursuit/runtime/agent_node.hpp"
 
@@ -29,8 +31,10 @@ struct AgentCore {
   std::uint32_t id;
   AgentNodeOptions options;
   dds::Bus& bus;
-  std::map<std::uint32_t, world::Role> roles;       // every agent of the scenario
-  std::map<std::uint32_t, std::uint32_t> required;  // each evader's pursuers needed for a capture
+  // Every agent of the scenario, and each evader's pursuers needed for a capture (Ψ), ascending id: flat,
+  // since every agent of a process holds them (1,250 agents in process: 1,250 tables).
+  std::vector<std::pair<std::uint32_t, world::Role>> roles;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> required;
   std::unique_ptr<world::GeodesicDistances> own_distances;
   world::GeodesicDistances* distances = nullptr;  // the shared cache, or own_distances
   std::unique_ptr<GameCache> own_games;
@@ -46,6 +50,8 @@ struct AgentCore {
   dds::Clock::time_point last_write{};  // the last sample of any kind (the world reads intents too)
 
   bool isPursuer(std::uint32_t agent) const;
+  bool isAgent(std::uint32_t agent) const;               // of the scenario
+  std::uint32_t requiredOf(std::uint32_t evader) const;  // Ψ of an evader of the scenario
   void refuse(std::string_view reason, std::string_view detail) {
     refusals.refuse(from, reason, detail, now);
   }

@@ -95,6 +95,7 @@ class Agreement {
   // The same, without a copy: the advert is kept as it is shared (the in-memory bus hands one copy to all).
   AgreementOutput onAdvert(std::shared_ptr<const SkillAdvertMsg> m, std::uint64_t now);
   AgreementOutput onProposal(const RoleProposalMsg& m, std::uint64_t now);
+  AgreementOutput onProposal(std::shared_ptr<const RoleProposalMsg> m, std::uint64_t now);  // kept shared
   AgreementOutput onCommit(const RoleCommitMsg& m, std::uint64_t now);
   // A peer's lease ran out (during an agreement), or a decided member left the grid (after one).
   AgreementOutput onPeerLost(std::uint32_t id, std::uint64_t now);
@@ -146,7 +147,7 @@ class Agreement {
   };
   struct Round {
     std::map<std::uint32_t, std::shared_ptr<const SkillAdvertMsg>> adverts;
-    std::map<std::uint32_t, RoleProposalMsg> proposals;
+    std::map<std::uint32_t, std::shared_ptr<const RoleProposalMsg>> proposals;
   };
   struct Proposed {  // this agent's proposal in the current round
     RoleProposalMsg message;
@@ -207,7 +208,7 @@ class Agreement {
   std::uint32_t delivered_ = 0, solves_ = 0;
   // Messages of a later epoch than ours, kept until start() reaches it (bounded).
   std::vector<std::shared_ptr<const SkillAdvertMsg>> early_adverts_;
-  std::vector<RoleProposalMsg> early_proposals_;
+  std::vector<std::shared_ptr<const RoleProposalMsg>> early_proposals_;
   std::vector<RoleCommitMsg> early_commits_;
 };
 
