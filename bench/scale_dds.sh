@@ -13,8 +13,11 @@
 # usage: bench/scale_dds.sh   (root, after building build/fastdds and build/cyclonedds)
 #   SIZE=256          grid side (SIZE×SIZE)           EPISODES=1       episodes per run
 #   VENDORS="fastdds cyclonedds"  also: mixed (world and even-indexed agents Fast DDS, the others Cyclone)
-#   PURSUERS=100 EVADERS=25       DISCOVERY=multicast (config/VENDOR/multicast.xml) | unicast (--peers,
-#                                 multicast dropped at the switch)
+#   PURSUERS=100 EVADERS=25       DISCOVERY=multicast | unicast (--peers, multicast dropped at the switch)
+#   FASTDDS_PROFILE=udp-only  CYCLONEDDS_PROFILE=multicast   config/VENDOR/NAME.xml of every process. Fast
+#     DDS without shared memory: with ~63 processes a host on 2 loaded cores, Fast DDS 2.9.1's shared-memory
+#     transport aborted agents ("Interprocess mutex timeout when locking"); both profiles fit any number of
+#     processes a host (Fast DDS mutation_tries 127, Cyclone ParticipantIndex none).
 #   STARTUP_S=900     deadline for episode 1 to begin  RUN_S=3600  deadline for the run once begun
 #   LEASE_MS=10000    the agents' and the world's lease (the default 1 s loses starved agents at this load)
 #   DDSPERF_S=10      length of the ddsperf ping       KEEP=1      keep the work folder (its path on stderr)
@@ -34,6 +37,10 @@ done
 [ "$lease_ms" -ge 20 ] && [ "$lease_ms" -le 600000 ] || die_usage "LEASE_MS=$lease_ms is not in 20..600000"
 [ "$size" -ge 2 ] && [ "$size" -le 4096 ] || die_usage "SIZE=$size is not in 2..4096"
 [[ "$discovery" =~ ^(multicast|unicast)$ ]] || die_usage "DISCOVERY='$discovery': multicast or unicast"
+declare -A profiles=([fastdds]="${FASTDDS_PROFILE:-udp-only}" [cyclonedds]="${CYCLONEDDS_PROFILE:-multicast}")
+for b in fastdds cyclonedds; do
+  [ -f "$root/config/$b/${profiles[$b]}.xml" ] || die_usage "no profile config/$b/${profiles[$b]}.xml"
+done
 for v in $vendors; do
   [[ "$v" =~ ^(fastdds|cyclonedds|mixed)$ ]] || die_usage "VENDORS: '$v' is not fastdds, cyclonedds or mixed"
   for b in fastdds cyclonedds; do
@@ -147,7 +154,8 @@ PY
 # (the world: -1). No subshell per process: 125 forks of $(...) on a loaded machine took a minute.
 declare -A net_for
 for b in fastdds cyclonedds; do
-  if [ "$discovery" = unicast ]; then net_for[$b]="--peers $a1,$a2,$a3"; else net_for[$b]="--dds-profile $root/config/$b/multicast.xml"; fi
+  net_for[$b]="--dds-profile $root/config/$b/${profiles[$b]}.xml"
+  [ "$discovery" = unicast ] && net_for[$b]+=" --peers $a1,$a2,$a3"
 done
 vendor_of() {
   vendor=$1
