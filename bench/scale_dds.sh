@@ -135,9 +135,11 @@ PY
 # rtt VENDOR: the median of ddsperf ping's per-second medians (µs), ping on host 2, pong on host 3.
 rtt() {
   local f="$work/ping-$1.txt" pong
-  start_bg "$work/pong-$1.txt" on 3 timeout $((ddsperf_s + 30)) ddsperf -i 7 -D $((ddsperf_s + 15)) pong
+  local uri=""  # without multicast, ddsperf (Cyclone) finds its peer through the two hosts' addresses
+  [ "$discovery" = unicast ] && uri="<General><AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex><Peers><Peer address=\"$a2\"/><Peer address=\"$a3\"/></Peers></Discovery>"
+  start_bg "$work/pong-$1.txt" on 3 env CYCLONEDDS_URI="$uri" timeout $((ddsperf_s + 30)) ddsperf -i 7 -D $((ddsperf_s + 15)) pong
   pong=$last_pid
-  timeout $((ddsperf_s + 25)) "$cluster_sh" exec "$name" 2 ddsperf -i 7 -D "$ddsperf_s" -Qminmatch:1 -Qinitwait:10 ping \
+  CYCLONEDDS_URI="$uri" timeout $((ddsperf_s + 25)) "$cluster_sh" exec "$name" 2 ddsperf -i 7 -D "$ddsperf_s" -Qminmatch:1 -Qinitwait:10 ping \
     > "$f" 2>&1 || { echo "scale_dds.sh: ddsperf ping between hosts 2 and 3 failed:" >&2; tail -n 3 "$f" >&2; exit 1; }
   kill -TERM "$pong" 2>/dev/null || true
   timeout 10 tail --pid="$pong" -f /dev/null || kill -KILL "$pong" 2>/dev/null || true
