@@ -1,9 +1,12 @@
 #include "pursuit/world/evader_policy.hpp"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace pursuit::world {
@@ -21,9 +24,38 @@ Action randomAction(const std::vector<Action>& legal, Rng& rng) {
   return legal[rng.below(static_cast<std::uint32_t>(legal.size()))];
 }
 
+// For each of `targets` (the evader's cell and its neighbours), the geodesic distance to the nearest of
+// `pursuers` (INT_MAX when there are none), without whole fields: pursuers are taken in ascending Manhattan
+// distance from the evader, each one's exact distance asked only while its Manhattan distance (a lower bound)
+// could still beat what the targets have; pursuers cut off from the evader are skipped by their part.
+void nearestPursuers(const std::vector<Cell>& pursuers, Cell from, std::span<const Cell> targets,
+                     std::span<int> out, GeodesicDistances& distances) {
+  const auto manhattan = [](Cell a, Cell b) { return std::abs(a.x - b.x) + std::abs(a.y - b.y); };
+  std::vector<std::pair<int, std::size_t>> order;  // (Manhattan distance from the evader, pursuer)
+  order.reserve(pursuers.size());
+  for (std::size_t k = 0; k < pursuers.size(); ++k) order.emplace_back(manhattan(from, pursuers[k]), k);
+  const auto nearer = [](const auto& a, const auto& b) { return a > b; };
+  std::make_heap(order.begin(), order.end(), nearer);
+  const int part = distances.component(from);
+  while (!order.empty()) {
+    std::pop_heap(order.begin(), order.end(), nearer);
+    const auto [bound, k] = order.back();
+    order.pop_back();
+    const int worst =
+        *std::max_element(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(targets.size()));
+    if (bound - 1 >= worst) break;  // a target is one step from the evader: no later pursuer is nearer
+    if (distances.component(pursuers[k]) != part) continue;
+    for (std::size_t t = 0; t < targets.size(); ++t)
+      if (manhattan(targets[t], pursuers[k]) < out[t])
+        out[t] = std::min(out[t], distances.distance(targets[t], pursuers[k]));
+  }
+  for (std::size_t t = 0; t < targets.size(); ++t)  // none reachable: as the whole fields say it
+    if (!pursuers.empty() && out[t] == std::numeric_limits<int>::max())
+      out[t] = GeodesicDistances::kUnreachable;
+}
+
 // The legal action maximizing the geodesic distance to the nearest pursuer; ties by the Rng. With every
-// field at hand the distances are looked up; otherwise a breadth-first search from each target up to the
-// nearest pursuer gives the same values.
+// field at hand the distances are looked up; otherwise the nearest pursuers are searched for (above).
 Action fleeAction(const Game& game, const std::vector<Action>& legal, Cell from, Rng& rng,
                   GeodesicDistances& distances) {
   std::vector<Cell> pursuers;
@@ -34,7 +66,7 @@ Action fleeAction(const Game& game, const std::vector<Action>& legal, Cell from,
   for (std::size_t k = 0; k < legal.size(); ++k) targets[k] = step(from, legal[k]);
   nearest.fill(std::numeric_limits<int>::max());
   if (!pursuers.empty() && !distances.complete()) {
-    distances.nearestOf(std::span(targets.data(), legal.size()), pursuers, nearest);
+    nearestPursuers(pursuers, from, std::span(targets.data(), legal.size()), nearest, distances);
   } else if (!pursuers.empty()) {
     for (std::size_t k = 0; k < legal.size(); ++k) {
       const auto& field = distances.fieldTo(targets[k]);

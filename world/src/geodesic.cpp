@@ -31,6 +31,7 @@ int GeodesicDistances::distance(Cell from, Cell to) {
     const std::uint16_t d = (*fields_[grid_.index(to)])[grid_.index(from)];
     return d == kNone ? kUnreachable : d;
   }
+  if (component(from) != component(to)) return kUnreachable;  // a search would cover all of `to`'s part
   const int target = grid_.index(to);
   TargetSearch& search = searchTo(target);
   const std::size_t before = search.bytes();
@@ -96,6 +97,32 @@ void GeodesicDistances::evictOne(int keep) {
   // A search that grew large gives its memory back; the others keep theirs for the next target.
   if (searches_[s]->bytes() > budget_ / 16) searches_[s] = std::make_unique<TargetSearch>();
   free_.push_back(s);
+}
+
+int GeodesicDistances::component(Cell c) {
+  if (!grid_.inside(c)) return -1;
+  if (component_.empty()) {  // breadth-first labelling of the free cells, part after part
+    component_.assign(static_cast<std::size_t>(grid_.cellCount()), -2);
+    std::vector<int> queue;
+    int label = 0;
+    for (int start = 0; start < grid_.cellCount(); ++start) {
+      if (component_[start] != -2) continue;
+      if (grid_.isObstacle(grid_.cellAt(start))) {
+        component_[start] = -1;
+        continue;
+      }
+      component_[start] = label;
+      queue.assign(1, start);
+      for (std::size_t head = 0; head < queue.size(); ++head)
+        for (Cell n : neighbours(grid_.cellAt(queue[head])))
+          if (!grid_.isObstacle(n) && component_[grid_.index(n)] == -2) {
+            component_[grid_.index(n)] = label;
+            queue.push_back(grid_.index(n));
+          }
+      ++label;
+    }
+  }
+  return component_[grid_.index(c)];
 }
 
 const std::vector<std::uint16_t>& GeodesicDistances::fieldTo(Cell target) {

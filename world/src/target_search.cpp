@@ -7,6 +7,7 @@ namespace pursuit::world::detail {
 namespace {
 constexpr std::uint32_t kSettled = 0x80000000u;
 constexpr std::size_t kMinCapacity = 64;
+constexpr int kNearGoal = 4;  // cells (Manhattan) from the open list's goal that need no re-ordering
 
 // The heap's order: true when `a` comes after `b` (a larger f, or the same f and a shallower g).
 bool after(const auto& a, const auto& b) { return a.f > b.f || (a.f == b.f && a.g < b.g); }
@@ -85,7 +86,12 @@ std::uint32_t TargetSearch::distanceFrom(const PaddedGrid& grid, int from) {
   if (const std::uint32_t known = find(from); known != kUnknown && (known & kSettled))
     return known & ~kSettled;
   if (exhausted_) return kUnknown;
-  if (goal_ != from) retarget(grid, from);
+  // Any consistent heuristic settles exact distances, so a cell near the goal the open list is ordered
+  // towards is reached without ordering it again (a neighbour of the last cell asked, a member of its group).
+  if (goal_ != from) {
+    const int dx = from % grid.stride - goal_ % grid.stride, dy = from / grid.stride - goal_ / grid.stride;
+    if (std::abs(dx) + std::abs(dy) > kNearGoal) retarget(grid, from);
+  }
   const auto order = [](const Open& a, const Open& b) { return after(a, b); };
   const int offsets[4] = {-grid.stride, 1, grid.stride, -1};
   while (!open_.empty()) {

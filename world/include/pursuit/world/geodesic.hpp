@@ -48,6 +48,9 @@ class GeodesicDistances {
   // For each cell of `from`, the distance to the nearest of `sources`: kUnreachable when none is reachable
   // (sources empty included). Breadth-first from each cell, up to the nearest source only.
   void nearestOf(std::span<const Cell> from, const std::vector<Cell>& sources, std::span<int> out);
+  // The connected part of the free grid `c` lies in (-1 for an obstacle or outside): two cells are joined by
+  // a path exactly when their parts are equal. Labelled once, at the first call.
+  int component(Cell c);
   // Memory held by the searches now, and the targets searched (for the benchmarks and the tests).
   std::size_t searchBytes() const { return bytes_; }
   std::size_t searchedTargets() const { return live_; }
@@ -78,6 +81,7 @@ class GeodesicDistances {
   std::vector<std::uint32_t> seen_, source_;
   std::uint32_t stamp_ = 0, source_stamp_ = 0;
   std::vector<std::int32_t> queue_;
+  std::vector<std::int32_t> component_;  // by grid index, -1 for an obstacle; empty until labelled
 };
 
 }  // namespace pursuit::world
