@@ -21,8 +21,8 @@ const std::optional<PlannerInput>* SituationCache::situation(const world::Game& 
 
 void SituationCache::keepSituation(std::uint32_t pursuer, std::uint32_t evader,
                                    const std::vector<std::uint32_t>& members,
-                                   std::optional<PlannerInput> input) {
-  situations_.insert_or_assign(std::uint64_t{pursuer} << 32 | evader, Situation{members, std::move(input)});
+                                   const std::optional<PlannerInput>& input) {
+  situations_.insert_or_assign(std::uint64_t{pursuer} << 32 | evader, Situation{members, input});
 }
 
 const std::vector<int>* SituationCache::assignment(const world::Game& game, std::uint32_t evader,

@@ -56,8 +56,9 @@ std::string timingLine(const std::string& label, const Simulator& simulator) {
        << " agent_steps_per_s=" << perSecond(static_cast<double>(t.agent_steps), t.seconds)
        << " ticks_per_s=" << perSecond(static_cast<double>(t.ticks), t.seconds)
        << " agreement_seconds=" << t.agreement_seconds
-       << " agreement_share=" << (t.seconds > 0 ? t.agreement_seconds / t.seconds : 0) << " epochs=" << t.epochs
-       << " max_epoch_agreement_seconds=" << t.max_epoch_agreement_seconds << memoryFields(false);
+       << " agreement_share=" << (t.seconds > 0 ? t.agreement_seconds / t.seconds : 0)
+       << " epochs=" << t.epochs << " max_epoch_agreement_seconds=" << t.max_epoch_agreement_seconds
+       << memoryFields(false);
   return line.str();
 }
 

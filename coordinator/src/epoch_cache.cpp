@@ -1,5 +1,7 @@
 #include "pursuit/coordinator/epoch_cache.hpp"
 
+#include <algorithm>
+
 #include "pursuit/coordinator/agreement.hpp"
 #include "pursuit/core/fnv1a.hpp"
 
@@ -31,7 +33,7 @@ std::shared_ptr<const std::vector<double>> EpochCache::distances(const EpochInpu
   auto table = std::make_shared<const std::vector<double>>(distanceTable(in));
   distances_.emplace(inputs, table);
   distances_order_.push_back(inputs);
-  if (distances_order_.size() > capacity_) {
+  if (distances_order_.size() > kRecentInputs) {
     distances_.erase(distances_order_.front());
     distances_order_.pop_front();
   }
@@ -51,6 +53,16 @@ const Status* EpochCache::verdict(const std::shared_ptr<const protocol::SkillAdv
 
 void EpochCache::keepVerdict(std::shared_ptr<const protocol::SkillAdvertMsg> advert, std::uint64_t inputs,
                              Status verdict) {
+  if (std::find(recent_inputs_.begin(), recent_inputs_.end(), inputs) == recent_inputs_.end()) {
+    recent_inputs_.push_back(inputs);  // an epoch's inputs not seen lately: forget the oldest's verdicts
+    if (recent_inputs_.size() > kRecentInputs) {
+      recent_inputs_.pop_front();
+      std::erase_if(verdicts_, [&](const auto& v) {
+        return std::find(recent_inputs_.begin(), recent_inputs_.end(), v.second.inputs) ==
+               recent_inputs_.end();
+      });
+    }
+  }
   if (verdicts_.size() >= kMaxVerdicts) verdicts_.clear();
   const protocol::SkillAdvertMsg* key = advert.get();
   verdicts_.insert_or_assign(key, Verdict{std::move(advert), inputs, std::move(verdict)});

@@ -22,7 +22,7 @@ class SituationCache {
                                                std::uint32_t evader,
                                                const std::vector<std::uint32_t>& members);
   void keepSituation(std::uint32_t pursuer, std::uint32_t evader, const std::vector<std::uint32_t>& members,
-                     std::optional<PlannerInput> input);
+                     const std::optional<PlannerInput>& input);
   // The memo of the capture-slot assignment (assignCaptureSlots) of `members` around `evader`, or null.
   const std::vector<int>* assignment(const world::Game& game, std::uint32_t evader,
                                      const std::vector<std::uint32_t>& members);

@@ -3,7 +3,9 @@
 // proposal and commit and decides for itself; only the pure functions of identical inputs are looked up:
 // the optimum of a view (by the digest of the epoch's inputs, the view digest and the solver) and the
 // expected Dist of every pursuer to every evader (by the inputs' digest). Over DDS each process has its own.
-// Not thread-safe: the thread that drives every Agreement sharing it. Bounded: the oldest entries go first.
+// Not thread-safe: the thread that drives every Agreement sharing it. Bounded: the oldest entries go first;
+// verdicts and Dist tables are kept for the last kRecentInputs epochs' inputs only (a Dist table is
+// pursuers × evaders doubles, 2 MB at 1,000 × 250; a verdict holds its advert).
 #pragma once
 
 #include <cstdint>
@@ -25,6 +27,7 @@ struct EpochInputs;
 
 class EpochCache {
  public:
+  static constexpr std::size_t kRecentInputs = 2;
   explicit EpochCache(std::size_t capacity = 64) : capacity_(capacity) {}
 
   const Coalition* optimum(std::uint64_t inputs, std::uint64_t view, const std::string& solver) const;
@@ -54,7 +57,8 @@ class EpochCache {
     std::uint64_t inputs;
     Status status;
   };
-  std::unordered_map<const protocol::SkillAdvertMsg*, Verdict> verdicts_;  // forgotten all at once when full
+  std::unordered_map<const protocol::SkillAdvertMsg*, Verdict> verdicts_;
+  std::deque<std::uint64_t> recent_inputs_;  // the inputs whose verdicts are kept, newest last
   mutable std::size_t hits_ = 0;
 };
 
