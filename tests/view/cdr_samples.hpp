@@ -3,11 +3,23 @@
 // codec's tests (cdr_test.cpp) and the comparison with the vendor's type support (cdr_vendor_test.cpp).
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "pursuit/protocol/messages.hpp"
 
 namespace pursuit::view::testing {
+
+// Bytes as lower-case hex, two digits each: what a failed comparison prints.
+inline std::string hex(const std::string& bytes) {
+  static const char* digits = "0123456789abcdef";
+  std::string out;
+  for (unsigned char c : bytes) {
+    out += digits[c >> 4];
+    out += digits[c & 15];
+  }
+  return out;
+}
 
 inline std::vector<protocol::Message> cdrSamples() {
   using namespace protocol;  // NOLINT(google-build-using-namespace)
@@ -20,7 +32,8 @@ inline std::vector<protocol::Message> cdrSamples() {
                  "yamam",
                  "qlearning",
                  0x0102030405060708u,
-                 "grid: 3x2\nseed: 42\n"};
+                 "grid: 3x2\nseed: 42\n",
+                 {}};
   WorldStateMsg state{7,
                       123,
                       4,

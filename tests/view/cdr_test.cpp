@@ -12,16 +12,7 @@ namespace pursuit::view {
 namespace {
 
 using namespace protocol;  // NOLINT(google-build-using-namespace)
-
-std::string hex(const std::string& bytes) {
-  static const char* digits = "0123456789abcdef";
-  std::string out;
-  for (unsigned char c : bytes) {
-    out += digits[c >> 4];
-    out += digits[c & 15];
-  }
-  return out;
-}
+using testing::hex;
 
 TEST(Cdr, EveryTypeComesBackAsItWas) {
   for (const Message& sample : testing::cdrSamples()) {

@@ -18,6 +18,7 @@ namespace pursuit::view {
 namespace {
 
 using namespace protocol;  // NOLINT(google-build-using-namespace)
+using testing::hex;
 
 #if defined(PURSUIT_CDR_VENDOR_FASTDDS)
 constexpr bool kWholeSample = true;  // the payload has the header
@@ -93,16 +94,6 @@ std::string vendorBytes(const Message& message) {
       message);
 }
 #endif
-
-std::string hex(const std::string& bytes) {
-  static const char* digits = "0123456789abcdef";
-  std::string out;
-  for (unsigned char c : bytes) {
-    out += digits[c >> 4];
-    out += digits[c & 15];
-  }
-  return out;
-}
 
 TEST(CdrVendor, OurBytesAreTheVendorsBytes) {
   for (const Message& sample : testing::cdrSamples()) {
