@@ -96,7 +96,9 @@ TEST(GeodesicSearch, MemoryStaysWithinTheBudget) {
     const Cell from = grid.cellAt(static_cast<int>(rng.below(grid.cellCount())));
     d.distance(from, to);
     // One search may exceed the budget alone (it is always kept); with two or more, they fit.
-    if (d.searchedTargets() > 1) ASSERT_LE(d.searchBytes(), kBudget);
+    if (d.searchedTargets() > 1) {
+      ASSERT_LE(d.searchBytes(), kBudget);
+    }
   }
 }
 
@@ -114,25 +116,4 @@ TEST(GeodesicSearch, DistancesBeyondSixteenBits) {
   ASSERT_GT(field[far], 65535);
   EXPECT_EQ(d.distance(grid.cellAt(far), start), field[far]);
   EXPECT_EQ(d.distance({5, 0}, start), 5);
-}
-
-TEST(GeodesicSearch, NearestOfEqualsTheMinimumOverSources) {
-  const w::Grid grid = randomGrid(40, 40, 0.2, 12);
-  w::GeodesicDistances d(grid);
-  w::Rng rng(3);
-  for (int round = 0; round < 40; ++round) {
-    std::vector<Cell> sources;
-    const int count = static_cast<int>(rng.below(6));  // none at all included
-    for (int k = 0; k < count; ++k)
-      sources.push_back(grid.cellAt(static_cast<int>(rng.below(grid.cellCount()))));
-    std::vector<Cell> from;
-    for (int k = 0; k < 5; ++k) from.push_back(grid.cellAt(static_cast<int>(rng.below(grid.cellCount()))));
-    std::vector<int> got(from.size());
-    d.nearestOf(from, sources, got);
-    for (std::size_t k = 0; k < from.size(); ++k) {
-      int want = w::GeodesicDistances::kUnreachable;
-      for (Cell s : sources) want = std::min(want, expected(breadthFirst(grid, s), grid, from[k]));
-      ASSERT_EQ(got[k], want) << "round " << round << " cell " << k;
-    }
-  }
 }

@@ -146,51 +146,6 @@ void GeodesicDistances::precomputeAll() {
   complete_ = true;
 }
 
-void GeodesicDistances::nearestOf(std::span<const Cell> from, const std::vector<Cell>& sources,
-                                  std::span<int> out) {
-  assert(out.size() >= from.size());
-  const std::size_t cells = padded_->blocked.size();
-  if (seen_.size() != cells) {
-    seen_.assign(cells, 0);
-    source_.assign(cells, 0);
-    queue_.reserve(cells);
-  }
-  if (++source_stamp_ == 0) std::fill(source_.begin(), source_.end(), source_stamp_++);
-  for (Cell s : sources)
-    if (!grid_.isObstacle(s)) source_[padded_->index(s.x, s.y)] = source_stamp_;
-  const int offsets[4] = {-padded_->stride, 1, padded_->stride, -1};
-  for (std::size_t k = 0; k < from.size(); ++k) {
-    out[k] = kUnreachable;
-    if (grid_.isObstacle(from[k])) continue;
-    if (++stamp_ == 0) std::fill(seen_.begin(), seen_.end(), stamp_++);
-    const int start = padded_->index(from[k].x, from[k].y);
-    if (source_[start] == source_stamp_) {
-      out[k] = 0;
-      continue;
-    }
-    queue_.assign(1, start);
-    seen_[start] = stamp_;
-    // Level by level: [begin, end) of queue_ holds the cells at distance `level`.
-    bool found = false;
-    for (std::size_t begin = 0, level = 0; begin < queue_.size() && !found; ++level) {
-      const std::size_t end = queue_.size();
-      for (std::size_t i = begin; i < end && !found; ++i)
-        for (int off : offsets) {
-          const int n = queue_[i] + off;
-          if (padded_->blocked[n] || seen_[n] == stamp_) continue;
-          if (source_[n] == source_stamp_) {
-            out[k] = static_cast<int>(level + 1);
-            found = true;
-            break;
-          }
-          seen_[n] = stamp_;
-          queue_.push_back(n);
-        }
-      begin = end;
-    }
-  }
-}
-
 void GeodesicDistances::computeField(Cell target, std::vector<std::uint16_t>& field) {
   assert(grid_.cellCount() < kNone);
   const int w = grid_.width(), h = grid_.height(), stride = padded_->stride;

@@ -9,7 +9,6 @@
 
 #include <cstdint>
 #include <memory>
-#include <span>
 #include <vector>
 
 #include "pursuit/world/grid.hpp"
@@ -45,9 +44,6 @@ class GeodesicDistances {
   void precomputeAll();
   // True when every free cell's field is held (after precomputeAll): lookups never search.
   bool complete() const { return complete_; }
-  // For each cell of `from`, the distance to the nearest of `sources`: kUnreachable when none is reachable
-  // (sources empty included). Breadth-first from each cell, up to the nearest source only.
-  void nearestOf(std::span<const Cell> from, const std::vector<Cell>& sources, std::span<int> out);
   // The connected part of the free grid `c` lies in (-1 for an obstacle or outside): two cells are joined by
   // a path exactly when their parts are equal. Labelled once, at the first call.
   int component(Cell c);
@@ -77,10 +73,6 @@ class GeodesicDistances {
   std::int32_t newest_ = -1, oldest_ = -1;
   std::size_t live_ = 0;
   std::size_t bytes_ = 0;
-  // Breadth-first scratch of nearestOf: stamps instead of clearing.
-  std::vector<std::uint32_t> seen_, source_;
-  std::uint32_t stamp_ = 0, source_stamp_ = 0;
-  std::vector<std::int32_t> queue_;
   std::vector<std::int32_t> component_;  // by grid index, -1 for an obstacle; empty until labelled
 };
 
