@@ -7,6 +7,7 @@ add_library(pursuit_runtime
   src/world_setup.cpp
   src/world_roster.cpp
   src/world_presence.cpp
+  src/observer_wait.cpp
   src/world_trace.cpp
   src/state_sender.cpp
   src/task_epochs.cpp

@@ -66,6 +66,17 @@ void addWorldTimeoutOptions(CLI::App* command, std::uint32_t& startup_ms, std::u
       ->check(CLI::Range(0u, 3600000u));
 }
 
+// The world's, whether given to `world` or passed on to it by `launch` (WorldOptions::observers).
+void addObserversOption(CLI::App* command, std::uint32_t& observers) {
+  command
+      ->add_option("--observers", observers,
+                   "Begin the run only once this many observers (pursuit record or view, or any other "
+                   "reader of the world's map and state) are matched on the domain, beside the agents, so "
+                   "that they get every state from the first; refused at --startup-ms without them. 0: "
+                   "wait for none (an observer matched after the run began misses the states before)")
+      ->check(CLI::Range(0u, 64u));
+}
+
 // cli::Progress on stderr, or not.
 void addQuietOption(CLI::App* command, bool& quiet) {
   command->add_flag(
@@ -221,6 +232,7 @@ CLI::App* addWorldCommand(CLI::App& app, WorldArgs& world) {
       world_cmd, kMinTickMs, world.min_tick_ms,
       "Pace the run: publish each state no sooner than this after the previous one (to watch it "
       "live, or for tests); 0: as fast as the agents answer");
+  addObserversOption(world_cmd, world.observers);
   addQuietOption(world_cmd, world.quiet);
   addLeaseOption(world_cmd, world.liveness);
   addNetworkOptions(world_cmd, world.network);
@@ -309,6 +321,7 @@ CLI::App* addLaunchCommand(CLI::App& app, LaunchArgs& launch, std::string& resta
       launch_cmd, kMinTickMs, launch.min_tick_ms,
       "Passed on to the world: publish each state no sooner than this after the previous one "
       "(to watch a run live, or for tests); 0: as fast as the agents answer");
+  addObserversOption(launch_cmd, launch.observers);
   addLivenessOptions(launch_cmd, launch.liveness);
   addMillisecondsOption(
       launch_cmd, kWorldStartupMs, launch.startup_ms,

@@ -82,6 +82,7 @@ std::vector<std::string> worldArgv(const LaunchArgs& args, const world::Scenario
   if (args.startup_ms != kDefaultStartupMs)
     argv.insert(argv.end(), {"--startup-ms", std::to_string(args.startup_ms)});
   if (args.min_tick_ms != 0) argv.insert(argv.end(), {"--min-tick-ms", std::to_string(args.min_tick_ms)});
+  if (args.observers != 0) argv.insert(argv.end(), {"--observers", std::to_string(args.observers)});
   if (!args.coalition.empty()) argv.insert(argv.end(), {"--coalition", args.coalition});
   if (args.quiet) argv.push_back("--quiet");
   const std::string method = args.coalition.empty() ? scenario.coalition.method : args.coalition;

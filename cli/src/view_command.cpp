@@ -24,11 +24,19 @@ namespace {
 // is over.
 class ViewFollower {
  public:
+  using TickOf = std::pair<std::uint32_t, std::uint32_t>;  // (episode, tick)
   ViewFollower(const ViewArgs& args, ViewFaces& faces, bool long_lived)
       : args_(args), faces_(faces), long_lived_(long_lived) {}
   bool haveMap() const { return have_map_; }
-  // World states of the run never received: ticks missing between two states of one episode.
+  // World states of the run never received: ticks missing between two states of one episode, and before
+  // the first state seen of each episode after the first one seen.
   std::uint64_t skipped() const { return skipped_; }
+  // The (episode, tick) of the first state received of the run followed, when it is not the run's first:
+  // the observer came late (or was matched late), and what came before never reached it.
+  std::optional<TickOf> lateStart() const {
+    if (first_ && (first_->first > 1 || first_->second > 0)) return first_;
+    return std::nullopt;
+  }
 
   // One delivery; an exit code when it ends the view.
   std::optional<int> take(const dds::Delivery& d) {
@@ -62,6 +70,7 @@ class ViewFollower {
     have_map_ = over_ = false;
     agents_.clear();
     last_.reset();
+    first_.reset();
   }
   std::optional<int> takeAgentSample(const dds::Delivery& d, view::Clock::time_point at) {
     if (!have_map_ || agents_.count(protocol::keyOf(d.message)) == 0) return std::nullopt;
@@ -93,9 +102,15 @@ class ViewFollower {
     return code;
   }
   std::optional<int> onState(const protocol::WorldStateMsg& st, view::Clock::time_point at) {
-    if (last_ && last_->first == st.episode && st.tick > last_->second + 1)
-      skipped_ += st.tick - last_->second - 1;
-    last_ = std::pair{st.episode, st.tick};
+    if (st.phase != protocol::Phase::kRefused) {
+      if (!first_)
+        first_ = TickOf{st.episode, st.tick};
+      else if (last_->first != st.episode)
+        skipped_ += st.tick;  // a new episode: its ticks before this one
+      else if (st.tick > last_->second + 1)
+        skipped_ += st.tick - last_->second - 1;
+      last_ = TickOf{st.episode, st.tick};
+    }
     faces_.state(st, at);
     agents_.clear();
     for (const auto& a : st.agents) agents_.insert(a.agent_id);
@@ -112,9 +127,10 @@ class ViewFollower {
   const bool long_lived_;
   std::optional<dds::Sender> world_;
   bool have_map_ = false, over_ = false;
-  std::set<std::uint32_t> agents_;                               // on the grid in the world's latest state
-  std::map<dds::Sender, protocol::WorldStateMsg> before_map_;    // each writer's latest state before the map
-  std::optional<std::pair<std::uint32_t, std::uint32_t>> last_;  // (episode, tick) of the latest state
+  std::set<std::uint32_t> agents_;                             // on the grid in the world's latest state
+  std::map<dds::Sender, protocol::WorldStateMsg> before_map_;  // each writer's latest state before the map
+  std::optional<TickOf> first_;                                // of the first state of the run followed
+  std::optional<TickOf> last_;                                 // of the latest state
   std::uint64_t skipped_ = 0;
   runtime::RefusalLog refusals_{"view"};
 };
@@ -185,12 +201,20 @@ int followWith(const ViewArgs& args, Face face, dds::Bus& bus, ViewFaces& faces,
 }
 
 // followWith, and a recording told which states it lacks: the world's state writer keeps one sample and
-// waits for no observer, so an observer kept off the CPU longer than a tick skips states.
+// waits for no observer, so an observer kept off the CPU longer than a tick skips states, and one that
+// discovery matched after the run began lacks its start.
 int follow(const ViewArgs& args, Face face, dds::Bus& bus, ViewFaces& faces) {
   ViewFollower view(args, faces, faces.serving() || face == Face::kTerminal);
   const int code = followWith(args, face, bus, faces, view);
-  if (!args.record.empty() && view.skipped() > 0)
-    std::cerr << "pursuit " << args.command << ": " << view.skipped()
+  if (args.record.empty()) return code;
+  const std::string said = "pursuit " + args.command + ": ";
+  if (auto late = view.lateStart())
+    std::cerr << said << "the recording begins at episode " << late->first << " tick " << late->second
+              << ": the run's states before it never reached this process (it was matched to the world "
+                 "after the run began; `launch --observers 1` or `world --observers 1` makes the run wait "
+                 "for it)\n";
+  if (view.skipped() > 0)
+    std::cerr << said << view.skipped()
               << " world states of the run never reached this process and are not in " << args.record
               << " (the world keeps only its latest state for readers; a run paced with --min-tick-ms is "
                  "recorded whole)\n";

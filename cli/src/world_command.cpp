@@ -24,6 +24,7 @@ runtime::WorldOptions worldOptions(const WorldArgs& args, const world::Scenario&
   options.intent_timeout = std::chrono::milliseconds(args.intent_timeout_ms);
   options.startup = std::chrono::milliseconds(args.startup_ms);
   options.min_tick = std::chrono::milliseconds(args.min_tick_ms);
+  options.observers = args.observers;
   options.lease = std::chrono::milliseconds(args.liveness.lease_ms);
   options.run_id = static_cast<std::uint64_t>(dds::Clock::now().time_since_epoch().count());
   options.flush_trace = true;  // DIR/trace.jsonl.tmp grows tick by tick, for whoever watches the run

@@ -173,6 +173,13 @@ class CycloneDdsBus final : public detail::DdsBackend {
       if (w) dds_wait_for_acks(w.get(), DDS_MSECS(timeout.count()));
   }
 
+  std::size_t matchedReaders(Topic topic) const override {
+    const Entity& w = writers_[static_cast<std::size_t>(topic)];
+    dds_publication_matched_status_t status{};
+    if (!w || dds_get_publication_matched_status(w.get(), &status) != DDS_RETCODE_OK) return 0;
+    return status.current_count;
+  }
+
  private:
   bool writes(Topic t) const override { return static_cast<bool>(writers_[static_cast<std::size_t>(t)]); }
 

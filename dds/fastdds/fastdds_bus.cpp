@@ -265,6 +265,13 @@ class FastDdsBus final : public detail::DdsBackend {
             static_cast<int32_t>(ms / 1000), static_cast<uint32_t>((ms % 1000) * 1000000)));
   }
 
+  std::size_t matchedReaders(Topic topic) const override {
+    const auto& w = writers_[static_cast<std::size_t>(topic)];
+    f::PublicationMatchedStatus status;
+    if (!w || w->get_publication_matched_status(status) != ReturnCode_t::RETCODE_OK) return 0;
+    return static_cast<std::size_t>(std::max(status.current_count, 0));
+  }
+
  private:
   bool writes(Topic t) const override { return writers_[static_cast<std::size_t>(t)] != nullptr; }
 

@@ -2,6 +2,7 @@
 // the DDS listeners fill, under the hub's lock so that every endpoint sees one order. Thread-safe.
 #include "pursuit/dds/memory_bus.hpp"
 
+#include <algorithm>
 #include <array>
 #include <map>
 #include <mutex>
@@ -74,6 +75,12 @@ class MemoryBus final : public Bus {
     return endpoint_.inbox.popAll(deadline, out);
   }
   std::string vendor() const override { return "memory"; }
+  // An endpoint may publish on any topic: every other endpoint reading `topic` is matched.
+  std::size_t matchedReaders(Topic topic) const override {
+    std::lock_guard lock(shared_->mutex);
+    const auto& list = shared_->readers[static_cast<int>(topic)];
+    return list.size() - static_cast<std::size_t>(std::count(list.begin(), list.end(), &endpoint_));
+  }
 
  private:
   std::shared_ptr<MemoryBusHub::Shared> shared_;

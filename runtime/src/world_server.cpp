@@ -11,6 +11,7 @@
 
 #include "episode_metrics.hpp"
 #include "intent_check.hpp"
+#include "observer_wait.hpp"
 #include "pursuit/dds/validate.hpp"
 #include "pursuit/runtime/spawn.hpp"
 #include "pursuit/world/scenario_description.hpp"
@@ -33,6 +34,8 @@ namespace {
 // world (their --world-timeout-ms) before the first state. Nobody joined: the map goes out once (late
 // observers get it from the transient-local history).
 constexpr auto kMapRepeat = std::chrono::milliseconds(1000);
+// How long the world waits for its observers (and agents) to acknowledge the run's first state.
+constexpr auto kObserverAck = std::chrono::milliseconds(2000);
 
 std::string agentText(std::uint32_t id) { return "agent " + std::to_string(id); }
 }  // namespace
@@ -47,7 +50,8 @@ struct WorldServer::State {
         sender(b, options.intent_timeout, options.min_tick),
         trace(t, options.flush_trace),
         run(runOf(sc, options)),
-        epochs(run.epochs) {}
+        epochs(run.epochs),
+        observers(b, options.observers) {}
 
   const world::Scenario& scenario;
   WorldOptions options;
@@ -60,12 +64,14 @@ struct WorldServer::State {
   TaskEpochs epochs;  // into run.epochs
   EpisodeMetrics metrics;
   RefusalLog refusals{"world"};
+  ObserverWait observers;  // declared after options, which it is made from
 
   protocol::GridMapMsg map;  // as published, repeated while the world waits for its agents
   Clock::time_point next_map{};
   Clock::time_point startup_deadline{};
   Stage stage = Stage::kWaitingForAgents;
-  std::string refusal;  // why the run was not started
+  std::string refusal;       // why the run was not started
+  bool agents_said = false;  // "all agents present" was logged
   std::unique_ptr<world::Game> game;
   std::uint32_t episode = 0;
   world::TickReport last_report;
@@ -246,25 +252,43 @@ struct WorldServer::State {
     else if (news.back)
       roster.announceBack(m.agent_id);
     if (!roster.joinedThisRun(m, options.seed)) return;
-    if (stage == Stage::kWaitingForAgents && roster.presence().startProblems(now).empty()) {
+    if (stage == Stage::kWaitingForAgents) beginWhenReady(now);
+  }
+
+  // While waiting: the first episode begins once every agent joined, every pursuer hears every other and
+  // the observers asked for are matched.
+  void beginWhenReady(Clock::time_point now) {
+    if (!roster.presence().startProblems(now).empty()) return;
+    if (!agents_said)
       spdlog::info("world: all {} agents present, the pursuers hear each other", roster.size());
-      beginEpisode(now);
-    }
+    agents_said = true;
+    if (!observers.ready(roster.size())) return;
+    beginEpisode(now);
+    observers.firstStateOut(kObserverAck);
   }
 
   // At the start-up deadline with problems left: the run is refused, and the agents are told so.
   void refuse(Clock::time_point now) {
-    refusal =
-        "not every agent reached every other within " + std::to_string(options.startup.count()) + " ms:";
-    for (const std::string& line : roster.presence().startProblems(now)) refusal += "\n  " + line;
+    const std::string within = " within " + std::to_string(options.startup.count()) + " ms";
+    const auto problems = roster.presence().startProblems(now);
+    const std::string unseen = observers.problem(roster.size());
+    refusal = problems.empty() ? "the observers did not come" + within + ": " + unseen
+                               : "not every agent reached every other" + within + ":";
+    for (const std::string& line : problems) refusal += "\n  " + line;
+    if (!problems.empty() && !unseen.empty()) refusal += "\n  " + unseen;
     spdlog::error("world: refusing to start the run: {}", refusal);
     stage = Stage::kRefused;
     publishState(now);
   }
 
-  // While waiting for the agents: the start-up deadline, and the map repeated once some joined.
+  // While waiting for the agents: the start-up deadline, the observers (who send nothing), and the map
+  // repeated once some agents joined.
   void waitForAgents(Clock::time_point now) {
     if (now >= startup_deadline) return refuse(now);
+    if (agents_said) {
+      beginWhenReady(now);
+      if (stage != Stage::kWaitingForAgents) return;
+    }
     if (now >= next_map && roster.presence().anyJoined()) {
       (void)bus.publish(map);
       next_map = now + kMapRepeat;

@@ -53,6 +53,9 @@ expect_exit(2 "--startup-ms" ${PURSUIT} launch --scenario ${paper} --startup-ms 
 expect_exit(0 "3 no world map within --startup-ms, or no world state for --world-timeout-ms" ${PURSUIT} agent --help)
 expect_exit(2 "--min-tick-ms" ${PURSUIT} world --scenario ${paper} --min-tick-ms 70000)
 expect_exit(2 "--min-tick-ms" ${PURSUIT} launch --scenario ${paper} --min-tick-ms 70000)
+expect_exit(2 "--observers" ${PURSUIT} world --scenario ${paper} --observers 65)
+expect_exit(2 "--observers" ${PURSUIT} launch --scenario ${paper} --observers -1)
+expect_exit(0 "--observers" ${PURSUIT} launch --help)
 # launch --restart (run over DDS in tests/integration/launch_faults.sh): a bad policy is one line, exit 2.
 expect_exit(2 "--restart 'always': expected no, on-failure or on-failure:N" ${PURSUIT} launch --scenario ${paper} --restart always --out ${WORK_DIR}/never)
 foreach(bad "on-failure:0" "on-failure:" "on-failure:-1" "on-failure:two" "on-failure:1000001")

@@ -18,15 +18,23 @@ using std::chrono::milliseconds;
 
 namespace {
 
+d::TopicSet mapAndState() { return d::TopicSet{}.add(proto::Topic::kMap).add(proto::Topic::kState); }
+
 struct Start : fx::InProcessRun {
-  Start() : InProcessRun(fx::paperScenario()) {
-    d::TopicSet observer_topics;
-    observer_topics.add(proto::Topic::kMap).add(proto::Topic::kState);
-    connectObserver(observer_topics);
+  // A world that waits for `observers` observers beside the agents (WorldOptions::observers).
+  explicit Start(std::uint32_t observers = 0) : InProcessRun(fx::paperScenario()) {
+    connectObserver(mapAndState());
     r::WorldOptions o;
     o.seed = 11;
     o.startup = milliseconds(5000);
+    o.observers = observers;
     startWorld(o, d::TopicSet{}, t0);
+  }
+  // Endpoints reading the map and the state as every agent of the scenario does: the readers the world
+  // counts as the agents' before any observer.
+  void connectAgentReaders() {
+    for (std::size_t k = 0; k < scenario.pursuers.size() + scenario.evaders.size(); ++k)
+      buses.push_back(hub.connect(mapAndState()));
   }
   // A heartbeat of agent `id` that joined the run and hears the pursuers `heard`.
   proto::AgentStatusMsg joined(std::uint32_t id, std::vector<std::uint32_t> heard) const {
@@ -150,4 +158,43 @@ TEST(WorldStart, AStaleHeartbeatDoesNotCountAsPresent) {
   late.send(late.joined(100, {}), {}, milliseconds(100));
   late.send(late.joined(101, {}), {}, milliseconds(1200));  // the others' last word is 1.1 s old by now
   EXPECT_EQ(late.world->episode(), 0u);
+}
+
+TEST(WorldStart, WaitsForTheObserversAskedForBesideTheAgents) {
+  Start s(2);  // the fixture's observer, and one more
+  s.connectAgentReaders();
+  s.announceAll();
+  EXPECT_EQ(s.world->episode(), 0u) << "every agent is in, but one observer of two is matched";
+  s.world->tick(s.t0 + milliseconds(200));
+  EXPECT_EQ(s.world->episode(), 0u);
+  auto second = s.hub.connect(mapAndState());
+  s.world->tick(s.t0 + milliseconds(300));  // observers send nothing: the world looks as time passes
+  EXPECT_EQ(s.world->episode(), 1u);
+  EXPECT_EQ(s.lastPhase(), proto::Phase::kRunning);
+}
+
+TEST(WorldStart, ObserversThatNeverComeRefuseTheRunAndSayHowMany) {
+  Start s(2);
+  s.connectAgentReaders();
+  s.announceAll();
+  s.announceAll({}, milliseconds(4500));
+  s.world->tick(s.t0 + milliseconds(5000));
+  EXPECT_TRUE(s.world->finished());
+  const std::string& why = s.world->refusal();
+  EXPECT_NE(
+      why.find("the observers did not come within 5000 ms: 2 observers awaited (--observers), 1 matched"),
+      std::string::npos)
+      << why;
+  EXPECT_EQ(why.find("not every agent"), std::string::npos) << why;
+  EXPECT_EQ(s.lastPhase(), proto::Phase::kRefused);
+}
+
+TEST(WorldStart, ReadersOfTheAgentsAreNotObservers) {
+  Start s(1);  // the fixture's observer alone, without the agents' readers: 1 reader for 12 agents
+  s.announceAll();
+  s.world->tick(s.t0 + milliseconds(200));
+  EXPECT_EQ(s.world->episode(), 0u);
+  s.connectAgentReaders();
+  s.world->tick(s.t0 + milliseconds(300));
+  EXPECT_EQ(s.world->episode(), 1u);
 }

@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # `pursuit record` on a 2-episode `launch` run in a private network namespace (tests/integration/harness.sh),
-# started before the run: it ends with the run (exit 0) and its file, read by Foxglove's own libraries
+# started before the run, which waits for it (launch --observers 1: the world counts it once DDS matched it):
+# it ends with the run (exit 0) and its file, read by Foxglove's own libraries
 # (tests/browser/mcap_check.js: McapIndexedReader and McapStreamReader, the omgidl schema it carries), has
 # the 11 channels with their schemas, and a world state for every tick of trace.jsonl, each equal to the
 # trace's line (tests/view/state_poll.py); `replay FILE.mcap --lines` shows every tick. Then a recording
 # killed with SIGKILL mid-run (a paced run, so that it is mid-run) is read to its last complete record,
-# every state in it equal to the trace, and replays to its end with a warning.
+# every state in it equal to the trace, and replays to its end with a warning; a recorder stopped mid-run
+# says how many states it lacks; one started after the run began says at which tick its recording begins;
+# a run that waits for an observer nobody starts is refused.
 # usage: record.sh --exe PURSUIT [--other OTHER_PURSUIT (the world and agents from it)]
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -24,7 +27,7 @@ mcap_check() { NODE_PATH="$node_modules" node "$root/tests/browser/mcap_check.js
 # The recorder is up once its file has the header, the schemas and the channels (the flusher's first write).
 recording_started() { [ -s "$1" ]; }
 
-# record_run NAME [launch options...]: `record` started, then the run; the recorder's pid in $recorder.
+# start_recorder NAME: `record` to NAME.mcap, up once its file is begun; its pid in $recorder.
 start_recorder() {
   ( on "$exe" record --domain 14 --out "$work/$1.mcap" --timeout 200 > "$work/$1.rec.out" 2> "$work/$1.rec.err" ) &
   recorder=$!
@@ -43,7 +46,7 @@ launch_run() {
 # off the CPU for longer than a tick of an unpaced run (0.8 ms) skips states, which this shared machine can
 # do; the pace leaves it 10 ms.
 start_recorder full
-launch_run full --min-tick-ms 10
+launch_run full --min-tick-ms 10 --observers 1
 rec_status=0
 wait "$recorder" || rec_status=$?
 fail_log="$work/full.rec.err"
@@ -69,7 +72,7 @@ PY
 # world states; the run goes on to its end, for its trace.
 start_recorder cut
 ( on "$runner" --log-level warn launch --scenario "$root/scenarios/paper.yaml" --episodes 2 --domain 14 \
-    --out "$work/cut" --timeout 200 --min-tick-ms 25 > "$work/cut.launch.out" 2> "$work/cut.launch.err" ) &
+    --out "$work/cut" --timeout 200 --min-tick-ms 25 --observers 1 > "$work/cut.launch.out" 2> "$work/cut.launch.err" ) &
 run=$!
 # The world states in the file so far: its Message records (opcode 5) of channel 2, up to a cut record.
 states_in() {
@@ -106,7 +109,7 @@ check "the cut recording replays to its end: $(grep -c '^episode' "$work/cut.rep
 # says how many states are not in its file, and the file is still whole.
 start_recorder gap
 ( on "$runner" --log-level warn launch --scenario "$root/scenarios/paper.yaml" --episodes 2 --domain 14 \
-    --out "$work/gap" --timeout 200 --min-tick-ms 10 > "$work/gap.launch.out" 2> "$work/gap.launch.err" ) &
+    --out "$work/gap" --timeout 200 --min-tick-ms 10 --observers 1 > "$work/gap.launch.out" 2> "$work/gap.launch.err" ) &
 run=$!
 some_states() { [ "$(states_in "$work/gap.mcap")" -ge 10 ]; }
 wait_until 60 some_states || fail "the recording never held 10 world states"
@@ -140,4 +143,46 @@ print(f"{missing} of {len(trace)} states missed" + (f", and it said {said.group(
 PY
 )" || fail "what a stopped recorder said: $said"
 check "a recorder stopped mid-run: $said"
+
+# 4. A recorder started after the run began (no --observers: the run waits for nobody) says where its
+# recording begins, and that is where the file's states begin. Paced at 25 ms a tick, the run goes on for
+# seconds after the recorder starts, for discovery to match them.
+( on "$runner" --log-level warn launch --scenario "$root/scenarios/paper.yaml" --episodes 2 --domain 14 \
+    --out "$work/late" --timeout 200 --min-tick-ms 25 > "$work/late.launch.out" 2> "$work/late.launch.err" ) &
+run=$!
+late_ticks() { [ "$(cat "$work/late/trace.jsonl.tmp" "$work/late/trace.jsonl" 2> /dev/null | wc -l)" -ge 20 ]; }
+wait_until 60 late_ticks || fail "the paced run never passed 20 ticks"
+start_recorder late
+rec_status=0
+wait "$recorder" || rec_status=$?
+fail_log="$work/late.rec.err"
+[ "$rec_status" -eq 0 ] || fail "a late record exited $rec_status, not 0"
+run_status=0
+wait "$run" || run_status=$?
+[ "$run_status" -eq 0 ] || { fail_log="$work/late.launch.err"; fail "the paced launch exited $run_status"; }
+mcap_check --file "$work/late.mcap" --states "$work/late.states.jsonl" > /dev/null || fail "the late recording (mcap_check.js)"
+said="$(python3 - "$work/late.states.jsonl" "$work/late.rec.err" <<'PY'
+import json, re, sys
+first = next((s["episode"], s["tick"]) for s in map(json.loads, open(sys.argv[1])) if "tick" in s)
+said = re.search(r"the recording begins at episode (\d+) tick (\d+)", open(sys.argv[2]).read())
+if not said:
+    sys.exit(f"its first state is episode {first[0]} tick {first[1]}, and it said nothing of a late start")
+if tuple(map(int, said.groups())) != first:
+    sys.exit(f"it said {said.group(0)}, its first state is episode {first[0]} tick {first[1]}")
+print(said.group(0))
+PY
+)" || fail "what a late recorder said: $said"
+check "a recorder started after 20 ticks said: $said"
+
+# 5. A run that waits for an observer nobody starts is refused at --startup-ms, and says why: the agents'
+# own readers are not counted as observers.
+status=0
+( on "$runner" --log-level warn launch --scenario "$root/scenarios/paper.yaml" --episodes 1 --domain 14 \
+    --out "$work/alone" --timeout 100 --startup-ms 4000 --observers 1 > "$work/alone.launch.out" \
+    2> "$work/alone.launch.err" ) || status=$?
+fail_log="$work/alone.launch.err"
+[ "$status" -eq 1 ] || fail "a launch waiting for an absent observer exited $status, not 1"
+grep -q "the observers did not come within 4000 ms: 1 observer awaited (--observers), 0 matched" \
+  "$work/alone.launch.err" || fail "the refused launch did not say that the observer was missing"
+check "a run awaiting an observer nobody started: refused, $(grep -o '1 observer awaited[^(]*' "$work/alone.launch.err" | head -n 1)"
 echo "record.sh: passed"

@@ -46,6 +46,7 @@ struct WorldArgs {
   std::uint32_t intent_timeout_ms = 2000;
   std::uint32_t startup_ms = kDefaultStartupMs;
   std::uint32_t min_tick_ms = 0;  // pacing, 0: none
+  std::uint32_t observers = 0;    // observers awaited before the first episode (WorldOptions::observers)
   bool quiet = false;             // no progress lines
   Liveness liveness;              // the world uses the lease only
   dds::NetworkOptions network;
@@ -106,6 +107,7 @@ struct LaunchArgs {
   std::uint32_t world_timeout_ms = kDefaultWorldTimeoutMs;  // passed on to every agent
   std::uint32_t startup_ms = kDefaultStartupMs;             // passed on to the world and every agent
   std::uint32_t min_tick_ms = 0;                            // passed on to the world (pacing; 0: none)
+  std::uint32_t observers = 0;                              // passed on to the world
   RestartPolicy restart;                                    // for the agents' processes
   dds::NetworkOptions network;                              // passed on to every child
   std::string

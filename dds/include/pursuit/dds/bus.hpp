@@ -84,6 +84,9 @@ class Bus {
   // Waits (at most `timeout`) until the reliable samples written so far are acknowledged by the readers
   // that match them, so that a process can exit without losing its last messages.
   virtual void flush(std::chrono::milliseconds /*timeout*/) {}
+  // How many readers of other participants (other endpoints, in memory) match this one's writer of
+  // `topic` now, as discovery has found them; 0 when it does not write `topic`. Thread-safe.
+  virtual std::size_t matchedReaders(protocol::Topic topic) const = 0;
 };
 
 }  // namespace pursuit::dds

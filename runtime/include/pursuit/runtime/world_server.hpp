@@ -32,11 +32,14 @@ struct WorldOptions {
   std::chrono::milliseconds startup{60000};  // how long to wait for every agent of the scenario to appear
   bool use_leases = true;                    // false in process: every agent is live and present
   std::uint64_t run_id = 1;
-  bool flush_trace = false;
+  bool flush_trace = false;  // flush the trace after every tick, for observers that read it while it grows
   // Pacing: a state goes out no sooner than this after the previous one (for watching a run live, and for
   // tests that act on a given tick); 0: as soon as every intent is in.
-  std::chrono::milliseconds min_tick{
-      0};  // flush the trace after every tick, for observers that read it while it grows
+  std::chrono::milliseconds min_tick{0};
+  // Observers (pursuit record or view, other DDS readers of the map and the state) that must be matched,
+  // beside the agents, before the first episode begins; the run is refused at the start-up deadline
+  // without them. 0: the run waits for none, and an observer matched late misses the states before.
+  std::uint32_t observers = 0;
 };
 
 class WorldServer {
@@ -45,8 +48,9 @@ class WorldServer {
   ~WorldServer();
 
   // Publishes the map with the run's configuration (seed, coalition, scenario description); the first
-  // episode begins once every agent joined and every pursuer hears every other (at once without leases).
-  // At the start-up deadline with one of them missing, the run is refused (refusal() says why).
+  // episode begins once every agent joined and every pursuer hears every other (at once without leases),
+  // and the observers asked for are matched. At the start-up deadline with one of them missing, the run
+  // is refused (refusal() says why).
   void start(dds::Clock::time_point now);
   // A sample and its writer: malformed ones are refused (dds::wellFormed), a map is another world's.
   void handle(const dds::Delivery& delivery, dds::Clock::time_point now);
