@@ -1,5 +1,6 @@
 // `pursuit view`: a read-only observer of a running domain, through the faces of view_faces.hpp (lines,
 // the terminal, the page of --serve).
+#include <deque>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -19,9 +20,9 @@ namespace {
 
 // Follows the run's world: the writer of the first well-formed map (as for the agents). Map and state
 // samples of any other participant are refused, logged a line a second at most; states that come before the
-// map wait for it. The pursuers' adverts and commits (the panel's Ω and agreement) are taken for the agents
-// of the world's latest state. A long-lived view (the terminal, --serve) follows the next run once this one
-// is over.
+// map wait for it, in order. The pursuers' adverts and commits (the panel's Ω and agreement) are taken for
+// the agents of the world's latest state. A long-lived view (the terminal, --serve) follows the next run once
+// this one is over.
 class ViewFollower {
  public:
   using TickOf = std::pair<std::uint32_t, std::uint32_t>;  // (episode, tick)
@@ -53,11 +54,11 @@ class ViewFollower {
     if (!world_topic) return takeAgentSample(d, at);
     if (std::holds_alternative<protocol::GridMapMsg>(m) && (!world_ || (over_ && d.sender != *world_)))
       newRun(d.sender);
-    if (d.sender != *world_) return stranger(d);
+    if (!world_ || d.sender != *world_) return stranger(d);  // no map yet, or another world's
     if (auto* map = std::get_if<protocol::GridMapMsg>(&m)) return onMap(*map);
     auto& st = std::get<protocol::WorldStateMsg>(m);  // the map first, then the states
     if (!have_map_) {
-      before_map_[d.sender] = st;
+      keepEarly(d.sender, st);
       return std::nullopt;
     }
     return onState(st, at);
@@ -87,8 +88,16 @@ class ViewFollower {
       refusals_.refuse(d.sender, "a sample of a participant that is not the run's world",
                        "the view follows participant " + world_->text(), dds::Clock::now());
     else if (auto* early = std::get_if<protocol::WorldStateMsg>(&*d.message))
-      before_map_[d.sender] = *early;
+      keepEarly(d.sender, *early);
     return std::nullopt;
+  }
+  // A state that came before the map, kept in order for when it comes: the map is transient-local history,
+  // which a reader matched late is sent after a heartbeat, while the states are sent live, so the first
+  // states can arrive before it. At most kEarlyStates a writer, the oldest dropped (then missed).
+  void keepEarly(const dds::Sender& writer, const protocol::WorldStateMsg& st) {
+    auto& early = before_map_[writer];
+    if (early.size() == kEarlyStates) early.pop_front();
+    early.push_back(st);
   }
   std::optional<int> onMap(const protocol::GridMapMsg& map) {
     if (have_map_) return std::nullopt;  // the same map again (a second reader's copy)
@@ -97,7 +106,8 @@ class ViewFollower {
     if (args_.once) return 0;
     std::optional<int> code;
     if (auto early = before_map_.find(*world_); early != before_map_.end())
-      code = onState(early->second, view::Clock::now());
+      for (const protocol::WorldStateMsg& st : early->second)
+        if ((code = onState(st, view::Clock::now()))) break;
     before_map_.clear();
     return code;
   }
@@ -127,10 +137,12 @@ class ViewFollower {
   const bool long_lived_;
   std::optional<dds::Sender> world_;
   bool have_map_ = false, over_ = false;
-  std::set<std::uint32_t> agents_;                             // on the grid in the world's latest state
-  std::map<dds::Sender, protocol::WorldStateMsg> before_map_;  // each writer's latest state before the map
-  std::optional<TickOf> first_;                                // of the first state of the run followed
-  std::optional<TickOf> last_;                                 // of the latest state
+  std::set<std::uint32_t> agents_;  // on the grid in the world's latest state
+  static constexpr std::size_t kEarlyStates = 1024;
+  std::map<dds::Sender, std::deque<protocol::WorldStateMsg>>
+      before_map_;               // each writer's states before the map
+  std::optional<TickOf> first_;  // of the first state of the run followed
+  std::optional<TickOf> last_;   // of the latest state
   std::uint64_t skipped_ = 0;
   runtime::RefusalLog refusals_{"view"};
 };

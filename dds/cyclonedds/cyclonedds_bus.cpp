@@ -169,8 +169,12 @@ class CycloneDdsBus final : public detail::DdsBackend {
   }
 
   void flush(std::chrono::milliseconds timeout) override {
+    const auto deadline = Clock::now() + timeout;  // one deadline for every writer, not one each
     for (const Entity& w : writers_)
-      if (w) dds_wait_for_acks(w.get(), DDS_MSECS(timeout.count()));
+      if (w) {
+        const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - Clock::now());
+        dds_wait_for_acks(w.get(), std::max<dds_duration_t>(left.count(), 0));
+      }
   }
 
   std::size_t matchedReaders(Topic topic) const override {

@@ -35,6 +35,12 @@ namespace {
 
 namespace f = eprosima::fastdds::dds;
 
+// A std::chrono duration as Fast DDS's (seconds and nanoseconds); negative ones as zero.
+eprosima::fastrtps::Duration_t durationOf(std::chrono::nanoseconds d) {
+  const auto ns = std::max<std::int64_t>(d.count(), 0);
+  return {static_cast<int32_t>(ns / 1'000'000'000), static_cast<uint32_t>(ns % 1'000'000'000)};
+}
+
 // qosOf(t) (qos.hpp) on top of the profile's default data_writer and data_reader.
 void applyQos(Topic t, f::DataWriterQos& w, f::DataReaderQos& r) {
   const TopicQos q = qosOf(t);
@@ -47,11 +53,8 @@ void applyQos(Topic t, f::DataWriterQos& w, f::DataReaderQos& r) {
   r.history().depth = q.reader_depth;
   // Unless a profile set another period (config/fastdds/localhost.xml does: many processes on one host).
   auto& period = w.reliable_writer_qos().times.heartbeatPeriod;
-  if (period == f::DATAWRITER_QOS_DEFAULT.reliable_writer_qos().times.heartbeatPeriod) {
-    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(kHeartbeatPeriod).count();
-    period = eprosima::fastrtps::Duration_t(static_cast<int32_t>(ns / 1'000'000'000),
-                                            static_cast<uint32_t>(ns % 1'000'000'000));
-  }
+  if (period == f::DATAWRITER_QOS_DEFAULT.reliable_writer_qos().times.heartbeatPeriod)
+    period = durationOf(kHeartbeatPeriod);
   // No heartbeat piggybacked on every sample: each one makes every reader schedule an acknowledgement, a
   // wake-up of its event thread; the periodic heartbeat above acknowledges in batches.
   w.reliable_writer_qos().disable_heartbeat_piggyback = true;
@@ -258,11 +261,10 @@ class FastDdsBus final : public detail::DdsBackend {
   }
 
   void flush(std::chrono::milliseconds timeout) override {
-    const auto ms = timeout.count();
+    const auto deadline = Clock::now() + timeout;  // one deadline for every writer, not one each
     for (const auto& w : writers_)
       if (w && w->get_qos().reliability().kind == f::RELIABLE_RELIABILITY_QOS)
-        w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
-            static_cast<int32_t>(ms / 1000), static_cast<uint32_t>((ms % 1000) * 1000000)));
+        w->wait_for_acknowledgments(durationOf(deadline - Clock::now()));
   }
 
   std::size_t matchedReaders(Topic topic) const override {

@@ -33,6 +33,16 @@ start_recorder() {
   recorder=$!
   wait_until 10 recording_started "$work/$1.mcap" || fail "record wrote nothing to $1.mcap within 10 s"
 }
+# finish_runs NAME: the recorder ($recorder) and the launch in the background ($run) of NAME both exit 0.
+finish_runs() {
+  local status=0
+  wait "$recorder" || status=$?
+  fail_log="$work/$1.rec.err"
+  [ "$status" -eq 0 ] || fail "the record of the $1 run exited $status, not 0"
+  status=0
+  wait "$run" || status=$?
+  [ "$status" -eq 0 ] || { fail_log="$work/$1.launch.err"; fail "the $1 launch exited $status"; }
+}
 launch_run() {
   local name="$1"; shift
   local status=0
@@ -118,13 +128,7 @@ traced() { cat "$work/gap/trace.jsonl.tmp" "$work/gap/trace.jsonl" 2> /dev/null 
 ticks_passed() { [ "$(traced)" -ge 60 ]; }
 wait_until 60 ticks_passed || { kill -CONT "$recorder"; fail "the paced run never passed 60 ticks"; }
 kill -CONT "$recorder"
-rec_status=0
-wait "$recorder" || rec_status=$?
-fail_log="$work/gap.rec.err"
-[ "$rec_status" -eq 0 ] || fail "record exited $rec_status after a stop, not 0"
-run_status=0
-wait "$run" || run_status=$?
-[ "$run_status" -eq 0 ] || { fail_log="$work/gap.launch.err"; fail "the paced launch exited $run_status"; }
+finish_runs gap
 mcap_check --file "$work/gap.mcap" --states "$work/gap.states.jsonl" > /dev/null || fail "the gapped recording (mcap_check.js)"
 # Whether the stop costs states is the vendor's (Fast DDS drops what its one-sample history replaced; Cyclone
 # keeps a sample until every reliable reader has it): the states missing from the file and what the
@@ -153,13 +157,7 @@ run=$!
 late_ticks() { [ "$(cat "$work/late/trace.jsonl.tmp" "$work/late/trace.jsonl" 2> /dev/null | wc -l)" -ge 20 ]; }
 wait_until 60 late_ticks || fail "the paced run never passed 20 ticks"
 start_recorder late
-rec_status=0
-wait "$recorder" || rec_status=$?
-fail_log="$work/late.rec.err"
-[ "$rec_status" -eq 0 ] || fail "a late record exited $rec_status, not 0"
-run_status=0
-wait "$run" || run_status=$?
-[ "$run_status" -eq 0 ] || { fail_log="$work/late.launch.err"; fail "the paced launch exited $run_status"; }
+finish_runs late
 mcap_check --file "$work/late.mcap" --states "$work/late.states.jsonl" > /dev/null || fail "the late recording (mcap_check.js)"
 said="$(python3 - "$work/late.states.jsonl" "$work/late.rec.err" <<'PY'
 import json, re, sys

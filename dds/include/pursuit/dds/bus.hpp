@@ -81,8 +81,8 @@ class Bus {
   virtual std::size_t receiveAll(Clock::time_point deadline, std::vector<Delivery>& out) = 0;
   // "memory", "fastdds 2.9.1", "cyclonedds 0.10.2", ...
   virtual std::string vendor() const = 0;
-  // Waits (at most `timeout`) until the reliable samples written so far are acknowledged by the readers
-  // that match them, so that a process can exit without losing its last messages.
+  // Waits (at most `timeout` in all) until the reliable samples written so far are acknowledged by the
+  // readers that match them, so that a process can exit without losing its last messages.
   virtual void flush(std::chrono::milliseconds /*timeout*/) {}
   // How many readers of other participants (other endpoints, in memory) match this one's writer of
   // `topic` now, as discovery has found them; 0 when it does not write `topic`. Thread-safe.
